@@ -1,0 +1,103 @@
+"""Attitude: rigid-body rotation of one craft (quaternion N->B and body rate).
+
+Equations, frames and limits: README.md beside this file. The physics lives in
+``coulombfmu.physics.rigid_body`` and ``coulombfmu.physics.rotations``.
+"""
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from coulombfmu.constants import MU_EARTH, R_GEO
+from coulombfmu.fmi import Fmi2Slave, Variable, matrix, vector
+from coulombfmu.physics import rigid_body as rb
+from coulombfmu.physics.rotations import dcm_from_quaternion
+
+#: Allowed drift of |q| within one communication step before renormalization;
+#: more means the integrator tolerance is too loose for the motion.
+QUATERNION_NORM_DRIFT_LIMIT = 1e-6
+
+VARIABLES = [
+    *matrix("J", 3, 3, "parameter", "inertia tensor about the centre of mass, in B", "kg.m2",
+            start=[[60.0, 0.0, 0.0], [0.0, 60.0, 0.0], [0.0, 0.0, 60.0]]),
+    *vector("q0", 4, "parameter", "initial attitude quaternion N->B, scalar first", start=[1.0, 0.0, 0.0, 0.0]),
+    *vector("omega0", 3, "parameter", "initial angular velocity of B relative to N, in B", "rad/s"),
+    Variable("gravity_gradient", "parameter", "Boolean", start=False,
+             description="apply the point-mass gravity-gradient torque (seed 002 Eq. 4.44)"),
+    Variable("mu", "parameter", unit="m3/s2", start=MU_EARTH, min=0.0, exclusive=True,
+             description="gravitational parameter for the gravity-gradient torque"),
+    Variable("tolerance", "parameter", start=1e-12, min=1e-14, max=1e-3,
+             description="relative tolerance of the embedded Runge-Kutta integrator"),
+    *vector("L", 3, "input", "external torque about the centre of mass, in B", "N.m"),
+    *vector("R_N", 3, "input", "position of the craft from the centre of the central body, in N "
+            "(gravity gradient only)", "m", start=[R_GEO, 0.0, 0.0]),
+    *vector("q", 4, "output", "attitude quaternion N->B, scalar first, unit norm"),
+    *vector("omega", 3, "output", "angular velocity of B relative to N, in B", "rad/s"),
+    *matrix("C_BN", 3, 3, "output", "direction cosine matrix N->B (v_B = C_BN v_N)"),
+    *vector("H_N", 3, "output", "angular momentum about the centre of mass, in N", "N.m.s"),
+    Variable("energy", "output", unit="J", description="rotational kinetic energy"),
+]
+
+
+class Attitude(Fmi2Slave):
+    variables = VARIABLES
+    summary = ("Rigid-body attitude of one craft: quaternion N->B and body rate under an external "
+               "torque and optional gravity gradient.")
+    experiment = (0.0, 10000.0, 10.0)
+
+    def initialize(self):
+        p = self.values
+        J = self.mat("J", 3, 3)
+        why = rb.validate_inertia(J)
+        if why is not None:
+            self.fail(f"J = {J.tolist()} kg.m2 is invalid: the inertia tensor {why} "
+                      "(valid range: symmetric positive definite with triangle inequality)")
+        self.J, self.J_inv = J, np.linalg.inv(J)
+        q0 = self.vec("q0", 4)
+        norm = float(np.linalg.norm(q0))
+        if not norm > 0.0:
+            self.fail("q0 = [0, 0, 0, 0] is invalid: valid range is any non-zero quaternion")
+        if abs(norm - 1.0) > 1e-9:
+            self.warn(f"q0 has norm {norm:.12g}; it was normalized")
+        self.gravity_gradient = bool(p["gravity_gradient"])
+        self.mu = p["mu"]
+        self.rtol = p["tolerance"]
+        w_scale = max(float(np.linalg.norm(self.vec("omega0", 3))), 1e-6)
+        self.atol = np.concatenate((np.full(4, self.rtol), np.full(3, self.rtol * w_scale)))
+        self.state = np.concatenate((q0 / norm, self.vec("omega0", 3)))
+        self._publish()
+
+    def _rhs(self, t, x, L_B, R_N):
+        q, w = x[0:4], x[4:7]
+        torque = L_B
+        if self.gravity_gradient:
+            R_B = dcm_from_quaternion(q) @ R_N
+            torque = torque + rb.gravity_gradient_torque(rb.gravity_gradient_tensor(R_B, self.mu), self.J)
+        return rb.attitude_rhs(q, w, self.J, self.J_inv, torque)
+
+    def step(self, t, h):
+        L_B = self.vec("L", 3)
+        R_N = self.vec("R_N", 3)
+        if self.gravity_gradient and not np.linalg.norm(R_N) > 0.0:
+            self.fail("R_N = [0, 0, 0] m is invalid with gravity_gradient: valid range is any non-zero vector")
+        sol = solve_ivp(self._rhs, (t, t + h), self.state, method="DOP853", rtol=self.rtol, atol=self.atol,
+                        args=(L_B, R_N))
+        if not sol.success:
+            self.fail(f"integrator failed: {sol.message}")
+        x = sol.y[:, -1]
+        drift = abs(float(np.linalg.norm(x[0:4])) - 1.0)
+        if drift > QUATERNION_NORM_DRIFT_LIMIT:
+            self.fail(f"quaternion norm drifted by {drift:.3g} in one step (limit "
+                      f"{QUATERNION_NORM_DRIFT_LIMIT:g}): reduce tolerance or the step size")
+        x[0:4] /= np.linalg.norm(x[0:4])
+        self.state = x
+        self._publish()
+
+    def _publish(self):
+        q, w = self.state[0:4], self.state[4:7]
+        C_BN = dcm_from_quaternion(q)
+        Jw = self.J @ w
+        self.set_vec("q", q)
+        self.set_vec("omega", w)
+        self.set_mat("C_BN", C_BN)
+        self.set_vec("H_N", C_BN.T @ Jw)
+        self.values["energy"] = 0.5 * float(w @ Jw)

@@ -1,0 +1,126 @@
+"""OrbitalPropagator: translational motion of one craft relative to a reference orbit.
+
+Equations, frames and limits: README.md beside this file. The physics lives in
+``coulombfmu.physics`` (``cw``, ``relative_motion``, ``srp``, ``kepler``);
+this file only maps variables to those functions.
+"""
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from coulombfmu.constants import MU_EARTH, R_GEO, SOLAR_FLUX_1AU
+from coulombfmu.fmi import Fmi2Slave, Variable, vector
+from coulombfmu.physics import cw, relative_motion as rm
+from coulombfmu.physics.srp import SUN_DIRECTION_SEED004, srp_force
+
+N_GEO = math.sqrt(MU_EARTH / R_GEO**3)
+
+MODELS = {1: "linear CW, exact", 2: "nonlinear, circular chief", 3: "nonlinear, eccentric chief",
+          4: "inertial two-body with SRP"}
+
+VARIABLES = [
+    Variable("model", "parameter", "Integer", start=1, choices=MODELS,
+             description="dynamics model"),
+    Variable("mass", "parameter", unit="kg", start=150.0, min=0.0, exclusive=True,
+             description="mass of the craft"),
+    Variable("mean_motion", "parameter", unit="rad/s", start=N_GEO, min=0.0, exclusive=True,
+             description="mean motion n of the reference (chief) orbit; GEO by default"),
+    Variable("mu", "parameter", unit="m3/s2", start=MU_EARTH, min=0.0, exclusive=True,
+             description="gravitational parameter of the central body (models 2-4)"),
+    Variable("eccentricity", "parameter", start=0.0, min=0.0, max=0.99,
+             description="eccentricity of the chief orbit (model 3; models 1, 2, 4 need 0)"),
+    Variable("M0", "parameter", unit="rad", start=0.0,
+             description="mean anomaly of the chief at t = 0, measured from the N x axis (periapsis)"),
+    *vector("r0", 3, "parameter", "initial position relative to the reference orbit, in H", "m"),
+    *vector("v0", 3, "parameter", "initial velocity relative to the rotating H frame, in H", "m/s"),
+    Variable("srp_area", "parameter", unit="m2", start=0.0, min=0.0,
+             description="cannonball SRP cross-section area, 0 disables SRP (model 4 only)"),
+    Variable("srp_reflectivity", "parameter", start=1.3, min=0.0, max=2.0,
+             description="SRP coefficient of reflectivity C_R (seed 004 Eq. 36 uses 1.3)"),
+    Variable("solar_flux", "parameter", unit="W/m2", start=SOLAR_FLUX_1AU, min=0.0,
+             description="solar flux at the craft"),
+    *vector("sun_dir", 3, "parameter", "unit vector from the craft toward the Sun, in N "
+            "(seed 004 Eq. 36 default)", start=list(SUN_DIRECTION_SEED004)),
+    Variable("tolerance", "parameter", start=1e-11, min=1e-14, max=1e-3,
+             description="relative tolerance of the embedded Runge-Kutta integrator (models 2-4)"),
+    *vector("F", 3, "input", "external force on the craft, held constant in H over a step, in H", "N"),
+    *vector("r", 3, "output", "position relative to the reference orbit, in H", "m"),
+    *vector("v", 3, "output", "velocity relative to the rotating H frame, in H", "m/s"),
+    *vector("R_N", 3, "output", "position from the centre of the central body, in N", "m"),
+    Variable("theta", "output", unit="rad",
+             description="angle of the H frame about N z (chief true anomaly): [NH] = R3(-theta)"),
+]
+
+
+class OrbitalPropagator(Fmi2Slave):
+    variables = VARIABLES
+    summary = ("Relative orbital motion of one craft in the Hill frame: exact CW, nonlinear "
+               "circular or eccentric chief, or inertial two-body with SRP.")
+    experiment = (0.0, 86400.0, 10.0)
+
+    def initialize(self):
+        p = self.values
+        self.model = p["model"]
+        self.mass = p["mass"]
+        self.n = p["mean_motion"]
+        self.chief = rm.ChiefOrbit(mu=p["mu"], mean_motion=self.n, eccentricity=p["eccentricity"], M0=p["M0"])
+        if self.model != 3 and p["eccentricity"] != 0.0:
+            self.fail(f"eccentricity = {p['eccentricity']!r} is invalid for model {self.model}: "
+                      "valid range is [0, 0] (only model 3 has an eccentric chief)")
+        self.srp_force_N = np.zeros(3)
+        if p["srp_area"] > 0.0:
+            if self.model != 4:
+                self.warn(f"srp_area = {p['srp_area']} m2 is ignored: SRP is applied by model 4 only")
+            else:
+                sun = self.vec("sun_dir", 3)
+                if not np.linalg.norm(sun) > 0.0:
+                    self.fail("sun_dir = [0, 0, 0] is invalid: valid range is any non-zero vector")
+                self.srp_force_N = srp_force(p["srp_area"], p["srp_reflectivity"], sun, p["solar_flux"])
+        r0, v0 = self.vec("r0", 3), self.vec("v0", 3)
+        scale = max(float(np.linalg.norm(r0)), 1.0)
+        tol = p["tolerance"]
+        self.rtol = tol
+        self.atol = np.concatenate((np.full(3, tol * scale), np.full(3, tol * scale * self.n)))
+        if self.model == 4:
+            dR, dV = rm.hill_to_inertial(r0, v0, p["M0"], self.n)
+            self.state = np.concatenate((dR, dV))
+        else:
+            self.state = np.concatenate((r0, v0))
+        self._publish(0.0)
+
+    def step(self, t, h):
+        a_H = self.vec("F", 3) / self.mass
+        if self.model == 1:
+            self.state = cw.propagate(self.state, self.n, h, a_H)
+        elif self.model in (2, 3):
+            self.state = self._integrate(rm.rotating_frame_rhs, t, h, (self.chief, a_H))
+        else:
+            def accel_N(tau):
+                return rm.hill_dcm_NH(self.chief.M0 + self.n * tau) @ a_H + self.srp_force_N / self.mass
+            radius = self.chief.semi_major_axis
+            self.state = self._integrate(rm.encke_rhs, t, h, (self.chief.mu, radius, self.n, self.chief.M0, accel_N))
+        self._publish(t + h)
+
+    def _integrate(self, rhs, t, h, args):
+        sol = solve_ivp(rhs, (t, t + h), self.state, method="DOP853", rtol=self.rtol, atol=self.atol, args=args)
+        if not sol.success:
+            self.fail(f"integrator failed: {sol.message}")
+        return sol.y[:, -1]
+
+    def _publish(self, t):
+        if self.model == 4:
+            theta = self.chief.M0 + self.n * t
+            r, v = rm.inertial_to_hill(self.state[0:3], self.state[3:6], theta, self.n)
+            R_ref, _ = rm.reference_state_N(t, self.chief.mu, self.chief.semi_major_axis, self.chief.M0)
+            R_N = R_ref + self.state[0:3]
+        else:
+            r, v = self.state[0:3], self.state[3:6]
+            theta, d, _, _ = self.chief.anomaly_rates(t)
+            C_NH = rm.hill_dcm_NH(theta)
+            R_N = C_NH @ (np.array([d, 0.0, 0.0]) + r)
+        self.set_vec("r", r)
+        self.set_vec("v", v)
+        self.set_vec("R_N", R_N)
+        self.values["theta"] = float(theta)

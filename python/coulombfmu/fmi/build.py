@@ -1,0 +1,187 @@
+"""``coulombfmu build``: every ``fmus/<Name>/<Name>.py`` -> ``build/fmus/<Name>.fmu``.
+
+Steps for one FMU:
+
+1. Fingerprint the slave file, the ``coulombfmu`` package sources and the
+   pythonfmu version; skip the FMU if the fingerprint is unchanged.
+2. Stage a copy of the package as ``coulombfmu_<hash>`` and of the slave as
+   ``<Name>.py`` with its ``coulombfmu`` imports pointed at that copy.
+   Isolation: pythonfmu FMUs share the host's interpreter and module cache,
+   so a plain ``coulombfmu`` in an FMU would resolve to whatever version the
+   host (or another FMU) imported first. With a build-unique package name and
+   a build-unique slave module name (``<Name>_<hash>``, set in
+   ``resources/slavemodule.txt``), every FMU runs the physics it was built with.
+   (Every import inside the package is relative; a test checks it.)
+3. ``pythonfmu`` packages the staged slave with the package as project files.
+4. Post-process the archive: our modelDescription.xml from the variable table
+   (``model_description.py``), the renamed slave module,
+   ``resources/requirements.txt`` (what the host Python must provide) and the
+   FMU's README under ``documentation/``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import re
+import shutil
+import sys
+import tempfile
+import zipfile
+from dataclasses import dataclass
+from importlib import metadata
+from pathlib import Path
+
+from lxml import etree
+
+from .. import __version__
+from .model_description import model_description_xml
+
+PACKAGE_DIR = Path(__file__).resolve().parents[1]
+#: bumped when the build recipe itself changes, to invalidate old fingerprints
+BUILD_RECIPE = "3"
+#: what the host Python process must provide to run any of the FMUs
+HOST_REQUIREMENTS = ["numpy>=1.26", "scipy>=1.11"]
+
+
+@dataclass(frozen=True)
+class SlaveSource:
+    name: str
+    path: Path
+
+    @property
+    def readme(self) -> Path:
+        return self.path.parent / "README.md"
+
+
+def project_root() -> Path:
+    """The checkout: the current directory if it has ``fmus/``, else where the package sits."""
+    cwd = Path.cwd()
+    if (cwd / "fmus").is_dir():
+        return cwd
+    return PACKAGE_DIR.parents[1]
+
+
+def discover(root: Path) -> list[SlaveSource]:
+    out = []
+    for folder in sorted((root / "fmus").iterdir()):
+        script = folder / f"{folder.name}.py"
+        if script.is_file():
+            out.append(SlaveSource(folder.name, script))
+    return out
+
+
+def load_slave_class(src: SlaveSource):
+    """Import a slave file (with the host's ``coulombfmu``) and return its class."""
+    mod_name = f"_coulombfmu_slave_{src.name}"
+    spec = importlib.util.spec_from_file_location(mod_name, src.path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[mod_name] = module
+    spec.loader.exec_module(module)
+    return getattr(module, src.name)
+
+
+def _package_files(package_dir: Path) -> list[Path]:
+    return sorted(p for p in package_dir.rglob("*")
+                  if p.is_file() and "__pycache__" not in p.parts and p.suffix in (".py", ".json", ".txt"))
+
+
+def fingerprint(src: SlaveSource, package_dir: Path = PACKAGE_DIR) -> str:
+    h = hashlib.sha256()
+    h.update(f"recipe {BUILD_RECIPE} pythonfmu {metadata.version('pythonfmu')}\n".encode())
+    h.update(src.path.read_bytes())
+    if src.readme.exists():
+        h.update(src.readme.read_bytes())
+    for f in _package_files(package_dir):
+        h.update(str(f.relative_to(package_dir)).encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def rewrite_imports(source: str, package: str) -> str:
+    return re.sub(r"^(\s*)(from|import)(\s+)coulombfmu\b", rf"\1\2\3{package}", source, flags=re.M)
+
+
+def build_fmu(src: SlaveSource, dest_dir: Path, package_dir: Path = PACKAGE_DIR, force: bool = False,
+              log=print) -> Path:
+    """Build one FMU into ``dest_dir/<Name>.fmu``; returns its path."""
+    from pythonfmu.builder import FmuBuilder
+
+    dest_dir.mkdir(parents=True, exist_ok=True)
+    fmu_path = dest_dir / f"{src.name}.fmu"
+    stamp = dest_dir / f".{src.name}.fingerprint"
+    fp = fingerprint(src, package_dir)
+    if not force and fmu_path.exists() and stamp.exists() and stamp.read_text() == fp:
+        log(f"  {src.name}: up to date")
+        return fmu_path
+    tag = fp[:10]
+    package = f"coulombfmu_{tag}"
+    module = f"{src.name}_{tag}"
+    with tempfile.TemporaryDirectory(prefix="coulombfmu_build_") as tmp:
+        stage = Path(tmp)
+        shutil.copytree(package_dir, stage / package, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+        script = stage / f"{src.name}.py"
+        script.write_text(rewrite_imports(src.path.read_text(), package))
+        raw = stage / "raw"
+        saved_path = list(sys.path)
+        try:
+            FmuBuilder.build_FMU(script, dest=raw / f"{src.name}.fmu", project_files=[stage / package],
+                                 needsExecutionTool="false")
+            # The staged slave class is the source of the table the XML is generated from.
+            slave_cls = getattr(sys.modules[src.name], src.name)
+        finally:
+            # forget the staged modules so a later build in this process imports afresh
+            sys.path[:] = saved_path
+            for m in [m for m in sys.modules if m == src.name or m == package or m.startswith(package + ".")]:
+                del sys.modules[m]
+        xml = model_description_xml(
+            slave_cls.model_name or src.name, slave_cls.summary, slave_cls.variables, slave_cls.experiment,
+            version=__version__, generation_tool=f"coulombfmu {__version__} (pythonfmu "
+                                                 f"{metadata.version('pythonfmu')}), build {tag}")
+        _postprocess(raw / f"{src.name}.fmu", fmu_path, src, module, xml)
+    stamp.write_text(fp)
+    log(f"  {src.name}: built {fmu_path} (build {tag})")
+    return fmu_path
+
+
+def _postprocess(raw: Path, out: Path, src: SlaveSource, module: str, xml: bytes) -> None:
+    skip = {"modelDescription.xml", f"resources/{src.name}.py", "resources/slavemodule.txt"}
+    with zipfile.ZipFile(raw) as zin:
+        _check_value_references(zin.read("modelDescription.xml"), xml, src.name)
+        tmp = out.with_suffix(".fmu.part")
+        with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zout:
+            zout.writestr("modelDescription.xml", xml)
+            for item in zin.infolist():
+                if item.filename in skip:
+                    continue
+                # pythonfmu's own build tooling is not needed at run time
+                if re.fullmatch(r"resources/pythonfmu/(builder|csvbuilder|deploy|__main__)\.py", item.filename):
+                    continue
+                zout.writestr(item, zin.read(item.filename))
+            zout.writestr(f"resources/{module}.py", zin.read(f"resources/{src.name}.py"))
+            zout.writestr("resources/slavemodule.txt", module)
+            zout.writestr("resources/requirements.txt", "\n".join(HOST_REQUIREMENTS) + "\n")
+            if src.readme.exists():
+                zout.writestr("documentation/README.md", src.readme.read_bytes())
+    tmp.replace(out)
+
+
+def _check_value_references(pythonfmu_xml: bytes, ours: bytes, name: str) -> None:
+    """The value references pythonfmu registered must be the ones our XML declares."""
+    def refs(data):
+        root = etree.fromstring(data)
+        return [(sv.get("name"), sv.get("valueReference")) for sv in root.iter("ScalarVariable")]
+    a, b = refs(pythonfmu_xml), refs(ours)
+    if a != b:
+        raise RuntimeError(f"{name}: value references differ between pythonfmu and the variable table")
+
+
+def build_all(root: Path | None = None, force: bool = False, only: list[str] | None = None, log=print) -> list[Path]:
+    root = root or project_root()
+    out_dir = root / "build" / "fmus"
+    built = []
+    for src in discover(root):
+        if only and src.name not in only:
+            continue
+        built.append(build_fmu(src, out_dir, force=force, log=log))
+    return built

@@ -1,0 +1,71 @@
+"""README tables generated from the variable tables, so documentation cannot drift.
+
+Generated text sits between ``<!-- BEGIN name -->`` and ``<!-- END name -->``
+markers; ``coulombfmu docs`` rewrites the blocks and a test fails when a
+committed README differs from what the tables give.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from .variables import Variable
+
+
+def variable_table(variables: list[Variable]) -> str:
+    rows = ["| name | causality | type | unit | start | valid range | description |",
+            "| --- | --- | --- | --- | --- | --- | --- |"]
+    for v in variables:
+        start = "" if v.start is None else (f"{v.start:.10g}" if isinstance(v.start, float) else str(v.start))
+        unit = v.unit if v.type == "Real" else ""
+        rows.append(f"| `{v.name}` | {v.causality} | {v.type} | {unit} | {start} | "
+                    f"{v.range_text() if v.causality == 'parameter' else ''} | {v.full_description} |")
+    return "\n".join(rows)
+
+
+def compact_names(variables: list[Variable], causality: str) -> str:
+    """``r[1]``, ``r[2]``, ``r[3]`` -> ``r[1..3]``; ``J[1,1]``..``J[3,3]`` -> ``J[3x3]``."""
+    groups: dict[str, list[str]] = {}
+    order: list[str] = []
+    for v in variables:
+        if v.causality != causality:
+            continue
+        m = re.fullmatch(r"(.*)\[([\d,]+)\]", v.name)
+        base, idx = (m.group(1), m.group(2)) if m else (v.name, None)
+        if base not in groups:
+            groups[base] = []
+            order.append(base)
+        if idx:
+            groups[base].append(idx)
+    out = []
+    for base in order:
+        idx = groups[base]
+        if not idx:
+            out.append(f"`{base}`")
+        elif "," in idx[0]:
+            last = idx[-1].split(",")
+            out.append(f"`{base}[{last[0]}x{last[1]}]`")
+        else:
+            out.append(f"`{base}[1..{len(idx)}]`")
+    return ", ".join(out) if out else "—"
+
+
+def replace_block(text: str, name: str, content: str) -> str:
+    pattern = re.compile(rf"(<!-- BEGIN {name} -->\n).*?(<!-- END {name} -->)", re.S)
+    if not pattern.search(text):
+        raise ValueError(f"no '<!-- BEGIN {name} -->' ... '<!-- END {name} -->' block")
+    return pattern.sub(lambda m: m.group(1) + content.rstrip("\n") + "\n" + m.group(2), text)
+
+
+def render_fmu_readme(path: Path, variables: list[Variable]) -> str:
+    return replace_block(path.read_text(), "VARIABLES", variable_table(variables))
+
+
+def catalogue(slaves: list[tuple[str, type]]) -> str:
+    rows = ["| FMU | what it does | parameters | inputs | outputs |", "| --- | --- | --- | --- | --- |"]
+    for name, cls in slaves:
+        vs = cls.variables
+        rows.append(f"| [{name}](fmus/{name}/README.md) | {cls.summary} | {compact_names(vs, 'parameter')} | "
+                    f"{compact_names(vs, 'input')} | {compact_names(vs, 'output')} |")
+    return "\n".join(rows)

@@ -1,0 +1,135 @@
+"""modelDescription.xml generated from a slave's variable table.
+
+pythonfmu writes a minimal modelDescription.xml; ``coulombfmu build``
+replaces it with this one, which adds what a demanding importer expects:
+``<UnitDefinitions>`` with SI base-unit exponents, ``unit``/``min``/``max`` and
+a description on every variable, ``<DefaultExperiment>``, ``<ModelStructure>``
+with outputs (no direct feedthrough: outputs change only in fmi2DoStep) and
+initial unknowns, the structured naming convention, and a GUID derived from
+the interface alone (names, value references, types, causality, variability,
+units), so it changes exactly when a connection could break.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import uuid
+from datetime import datetime, timezone
+
+from lxml import etree
+
+from .units import UNITS
+from .variables import Variable
+
+GUID_NAMESPACE = uuid.UUID("7c1d4f0e-5b36-4f6a-9a55-2d0c6f1b9e21")
+
+LOG_CATEGORIES = {
+    "logStatusWarning": "Log messages with fmi2Warning status.",
+    "logStatusDiscard": "Log messages with fmi2Discard status.",
+    "logStatusError": "Log messages with fmi2Error status.",
+    "logStatusFatal": "Log messages with fmi2Fatal status.",
+    "logAll": "Log all messages.",
+}
+
+COSIMULATION_CAPABILITIES = {
+    # The FMU runs inside the importing process (see README, "Using a built FMU
+    # elsewhere"): it needs a Python interpreter with numpy and scipy in that
+    # process, not a separate simulation tool, so needsExecutionTool is false.
+    "needsExecutionTool": "false",
+    "canHandleVariableCommunicationStepSize": "true",
+    "canInterpolateInputs": "false",
+    "canBeInstantiatedOnlyOncePerProcess": "false",
+    "canNotUseMemoryManagementFunctions": "true",
+    "canGetAndSetFMUstate": "false",
+    "canSerializeFMUstate": "false",
+}
+
+
+def interface_guid(model_name: str, variables: list[Variable]) -> str:
+    """GUID that depends only on the interface of the FMU."""
+    h = hashlib.sha256(model_name.encode())
+    for vr, v in enumerate(variables):
+        h.update(f"|{v.name}|{vr}|{v.type}|{v.causality}|{v.fmi_variability}|"
+                 f"{v.unit if v.type == 'Real' else ''}".encode())
+    return "{" + str(uuid.uuid5(GUID_NAMESPACE, h.hexdigest())) + "}"
+
+
+def _fmt(x) -> str:
+    if isinstance(x, bool):
+        return "true" if x else "false"
+    if isinstance(x, float):
+        return repr(x)
+    return str(x)
+
+
+def model_description_xml(model_name: str, summary: str, variables: list[Variable],
+                          experiment: tuple[float, float, float], version: str,
+                          generation_tool: str) -> bytes:
+    root = etree.Element("fmiModelDescription", {
+        "fmiVersion": "2.0",
+        "modelName": model_name,
+        "guid": interface_guid(model_name, variables),
+        "description": summary,
+        "version": version,
+        "generationTool": generation_tool,
+        "generationDateAndTime": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "variableNamingConvention": "structured",
+        "numberOfEventIndicators": "0",
+    })
+    etree.SubElement(root, "CoSimulation", {"modelIdentifier": model_name, **COSIMULATION_CAPABILITIES})
+
+    used_units = sorted({v.unit for v in variables if v.type == "Real"})
+    units_el = etree.SubElement(root, "UnitDefinitions")
+    for name in used_units:
+        if name not in UNITS:
+            raise KeyError(f"unit {name!r} is not defined in coulombfmu.fmi.units.UNITS")
+        exps, factor = UNITS[name]
+        unit_el = etree.SubElement(units_el, "Unit", {"name": name})
+        attrs = {k: str(e) for k, e in exps.items()}
+        if factor != 1.0:
+            attrs["factor"] = repr(factor)
+        etree.SubElement(unit_el, "BaseUnit", attrs)
+
+    cats = etree.SubElement(root, "LogCategories")
+    for name, text in LOG_CATEGORIES.items():
+        etree.SubElement(cats, "Category", {"name": name, "description": text})
+
+    start, stop, step = experiment
+    etree.SubElement(root, "DefaultExperiment", {"startTime": repr(float(start)), "stopTime": repr(float(stop)),
+                                                 "stepSize": repr(float(step))})
+
+    mv = etree.SubElement(root, "ModelVariables")
+    for vr, v in enumerate(variables):
+        attrs = {"name": v.name, "valueReference": str(vr), "description": v.full_description,
+                 "causality": v.causality, "variability": v.fmi_variability}
+        if v.fmi_initial is not None:
+            attrs["initial"] = v.fmi_initial
+        sv = etree.SubElement(mv, "ScalarVariable", attrs)
+        tattrs = {}
+        if v.type == "Real":
+            tattrs["unit"] = v.unit
+        if v.type in ("Real", "Integer"):
+            lo = v.min if v.min is not None else (min(v.choices) if v.choices else None)
+            hi = v.max if v.max is not None else (max(v.choices) if v.choices else None)
+            if lo is not None:
+                tattrs["min"] = _fmt(float(lo) if v.type == "Real" else int(lo))
+            if hi is not None:
+                tattrs["max"] = _fmt(float(hi) if v.type == "Real" else int(hi))
+        if v.start is not None and v.fmi_initial != "calculated":
+            tattrs["start"] = _fmt(float(v.start) if v.type == "Real" else v.start)
+        etree.SubElement(sv, v.type, tattrs)
+
+    ms = etree.SubElement(root, "ModelStructure")
+    outputs = [i + 1 for i, v in enumerate(variables) if v.causality == "output"]
+    if outputs:
+        out_el = etree.SubElement(ms, "Outputs")
+        for idx in outputs:
+            etree.SubElement(out_el, "Unknown", {"index": str(idx), "dependencies": ""})
+    initial = [i + 1 for i, v in enumerate(variables)
+               if (v.causality == "output" and v.fmi_initial in ("approx", "calculated"))
+               or v.causality == "calculatedParameter"]
+    if initial:
+        init_el = etree.SubElement(ms, "InitialUnknowns")
+        for idx in initial:
+            etree.SubElement(init_el, "Unknown", {"index": str(idx)})
+    return etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="UTF-8")

@@ -1,0 +1,187 @@
+"""The slave base class shared by every FMU.
+
+A slave declares ``variables`` (its table), ``model_name``, ``summary`` and a
+``default_experiment``, and implements :meth:`Fmi2Slave.initialize` and
+:meth:`Fmi2Slave.step`. This base registers the table with pythonfmu, checks
+parameters and inputs against it, and turns every failure into a deliberate
+FMI status with a message naming the variable, its value and its valid range.
+
+Failure semantics under pythonfmu 0.7.0 (its C++ wrapper maps a Python
+exception to fmi2Fatal with only the exception's repr, and a falsy
+``do_step`` return to fmi2Discard; there is no path to fmi2Error):
+
+- **Initialization** (``fmi2ExitInitializationMode``): invalid parameters
+  raise :class:`FmuError`, whose repr is the plain message, so the host sees
+  ``fmi2Fatal`` and a log line such as
+  ``OrbitalPropagator 'craft1': mass = -1.0 kg is invalid: valid range is (0, inf)``.
+  The instance cannot be used further; the host process is unaffected.
+- **Step** (``fmi2DoStep``): a NaN/infinite input, an integrator failure or a
+  non-finite result logs the message at fmi2Error level through the FMI
+  logger and returns ``fmi2Discard``. The state and outputs stay at their
+  last valid values (never NaN). Masters must treat fmi2Discard from these
+  FMUs as a failed step (the coulombfmu master does).
+
+The class is called ``Fmi2Slave`` on purpose: pythonfmu's loader finds the
+model class in the slave file with the regular expression
+``^class (\\w+)\\(\\s*Fmi2Slave\\s*\\)\\s*:``.
+"""
+
+from __future__ import annotations
+
+import math
+import traceback
+from typing import Any, ClassVar
+
+import numpy as np
+from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
+from pythonfmu import Fmi2Slave as _PythonFmuSlave
+from pythonfmu.default_experiment import DefaultExperiment
+from pythonfmu.enums import Fmi2Initial, Fmi2Status
+
+from .variables import Variable
+
+_PY_TYPES = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
+_CAST = {"Real": float, "Integer": int, "Boolean": bool, "String": str}
+
+
+class FmuError(Exception):
+    """A failure with a message meant for the FMI log; its repr is the message itself."""
+
+    def __repr__(self) -> str:  # pythonfmu logs repr(exception)
+        return str(self)
+
+
+class Fmi2Slave(_PythonFmuSlave):
+    """Base of every coulombfmu slave; see the module docstring for the contract."""
+
+    variables: ClassVar[list[Variable]] = []
+    model_name: ClassVar[str] = ""
+    summary: ClassVar[str] = ""
+    experiment: ClassVar[tuple[float, float, float]] = (0.0, 86400.0, 10.0)  # start, stop, step [s]
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        cls = type(self)
+        self.modelName = cls.model_name or cls.__name__
+        self.description = cls.summary
+        self.default_experiment = DefaultExperiment(*cls.experiment)
+        self.values: dict[str, Any] = {}
+        self._by_name: dict[str, Variable] = {}
+        for var in cls.variables:
+            self._register(var)
+        self._parameters = [v for v in cls.variables if v.causality == "parameter"]
+        self._real_inputs = [v.name for v in cls.variables if v.causality == "input" and v.type == "Real"]
+        self.state: np.ndarray | None = None
+        self.start_time = 0.0
+        self._initialized = False
+
+    # -- registration ---------------------------------------------------------
+    def _register(self, var: Variable) -> None:
+        start = var.start
+        if start is None:
+            start = {"Real": 0.0, "Integer": 0, "Boolean": False, "String": ""}[var.type]
+        self.values[var.name] = _CAST[var.type](start)
+        self._by_name[var.name] = var
+        name = var.name
+        cast = _CAST[var.type]
+        kwargs = dict(
+            causality=getattr(Fmi2Causality, var.causality),
+            variability=getattr(Fmi2Variability, var.fmi_variability),
+            description=var.full_description,
+            getter=lambda: self.values[name],
+            setter=lambda value: self.values.__setitem__(name, cast(value)),
+        )
+        if var.fmi_initial is not None:
+            kwargs["initial"] = getattr(Fmi2Initial, var.fmi_initial)
+        self.register_variable(_PY_TYPES[var.type](name, **kwargs), nested=False)
+
+    # -- helpers for subclasses -------------------------------------------------
+    @property
+    def label(self) -> str:
+        return f"{self.modelName} '{self.instance_name}'"
+
+    def vec(self, name: str, n: int) -> np.ndarray:
+        """Values of ``name[1..n]`` as an array."""
+        v = self.values
+        return np.array([v[f"{name}[{i}]"] for i in range(1, n + 1)], dtype=float)
+
+    def mat(self, name: str, rows: int, cols: int) -> np.ndarray:
+        v = self.values
+        return np.array([[v[f"{name}[{i},{j}]"] for j in range(1, cols + 1)] for i in range(1, rows + 1)])
+
+    def set_vec(self, name: str, values) -> None:
+        for i, x in enumerate(values, start=1):
+            self.values[f"{name}[{i}]"] = float(x)
+
+    def set_mat(self, name: str, M) -> None:
+        for i, row in enumerate(M, start=1):
+            for j, x in enumerate(row, start=1):
+                self.values[f"{name}[{i},{j}]"] = float(x)
+
+    def fail(self, message: str) -> None:
+        """Abort the current call with ``message`` (used for cross-parameter checks)."""
+        raise FmuError(f"{self.label}: {message}")
+
+    def warn(self, message: str) -> None:
+        self.log(f"{self.label}: {message}", Fmi2Status.warning)
+
+    # -- to be implemented by subclasses ------------------------------------------
+    def initialize(self) -> None:
+        """Set up the state from validated parameters and compute the initial outputs."""
+        raise NotImplementedError
+
+    def step(self, t: float, h: float) -> None:
+        """Advance from t (seconds since the experiment's start time) by h: update ``self.state`` and the outputs in ``self.values``."""
+        raise NotImplementedError
+
+    # -- FMI entry points ------------------------------------------------------------
+    def setup_experiment(self, start_time: float, stop_time=None, tolerance=None):
+        # pythonfmu's wrapper passes only the start time. Physics time is measured from it,
+        # so that t = 0 in every equation is the start of the experiment.
+        self.start_time = float(start_time)
+
+    def exit_initialization_mode(self):
+        problems = [msg for v in self._parameters if (msg := v.check(self.values[v.name]))]
+        if problems:
+            raise FmuError(f"{self.label}: " + "; ".join(problems))
+        try:
+            self.initialize()
+        except FmuError:
+            raise
+        except Exception as exc:  # a bug or an unforeseen numerical failure: say where
+            raise FmuError(f"{self.label}: initialization failed: {type(exc).__name__}: {exc}\n"
+                           f"{traceback.format_exc(limit=4)}") from exc
+        self._check_outputs("initialization")
+        self._initialized = True
+
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        if not self._initialized:
+            self.log(f"{self.label}: doStep called before a successful initialization", Fmi2Status.error)
+            return False
+        bad = [f"{n} = {self.values[n]!r}" for n in self._real_inputs if not math.isfinite(self.values[n])]
+        if bad:
+            self.log(f"{self.label}: at t = {current_time:.9g} s, non-finite input: {', '.join(bad)} "
+                     f"(valid range: finite); the step was rejected and the state kept", Fmi2Status.error)
+            return False
+        if not (math.isfinite(step_size) and step_size > 0.0):
+            self.log(f"{self.label}: communication step size = {step_size!r} s is invalid: "
+                     "valid range is (0, inf)", Fmi2Status.error)
+            return False
+        saved_state = None if self.state is None else self.state.copy()
+        saved_values = dict(self.values)
+        try:
+            self.step(current_time - self.start_time, step_size)
+            self._check_outputs(f"the step from t = {current_time:.9g} s")
+        except Exception as exc:
+            self.state, self.values = saved_state, saved_values
+            detail = str(exc) if isinstance(exc, FmuError) else f"{type(exc).__name__}: {exc}"
+            self.log(f"{self.label}: step from t = {current_time:.9g} s by {step_size:.9g} s failed: "
+                     f"{detail}; the state was kept at its last valid value", Fmi2Status.error)
+            return False
+        return True
+
+    def _check_outputs(self, where: str) -> None:
+        bad = [f"{v.name} = {self.values[v.name]!r}" for v in type(self).variables
+               if v.causality == "output" and v.type == "Real" and not math.isfinite(self.values[v.name])]
+        if bad:
+            raise FmuError(f"{self.label}: {where} produced non-finite outputs: {', '.join(bad)}")

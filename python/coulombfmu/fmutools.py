@@ -1,0 +1,80 @@
+"""Small helpers for loading built FMUs through FMPy as any user would.
+
+Used by the CLI, the demo, the tests and the benchmarks, so that all of them
+drive the FMUs the same way (``fmpy.fmi2.FMU2Slave``, batched get/set).
+"""
+
+from __future__ import annotations
+
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+from fmpy.fmi2 import defaultCallbacks
+
+STATUS_NAMES = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal", 5: "Pending"}
+
+
+@dataclass
+class LoadedFmu:
+    """One instance of an FMU, with value references by name and the log it produced."""
+
+    path: Path
+    instance_name: str = "instance"
+    log: list[tuple[int, str]] = field(default_factory=list)
+
+    def __post_init__(self):
+        self.md = read_model_description(str(self.path))
+        self._dir = tempfile.mkdtemp(prefix="coulombfmu_fmu_")
+        extract(str(self.path), self._dir)
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.vr = {n: v.valueReference for n, v in self.vars.items()}
+        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self._dir,
+                               modelIdentifier=self.md.coSimulation.modelIdentifier,
+                               instanceName=self.instance_name)
+        def logger(env, instance, status, category, message):
+            self.log.append((int(status), message.decode("utf-8", "replace") if message else ""))
+
+        # keep references: ctypes callbacks must outlive the instance
+        self._logger = fmi2CallbackLoggerTYPE(logger)
+        self._callbacks = fmi2CallbackFunctions()
+        self._callbacks.logger = self._logger
+        self._callbacks.allocateMemory = defaultCallbacks.allocateMemory
+        self._callbacks.freeMemory = defaultCallbacks.freeMemory
+        self.slave.instantiate(loggingOn=True, callbacks=self._callbacks)
+
+    def messages(self, min_status: int = 0) -> str:
+        return "\n".join(f"[{STATUS_NAMES.get(s, s)}] {m}" for s, m in self.log if s >= min_status)
+
+    def initialize(self, start_values: dict | None = None, start_time: float = 0.0) -> None:
+        self.slave.setupExperiment(startTime=start_time)
+        self.slave.enterInitializationMode()
+        if start_values:
+            self.set(start_values)
+        self.slave.exitInitializationMode()
+
+    def set(self, values: dict) -> None:
+        by_type: dict[str, tuple[list, list]] = {}
+        for name, value in values.items():
+            if name not in self.vars:
+                raise KeyError(f"{self.path.name} has no variable {name!r}")
+            t = self.vars[name].type
+            refs, vals = by_type.setdefault(t, ([], []))
+            refs.append(self.vr[name])
+            vals.append(value)
+        for t, (refs, vals) in by_type.items():
+            getattr(self.slave, f"set{t}")(refs, vals)
+
+    def get(self, names: list[str]) -> list[float]:
+        return self.slave.getReal([self.vr[n] for n in names])
+
+    def step(self, t: float, h: float) -> None:
+        self.slave.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+
+    def close(self) -> None:
+        try:
+            self.slave.terminate()
+        finally:
+            self.slave.freeInstance()

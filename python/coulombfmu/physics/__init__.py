@@ -1,0 +1,15 @@
+"""Pure physics functions: SI units, numpy arrays, no FMI.
+
+Frame-suffixed names follow Basilisk: ``r_BH_H`` is the position of body B
+relative to the Hill-frame origin H, resolved in H; ``q_BN`` is the
+scalar-first quaternion of the rotation from N to B.
+
+Modules:
+
+- ``kepler``          Kepler's equation (seed 002 Appendix A2)
+- ``cw``              Clohessy-Wiltshire-Hill closed-form solution (seed 004 Eq. 5)
+- ``relative_motion`` nonlinear relative motion, circular/eccentric chief, inertial (seed 002 Eq. 4.12-4.18, seed 004 Eq. 34-38)
+- ``srp``             cannonball solar radiation pressure (seed 004 Eq. 36)
+- ``rotations``       quaternions and direction cosine matrices (seed 002 Appendix A1)
+- ``rigid_body``      Euler's equations and gravity-gradient torque (seed 002 Eq. 4.22-4.23, 4.44)
+"""

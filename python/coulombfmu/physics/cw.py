@@ -1,0 +1,94 @@
+"""Clohessy-Wiltshire-Hill relative motion, closed form.
+
+Linearized relative motion about a circular reference orbit of mean motion n,
+in the Hill frame H (x radial outward, y along-track, z orbit normal):
+
+    x'' = 3 n^2 x + 2 n y' + a_x,   y'' = -2 n x' + a_y,   z'' = -n^2 z + a_z
+
+(seed 004 Eq. 5 without the Coulomb term; seed 001 Eq. 5 left side; seed 002
+Eq. 4.10). The state is ``X = [x, y, z, x', y', z']`` (m, m/s).
+
+:func:`stm` is the closed-form state transition matrix Phi(t), and
+:func:`forced_response` is Gamma(t) = int_0^t Phi(t - s) B ds for an
+acceleration held constant in H over [0, t]; together they propagate a step
+exactly: ``X(t) = Phi(t) X(0) + Gamma(t) a``.
+
+Small-angle cancellation (1 - cos nt, nt - sin nt) is evaluated in forms that
+keep full relative precision at short steps.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _one_minus_cos(th: float) -> float:
+    s = np.sin(0.5 * th)
+    return 2.0 * s * s
+
+
+def _th_minus_sin(th: float) -> float:
+    """th - sin(th) without cancellation for small th (series to th^11)."""
+    if abs(th) < 0.1:
+        t2 = th * th
+        # th^3/3! - th^5/5! + th^7/7! - th^9/9! + th^11/11!
+        return th * t2 * (1/6 - t2 * (1/120 - t2 * (1/5040 - t2 * (1/362880 - t2 / 39916800))))
+    return th - np.sin(th)
+
+
+def stm(n: float, t: float) -> np.ndarray:
+    """6x6 CW state transition matrix Phi(t) for mean motion n [rad/s]."""
+    th = n * t
+    s, c = np.sin(th), np.cos(th)
+    omc = _one_minus_cos(th)
+    return np.array([
+        [1 + 3 * omc, 0, 0, s / n, 2 * omc / n, 0],
+        [6 * (s - th), 1, 0, -2 * omc / n, (4 * s - 3 * th) / n, 0],
+        [0, 0, c, 0, 0, s / n],
+        [3 * n * s, 0, 0, c, 2 * s, 0],
+        [-6 * n * omc, 0, 0, -2 * s, 1 - 4 * omc, 0],
+        [0, 0, -n * s, 0, 0, c],
+    ])
+
+
+def forced_response(n: float, t: float) -> np.ndarray:
+    """6x3 matrix Gamma(t) mapping a constant H-frame acceleration [m/s^2] to the state change."""
+    th = n * t
+    s = np.sin(th)
+    omc = _one_minus_cos(th)
+    tms = _th_minus_sin(th)
+    n2 = n * n
+    return np.array([
+        [omc / n2, 2 * tms / n2, 0],
+        [-2 * tms / n2, (4 * omc - 1.5 * th * th) / n2, 0],
+        [0, 0, omc / n2],
+        [s / n, 2 * omc / n, 0],
+        [-2 * omc / n, (4 * s - 3 * th) / n, 0],
+        [0, 0, s / n],
+    ])
+
+
+def propagate(X0: np.ndarray, n: float, t: float, accel_H: np.ndarray | None = None) -> np.ndarray:
+    """CW state after time t from X0, with an acceleration held constant in H."""
+    X = stm(n, t) @ np.asarray(X0, dtype=float)
+    if accel_H is not None:
+        X = X + forced_response(n, t) @ np.asarray(accel_H, dtype=float)
+    return X
+
+
+def system_matrices(n: float) -> tuple[np.ndarray, np.ndarray]:
+    """(A, B) of the CW equations X' = A X + B a, for independent checks (e.g. expm)."""
+    A = np.zeros((6, 6))
+    A[0:3, 3:6] = np.eye(3)
+    A[3, 0] = 3 * n * n
+    A[3, 4] = 2 * n
+    A[4, 3] = -2 * n
+    A[5, 2] = -n * n
+    B = np.zeros((6, 3))
+    B[3:6, :] = np.eye(3)
+    return A, B
+
+
+def bounded_ellipse_state(x0: float, n: float) -> np.ndarray:
+    """The 2:1 bounded relative ellipse through radial offset x0: y0' = -2 n x0 (no drift)."""
+    return np.array([x0, 0.0, 0.0, 0.0, -2.0 * n * x0, 0.0])

@@ -1,0 +1,165 @@
+"""Nonlinear relative motion about circular and eccentric chiefs, and inertial
+two-body motion relative to a circular reference orbit.
+
+Frames: N is Earth-centred inertial (equatorial); the reference (chief) orbit
+lies in the N x-y plane with periapsis on the N x axis. H is the Hill frame of
+the chief (x radial outward, y along-track, z orbit normal), rotating with the
+chief's true anomaly nu about N z.
+
+Equations:
+
+- **Differential gravity** between a deputy at ``d + r`` and the chief at ``d``
+  (seed 002 Eq. 4.18, the two gravity terms), evaluated with Battin's f(q) form
+  so that a 10 m offset at GEO loses no digits to cancellation.
+- **Rotating-frame relative motion** (seed 002 Eq. 4.16-4.18, with Eq. 4.12-4.15
+  for d, nu', nu''): ``a = f/m + dg - 2 W x v - W x (W x r) - W' x r`` with
+  ``W = (0, 0, nu')``. This departs from the thesis on purpose: seed 002
+  Eq. 4.19-4.20 replace the differential gravity by ``-mu r/d^3`` (the
+  ``d_s ~ d_a`` approximation), which drops the 3 n^2 x tidal term's
+  nonlinear parts and even the linear radial tidal term, so the model would
+  not agree with an inertial two-body integration; here the exact
+  differential gravity is kept.
+- **Inertial motion** (seed 004 Eq. 34) propagated as an Encke deviation from
+  the nominal circular reference orbit, and the Hill-frame transformation of
+  seed 004 Eq. 35-38 with the nominal frame rate (a single-craft component
+  knows no formation centre of mass; with a nominal circular reference orbit
+  Eq. 37-38 reduce to a rotation by the reference angle).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import kepler
+
+
+def differential_gravity(r: np.ndarray, d: np.ndarray, mu: float) -> np.ndarray:
+    """Gravity at ``d + r`` minus gravity at ``d`` [m/s^2] for a point mass mu [m^3/s^2].
+
+    ``-mu (d + r)/|d + r|^3 + mu d/|d|^3`` written, with
+    ``q = r.(r + 2 d)/|d|^2`` and Battin's ``f(q) = q (3 + 3q + q^2)/(1 + (1 + q)^1.5)``
+    (= (1+q)^1.5 - 1), as ``-mu/|d|^3 (r - f/(1+q)^1.5 (d + r))``, which has no
+    cancellation when |r| << |d|.
+    """
+    d2 = float(d @ d)
+    q = float(r @ (r + 2.0 * d)) / d2
+    s = (1.0 + q) ** 1.5
+    f = q * (3.0 + 3.0 * q + q * q) / (1.0 + s)
+    return -mu / (d2 * math.sqrt(d2)) * (r - (f / s) * (d + r))
+
+
+@dataclass(frozen=True)
+class ChiefOrbit:
+    """Keplerian chief (reference) orbit: gravitational parameter, mean motion, eccentricity.
+
+    ``M0`` is the mean anomaly at t = 0. The semi-major axis follows from
+    ``n = sqrt(mu/a^3)`` (seed 002 Eq. A2.1).
+    """
+
+    mu: float
+    mean_motion: float
+    eccentricity: float = 0.0
+    M0: float = 0.0
+
+    @property
+    def semi_major_axis(self) -> float:
+        return (self.mu / self.mean_motion**2) ** (1.0 / 3.0)
+
+    @property
+    def semilatus_rectum(self) -> float:
+        return self.semi_major_axis * (1.0 - self.eccentricity**2)
+
+    def anomaly_rates(self, t: float) -> tuple[float, float, float, float]:
+        """(nu, d, nu', nu'') at time t: seed 002 Eq. A2.1-A2.3 and Eq. 4.12-4.14."""
+        e = self.eccentricity
+        if e == 0.0:
+            return self.M0 + self.mean_motion * t, self.semi_major_axis, self.mean_motion, 0.0
+        nu = kepler.true_anomaly(self.M0 + self.mean_motion * t, e)
+        p = self.semilatus_rectum
+        h = math.sqrt(self.mu * p)
+        d = p / (1.0 + e * math.cos(nu))                                   # Eq. 4.12
+        nu_dot = h / (d * d)                                               # Eq. 4.13
+        nu_ddot = -2.0 * e * math.sin(nu) / (1.0 + e * math.cos(nu)) * nu_dot**2  # Eq. 4.14
+        return nu, d, nu_dot, nu_ddot
+
+    def state_N(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Chief position [m] and velocity [m/s] in N at time t."""
+        nu, d, nu_dot, _ = self.anomaly_rates(t)
+        e = self.eccentricity
+        p = self.semilatus_rectum
+        c, s = math.cos(nu), math.sin(nu)
+        r_dot = math.sqrt(self.mu / p) * e * math.sin(nu)
+        R = d * np.array([c, s, 0.0])
+        V = r_dot * np.array([c, s, 0.0]) + d * nu_dot * np.array([-s, c, 0.0])
+        return R, V
+
+
+def rotating_frame_acceleration(t: float, r_H: np.ndarray, v_H: np.ndarray,
+                                chief: ChiefOrbit, accel_H: np.ndarray) -> np.ndarray:
+    """Acceleration of the deputy relative to the chief's Hill frame, in H [m/s^2].
+
+    Seed 002 Eq. 4.16-4.18 with the exact differential gravity (see module docstring).
+    """
+    _, d, w, w_dot = chief.anomaly_rates(t)
+    dg = differential_gravity(r_H, np.array([d, 0.0, 0.0]), chief.mu)
+    x, y, _ = r_H
+    vx, vy, _ = v_H
+    # -2 W x v - W x (W x r) - W' x r with W = (0, 0, w):
+    frame = np.array([2.0 * w * vy + w * w * x + w_dot * y,
+                      -2.0 * w * vx + w * w * y - w_dot * x,
+                      0.0])
+    return accel_H + dg + frame
+
+
+def rotating_frame_rhs(t: float, X: np.ndarray, chief: ChiefOrbit, accel_H: np.ndarray) -> np.ndarray:
+    """ODE right-hand side for the state X = [r_H, v_H] (models 2 and 3 of OrbitalPropagator)."""
+    return np.concatenate((X[3:6], rotating_frame_acceleration(t, X[0:3], X[3:6], chief, accel_H)))
+
+
+def hill_dcm_NH(theta: float) -> np.ndarray:
+    """DCM [NH] mapping H components to N components for reference angle theta about N z."""
+    c, s = math.cos(theta), math.sin(theta)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def hill_to_inertial(r_H: np.ndarray, v_H: np.ndarray, theta: float, omega: float) -> tuple[np.ndarray, np.ndarray]:
+    """Relative position/velocity in H to the N-frame deviation (dR, dV) from the reference.
+
+    Seed 004 Eq. 35: ``dR = [NH] r``, ``dV = [NH] (r' + w x r)`` with w = omega z.
+    """
+    C = hill_dcm_NH(theta)
+    w_cross_r = np.array([-omega * r_H[1], omega * r_H[0], 0.0])
+    return C @ r_H, C @ (v_H + w_cross_r)
+
+
+def inertial_to_hill(dR_N: np.ndarray, dV_N: np.ndarray, theta: float, omega: float) -> tuple[np.ndarray, np.ndarray]:
+    """Inverse of :func:`hill_to_inertial` (seed 004 Eq. 37-38 for the nominal frame)."""
+    C_HN = hill_dcm_NH(theta).T
+    r_H = C_HN @ dR_N
+    w_cross_r = np.array([-omega * r_H[1], omega * r_H[0], 0.0])
+    return r_H, C_HN @ dV_N - w_cross_r
+
+
+def encke_rhs(t: float, Y: np.ndarray, mu: float, radius: float, omega: float, theta0: float,
+              accel_N_fn) -> np.ndarray:
+    """Inertial two-body motion (seed 004 Eq. 34) as an Encke deviation Y = [dR_N, dV_N].
+
+    The reference is the circular orbit ``R_ref = radius (cos th, sin th, 0)``,
+    ``th = theta0 + omega t``, itself a two-body solution, so
+    ``dR'' = g(R_ref + dR) - g(R_ref) + a_ext``. ``accel_N_fn(t)`` returns the
+    external (non-gravitational) acceleration in N.
+    """
+    th = theta0 + omega * t
+    R_ref = radius * np.array([math.cos(th), math.sin(th), 0.0])
+    return np.concatenate((Y[3:6], differential_gravity(Y[0:3], R_ref, mu) + accel_N_fn(t)))
+
+
+def reference_state_N(t: float, mu: float, radius: float, theta0: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Position and velocity in N of the circular reference orbit at time t."""
+    omega = math.sqrt(mu / radius**3)
+    th = theta0 + omega * t
+    c, s = math.cos(th), math.sin(th)
+    return radius * np.array([c, s, 0.0]), radius * omega * np.array([-s, c, 0.0])
