@@ -49,6 +49,7 @@ VARIABLES = [
     *vector("r", 3, "output", "position relative to the reference orbit, in H", "m"),
     *vector("v", 3, "output", "velocity relative to the rotating H frame, in H", "m/s"),
     *vector("R_N", 3, "output", "position from the centre of the central body, in N", "m"),
+    *vector("V_N", 3, "output", "inertial velocity, in N", "m/s"),
     Variable("theta", "output", unit="rad",
              description="angle of the H frame about N z (chief true anomaly): [NH] = R3(-theta)"),
 ]
@@ -113,14 +114,16 @@ class OrbitalPropagator(Fmi2Slave):
         if self.model == 4:
             theta = self.chief.M0 + self.n * t
             r, v = rm.inertial_to_hill(self.state[0:3], self.state[3:6], theta, self.n)
-            R_ref, _ = rm.reference_state_N(t, self.chief.mu, self.chief.semi_major_axis, self.chief.M0)
-            R_N = R_ref + self.state[0:3]
+            R_ref, V_ref = rm.reference_state_N(t, self.chief.mu, self.chief.semi_major_axis, self.chief.M0)
+            R_N, V_N = R_ref + self.state[0:3], V_ref + self.state[3:6]
         else:
             r, v = self.state[0:3], self.state[3:6]
-            theta, d, _, _ = self.chief.anomaly_rates(t)
-            C_NH = rm.hill_dcm_NH(theta)
-            R_N = C_NH @ (np.array([d, 0.0, 0.0]) + r)
+            theta, _, w, _ = self.chief.anomaly_rates(t)
+            R_c, V_c = self.chief.state_N(t)
+            dR, dV = rm.hill_to_inertial(r, v, theta, w)
+            R_N, V_N = R_c + dR, V_c + dV
         self.set_vec("r", r)
         self.set_vec("v", v)
         self.set_vec("R_N", R_N)
+        self.set_vec("V_N", V_N)
         self.values["theta"] = float(theta)

@@ -12,7 +12,8 @@ from pathlib import Path
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
-from fmpy.fmi2 import defaultCallbacks
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import defaultCallbacks, fmi2Fatal
 
 STATUS_NAMES = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal", 5: "Pending"}
 
@@ -48,12 +49,23 @@ class LoadedFmu:
     def messages(self, min_status: int = 0) -> str:
         return "\n".join(f"[{STATUS_NAMES.get(s, s)}] {m}" for s, m in self.log if s >= min_status)
 
+    fatal: bool = False
+
+    def _guard(self, call, *args, **kwargs):
+        """Run one FMI call; remember an fmi2Fatal, after which FMI 2.0 allows no further call."""
+        try:
+            return call(*args, **kwargs)
+        except FMICallException as exc:
+            if exc.status == fmi2Fatal:
+                self.fatal = True
+            raise
+
     def initialize(self, start_values: dict | None = None, start_time: float = 0.0) -> None:
-        self.slave.setupExperiment(startTime=start_time)
-        self.slave.enterInitializationMode()
+        self._guard(self.slave.setupExperiment, startTime=start_time)
+        self._guard(self.slave.enterInitializationMode)
         if start_values:
             self.set(start_values)
-        self.slave.exitInitializationMode()
+        self._guard(self.slave.exitInitializationMode)
 
     def set(self, values: dict) -> None:
         by_type: dict[str, tuple[list, list]] = {}
@@ -71,9 +83,13 @@ class LoadedFmu:
         return self.slave.getReal([self.vr[n] for n in names])
 
     def step(self, t: float, h: float) -> None:
-        self.slave.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        self._guard(self.slave.doStep, currentCommunicationPoint=t, communicationStepSize=h)
 
     def close(self) -> None:
+        if self.fatal:
+            # FMI 2.0 forbids any call after fmi2Fatal, and pythonfmu 0.7.0 crashes the
+            # process on fmi2Terminate then: leave the instance alone.
+            return
         try:
             self.slave.terminate()
         finally:

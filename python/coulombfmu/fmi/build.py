@@ -39,7 +39,7 @@ from .model_description import model_description_xml
 
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
 #: bumped when the build recipe itself changes, to invalidate old fingerprints
-BUILD_RECIPE = "3"
+BUILD_RECIPE = "4"
 #: what the host Python process must provide to run any of the FMUs
 HOST_REQUIREMENTS = ["numpy>=1.26", "scipy>=1.11"]
 
@@ -154,9 +154,7 @@ def _postprocess(raw: Path, out: Path, src: SlaveSource, module: str, xml: bytes
             for item in zin.infolist():
                 if item.filename in skip:
                     continue
-                # pythonfmu's own build tooling is not needed at run time
-                if re.fullmatch(r"resources/pythonfmu/(builder|csvbuilder|deploy|__main__)\.py", item.filename):
-                    continue
+                # keep all of pythonfmu: its 0.7.0 loader imports pythonfmu.builder to find the class
                 zout.writestr(item, zin.read(item.filename))
             zout.writestr(f"resources/{module}.py", zin.read(f"resources/{src.name}.py"))
             zout.writestr("resources/slavemodule.txt", module)

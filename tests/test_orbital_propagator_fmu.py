@@ -1,0 +1,186 @@
+"""OrbitalPropagator FMU, loaded through FMPy, against closed forms and independent integrations."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from coulombfmu.constants import MU_EARTH, R_GEO
+from coulombfmu.physics import cw
+from coulombfmu.physics import relative_motion as rm
+
+N = math.sqrt(MU_EARTH / R_GEO**3)
+PERIOD = 2 * math.pi / N
+STATE = [f"r[{i}]" for i in (1, 2, 3)] + [f"v[{i}]" for i in (1, 2, 3)]
+MASS = 150.0
+
+
+def start_values(model, X0, **extra):
+    sv = {"model": model, "mass": MASS, "mean_motion": N}
+    sv.update({f"r0[{i + 1}]": float(X0[i]) for i in range(3)})
+    sv.update({f"v0[{i + 1}]": float(X0[3 + i]) for i in range(3)})
+    sv.update(extra)
+    return sv
+
+
+def fly(fmu, h, t_end, force=None, names=STATE):
+    """Step from 0 to >= t_end at step h; returns (times, samples)."""
+    steps = int(math.ceil(t_end / h))
+    if force is not None:
+        fmu.set({f"F[{i + 1}]": float(force[i]) for i in range(3)})
+    out = [fmu.get(names)]
+    for k in range(steps):
+        fmu.step(k * h, h)
+        out.append(fmu.get(names))
+    return np.arange(steps + 1) * h, np.array(out)
+
+
+X_GENERIC = np.array([12.0, -7.0, 3.0, 2e-3, -1.5e-3, 5e-4])
+
+
+@pytest.mark.parametrize("h", [1.0, 10.0, 60.0, 600.0, 3600.0])
+def test_cw_model_matches_closed_form_to_1e9_for_any_step(load, h):
+    # Truth: the closed-form CW solution evaluated directly at each sample time.
+    fmu = load("OrbitalPropagator")
+    fmu.initialize(start_values(1, X_GENERIC))
+    t, X = fly(fmu, h, PERIOD)
+    exact = np.array([cw.propagate(X_GENERIC, N, tk) for tk in t])
+    pos = np.linalg.norm(X[:, :3] - exact[:, :3], axis=1) / np.linalg.norm(exact[:, :3], axis=1)
+    vel = np.linalg.norm(X[:, 3:] - exact[:, 3:], axis=1) / np.linalg.norm(exact[:, 3:], axis=1)
+    assert pos.max() < 1e-9 and vel.max() < 1e-9
+
+
+def test_cw_constant_force_gives_exact_forced_response(load):
+    # Truth: X(t) = Phi(t) X0 + Gamma(t) F/m (closed form), for a force held in H.
+    F = np.array([2e-4, -1e-4, 5e-5])
+    fmu = load("OrbitalPropagator")
+    fmu.initialize(start_values(1, X_GENERIC))
+    t, X = fly(fmu, 300.0, PERIOD, force=F)
+    exact = np.array([cw.propagate(X_GENERIC, N, tk, F / MASS) for tk in t])
+    err = np.linalg.norm(X[:, :3] - exact[:, :3], axis=1) / np.linalg.norm(exact[:, :3], axis=1)
+    assert err.max() < 1e-9
+    # the force did something measurable (radial force -> along-track drift of km scale)
+    assert np.linalg.norm(exact[-1, :3] - cw.propagate(X_GENERIC, N, t[-1])[:3]) > 100.0
+
+
+def test_bounded_ellipse_returns_to_start_after_one_period(load):
+    # vy0 = -2 n x0 is the drift-free CW condition: the orbit closes after 2 pi / n.
+    X0 = cw.bounded_ellipse_state(25.0, N)
+    steps = 96
+    h = PERIOD / steps
+    fmu = load("OrbitalPropagator")
+    fmu.initialize(start_values(1, X0))
+    _, X = fly(fmu, h, PERIOD - 1e-6)
+    assert np.linalg.norm(X[-1, :3] - X0[:3]) < 1e-9 * 25.0
+
+
+def two_models(load, model_a, model_b, X0, h, t_end, extra_a=None, extra_b=None):
+    a, b = load("OrbitalPropagator", "a"), load("OrbitalPropagator", "b")
+    a.initialize(start_values(model_a, X0, **(extra_a or {})))
+    b.initialize(start_values(model_b, X0, **(extra_b or {})))
+    _, Xa = fly(a, h, t_end)
+    _, Xb = fly(b, h, t_end)
+    return Xa, Xb
+
+
+def test_nonlinear_circular_differs_from_cw_at_second_order(load):
+    # The CW equations drop terms of order (rho/a) relative: doubling the
+    # separation 10x must grow the model 1 - model 2 difference ~100x, and the
+    # difference must stay below the second-order bound ~ 10 rho^2 / a per orbit.
+    diffs = {}
+    for rho in (10.0, 100.0):
+        X0 = cw.bounded_ellipse_state(rho, N)
+        X1, X2 = two_models(load, 1, 2, X0, 600.0, PERIOD)
+        diffs[rho] = float(np.max(np.linalg.norm(X1[:, :3] - X2[:, :3], axis=1)))
+        assert diffs[rho] < 10 * rho**2 / R_GEO
+    assert 70 < diffs[100.0] / diffs[10.0] < 130
+
+
+def test_eccentric_model_with_zero_eccentricity_equals_circular(load):
+    X3, X2 = two_models(load, 3, 2, X_GENERIC, 900.0, PERIOD)
+    assert np.max(np.abs(X3 - X2)) < 1e-12 * 100
+
+
+def inertial_truth(e, r0, v0, times):
+    """Chief and deputy integrated separately in N (scipy DOP853, rtol 1e-12): r in H at times."""
+    chief = rm.ChiefOrbit(MU_EARTH, N, e, 0.0)
+    Rc, Vc = chief.state_N(0.0)
+    nu, _, nu_dot, _ = chief.anomaly_rates(0.0)
+    dR, dV = rm.hill_to_inertial(r0, v0, nu, nu_dot)
+
+    def rhs(t, y):
+        out = np.empty(12)
+        for k in (0, 6):
+            R = y[k:k + 3]
+            out[k:k + 3] = y[k + 3:k + 6]
+            out[k + 3:k + 6] = -MU_EARTH * R / np.linalg.norm(R) ** 3
+        return out
+
+    y0 = np.concatenate((Rc, Vc, Rc + dR, Vc + dV))
+    sol = solve_ivp(rhs, (0, times[-1]), y0, method="DOP853", rtol=1e-12, atol=1e-9, t_eval=times)
+    out = []
+    for k, t in enumerate(times):
+        th, _, _, _ = chief.anomaly_rates(t)
+        # the chief's own integration defines H, so its errors cancel in the difference
+        out.append(rm.hill_dcm_NH(th).T @ (sol.y[6:9, k] - sol.y[0:3, k]))
+    return np.array(out)
+
+
+def test_eccentric_model_agrees_with_inertial_two_body_to_1e6_m(load):
+    e = 0.1
+    X0 = np.array([30.0, -20.0, 10.0, 1e-3, -2e-3, 5e-4])
+    fmu = load("OrbitalPropagator")
+    fmu.initialize(start_values(3, X0, eccentricity=e))
+    t, X = fly(fmu, 1800.0, PERIOD)
+    truth = inertial_truth(e, X0[:3], X0[3:], t)
+    assert np.max(np.linalg.norm(X[:, :3] - truth, axis=1)) < 1e-6
+
+
+def test_inertial_model_conserves_energy_and_angular_momentum(load):
+    # Two-body motion without external force: energy and angular momentum are
+    # integrals of motion; 10 orbits at 1e-10 relative.
+    fmu = load("OrbitalPropagator")
+    fmu.initialize(start_values(4, X_GENERIC * 5))
+    names = [f"R_N[{i}]" for i in (1, 2, 3)] + [f"V_N[{i}]" for i in (1, 2, 3)]
+    _, Y = fly(fmu, 3600.0, 10 * PERIOD, names=names)
+    R, V = Y[:, :3], Y[:, 3:]
+    energy = 0.5 * np.sum(V * V, axis=1) - MU_EARTH / np.linalg.norm(R, axis=1)
+    H = np.cross(R, V)
+    assert np.max(np.abs(energy / energy[0] - 1)) < 1e-10
+    assert np.max(np.linalg.norm(H - H[0], axis=1)) / np.linalg.norm(H[0]) < 1e-10
+
+
+def test_inertial_model_hill_output_agrees_with_nonlinear_circular(load):
+    # Both are exact two-body motion relative to the same circular reference orbit.
+    X4, X2 = two_models(load, 4, 2, X_GENERIC * 5, 1200.0, PERIOD)
+    assert np.max(np.linalg.norm(X4[:, :3] - X2[:, :3], axis=1)) < 1e-6
+
+
+def test_srp_pushes_the_craft_away_from_the_sun(load):
+    # Seed 004 Eq. 36: R_sc = 1 m, C_R = 1.3 -> about 18 uN; after one hour the
+    # displacement relative to the unperturbed run is ~ a t^2 / 2 along -sun_dir.
+    X0 = np.zeros(6)
+    a, b = load("OrbitalPropagator", "srp"), load("OrbitalPropagator", "free")
+    a.initialize(start_values(4, X0, srp_area=math.pi))
+    b.initialize(start_values(4, X0))
+    names = [f"R_N[{i}]" for i in (1, 2, 3)]
+    _, Ra = fly(a, 600.0, 3600.0, names=names)
+    _, Rb = fly(b, 600.0, 3600.0, names=names)
+    d = Ra[-1] - Rb[-1]
+    sun = np.array([math.cos(math.radians(23.4)), 0, math.sin(math.radians(23.4))])
+    accel = 1.3 * math.pi * 1372.5398 / 299792458.0 / MASS
+    assert math.isclose(1.3 * math.pi * 1372.5398 / 299792458.0, 18.7e-6, rel_tol=0.01)
+    assert -d @ sun / np.linalg.norm(d) > 0.99
+    assert math.isclose(np.linalg.norm(d), 0.5 * accel * 3600.0**2, rel_tol=0.01)
+
+
+def test_two_instances_do_not_share_state(load):
+    a, b = load("OrbitalPropagator", "a"), load("OrbitalPropagator", "b")
+    a.initialize(start_values(1, X_GENERIC))
+    b.initialize(start_values(1, -2 * X_GENERIC))
+    for k in range(10):
+        a.step(k * 100.0, 100.0)
+        b.step(k * 100.0, 100.0)
+    assert np.allclose(a.get(STATE), cw.propagate(X_GENERIC, N, 1000.0), rtol=1e-12)
+    assert np.allclose(b.get(STATE), cw.propagate(-2 * X_GENERIC, N, 1000.0), rtol=1e-12)
