@@ -184,3 +184,17 @@ def test_two_instances_do_not_share_state(load):
         b.step(k * 100.0, 100.0)
     assert np.allclose(a.get(STATE), cw.propagate(X_GENERIC, N, 1000.0), rtol=1e-12)
     assert np.allclose(b.get(STATE), cw.propagate(-2 * X_GENERIC, N, 1000.0), rtol=1e-12)
+
+
+@pytest.mark.parametrize("model, extra", [(2, {}), (3, {"eccentricity": 0.2}), (4, {})])
+def test_integrating_models_do_not_depend_on_the_communication_step(load, model, extra):
+    # Without coupling, the embedded error-controlled integrator makes the
+    # trajectory independent of the step: 60 s and 3600 s agree to the
+    # integrator tolerance (1e-11 relative on ~100 m -> far below 1e-6 m).
+    X0 = X_GENERIC * 5
+    a, b = load("OrbitalPropagator", "fine"), load("OrbitalPropagator", "coarse")
+    a.initialize(start_values(model, X0, **extra))
+    b.initialize(start_values(model, X0, **extra))
+    _, Xa = fly(a, 60.0, 7200.0)
+    _, Xb = fly(b, 3600.0, 7200.0)
+    assert np.linalg.norm(Xa[-1, :3] - Xb[-1, :3]) < 1e-6

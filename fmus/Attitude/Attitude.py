@@ -5,7 +5,6 @@ Equations, frames and limits: README.md beside this file. The physics lives in
 """
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from coulombfmu.constants import MU_EARTH, R_GEO
 from coulombfmu.fmi import Fmi2Slave, Variable, matrix, vector
@@ -79,11 +78,7 @@ class Attitude(Fmi2Slave):
         R_N = self.vec("R_N", 3)
         if self.gravity_gradient and not np.linalg.norm(R_N) > 0.0:
             self.fail("R_N = [0, 0, 0] m is invalid with gravity_gradient: valid range is any non-zero vector")
-        sol = solve_ivp(self._rhs, (t, t + h), self.state, method="DOP853", rtol=self.rtol, atol=self.atol,
-                        args=(L_B, R_N))
-        if not sol.success:
-            self.fail(f"integrator failed: {sol.message}")
-        x = sol.y[:, -1]
+        x = self.integrate(self._rhs, t, h, self.state, (L_B, R_N), self.rtol, self.atol)
         drift = abs(float(np.linalg.norm(x[0:4])) - 1.0)
         if drift > QUATERNION_NORM_DRIFT_LIMIT:
             self.fail(f"quaternion norm drifted by {drift:.3g} in one step (limit "

@@ -8,7 +8,6 @@ this file only maps variables to those functions.
 import math
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from coulombfmu.constants import MU_EARTH, R_GEO, SOLAR_FLUX_1AU
 from coulombfmu.fmi import Fmi2Slave, Variable, vector
@@ -96,19 +95,15 @@ class OrbitalPropagator(Fmi2Slave):
         if self.model == 1:
             self.state = cw.propagate(self.state, self.n, h, a_H)
         elif self.model in (2, 3):
-            self.state = self._integrate(rm.rotating_frame_rhs, t, h, (self.chief, a_H))
+            self.state = self.integrate(rm.rotating_frame_rhs, t, h, self.state, (self.chief, a_H),
+                                        self.rtol, self.atol)
         else:
             def accel_N(tau):
                 return rm.hill_dcm_NH(self.chief.M0 + self.n * tau) @ a_H + self.srp_force_N / self.mass
             radius = self.chief.semi_major_axis
-            self.state = self._integrate(rm.encke_rhs, t, h, (self.chief.mu, radius, self.n, self.chief.M0, accel_N))
+            self.state = self.integrate(rm.encke_rhs, t, h, self.state,
+                                        (self.chief.mu, radius, self.n, self.chief.M0, accel_N), self.rtol, self.atol)
         self._publish(t + h)
-
-    def _integrate(self, rhs, t, h, args):
-        sol = solve_ivp(rhs, (t, t + h), self.state, method="DOP853", rtol=self.rtol, atol=self.atol, args=args)
-        if not sol.success:
-            self.fail(f"integrator failed: {sol.message}")
-        return sol.y[:, -1]
 
     def _publish(self, t):
         if self.model == 4:

@@ -67,7 +67,7 @@ def run_demo(out_dir: Path, fmu_path: Path | None = None, x0: float = 25.0, z0: 
     ax1.set_xlabel("along-track y [m]")
     ax1.set_ylabel("radial x [m]")
     ax1.set_aspect("equal")
-    ax1.legend(loc="upper right")
+    ax1.legend(loc="center")
     ax1.set_title("Relative orbit in the Hill frame")
     for i, lab in enumerate(("x radial", "y along-track", "z normal")):
         ax2.plot(t / 3600, X[:, i], label=lab)

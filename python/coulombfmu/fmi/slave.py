@@ -33,6 +33,7 @@ import traceback
 from typing import Any, ClassVar
 
 import numpy as np
+from scipy.integrate import solve_ivp
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
 from pythonfmu import Fmi2Slave as _PythonFmuSlave
 from pythonfmu.default_experiment import DefaultExperiment
@@ -117,6 +118,19 @@ class Fmi2Slave(_PythonFmuSlave):
         for i, row in enumerate(M, start=1):
             for j, x in enumerate(row, start=1):
                 self.values[f"{name}[{i},{j}]"] = float(x)
+
+    def integrate(self, rhs, t: float, h: float, y0: np.ndarray, args: tuple, rtol: float,
+                  atol) -> np.ndarray:
+        """Integrate ``y' = rhs(t, y, *args)`` over [t, t + h] with DOP853 and error control.
+
+        The one embedded Runge-Kutta used inside the FMUs (DESIGN.md: exact
+        discretization where it exists, otherwise an error-controlled method
+        inside each doStep, so that results do not depend on the communication step).
+        """
+        sol = solve_ivp(rhs, (t, t + h), y0, method="DOP853", rtol=rtol, atol=atol, args=args)
+        if not sol.success:
+            self.fail(f"integrator failed: {sol.message}")
+        return sol.y[:, -1]
 
     def fail(self, message: str) -> None:
         """Abort the current call with ``message`` (used for cross-parameter checks)."""
