@@ -12,4 +12,6 @@ Modules:
 - ``srp``             cannonball solar radiation pressure (seed 004 Eq. 36)
 - ``rotations``       quaternions and direction cosine matrices (seed 002 Appendix A1)
 - ``rigid_body``      Euler's equations and gravity-gradient torque (seed 002 Eq. 4.22-4.23, 4.44)
+- ``electrostatics``  point charges with Debye shielding (seed 004 Eq. 1-2, 5; seed 001 Eq. 1)
+- ``msm``             Multi-Sphere Method elastance, charges, forces, torques (seed 000 Eq. 31-33)
 """

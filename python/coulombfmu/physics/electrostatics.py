@@ -1,0 +1,60 @@
+"""Point charges in a plasma: charge of an isolated sphere and the Debye-shielded force.
+
+- Charge from potential of an isolated sphere: ``q = R V / k_c`` (seed 004 Eq. 1).
+- Debye-Hueckel potential of a point charge: ``phi(r) = k_c q e^{-r/lambda_D} / r``
+  (seed 004 Eq. 2).
+- Force on charge j from charge i, as q_j times minus the gradient of Eq. 2
+  (seed 004 Eq. 5): ``F_j = k_c q_i q_j (1 + r/lambda_D) e^{-r/lambda_D} r_ij / r^3``
+  with ``r_ij = r_j - r_i`` (like charges repel). Law ``"gradient"``.
+- Seed 001 Eq. 1 writes the shielded force as ``k_c q_i q_j e^{-r/lambda_D} / r^2``,
+  i.e. without the ``(1 + r/lambda_D)`` factor that the gradient of the
+  exponential contributes. It is smaller by that factor (2.5 % at 25 m for
+  lambda_D = 1 km, a factor 2 at r = lambda_D). Law ``"king"``. Both reduce to
+  Coulomb's law for lambda_D -> inf (pass ``math.inf``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..constants import K_COULOMB
+
+LAWS = ("gradient", "king")
+
+
+def sphere_charge(potential: np.ndarray | float, radius: np.ndarray | float) -> np.ndarray | float:
+    """Charge [C] of an isolated sphere of radius [m] at potential [V] (seed 004 Eq. 1)."""
+    return np.asarray(radius) * np.asarray(potential) / K_COULOMB
+
+
+def shielded_potential(q: float, r: float, debye_length: float) -> float:
+    """Potential [V] at distance r [m] from a point charge q [C] (seed 004 Eq. 2)."""
+    return K_COULOMB * q * math.exp(-r / debye_length) / r
+
+
+def pair_force(q_i: float, q_j: float, r_ij: np.ndarray, debye_length: float, law: str = "gradient") -> np.ndarray:
+    """Force [N] on charge j from charge i, r_ij = r_j - r_i [m]."""
+    r = float(np.linalg.norm(r_ij))
+    if not r > 0.0:
+        raise ValueError("two point charges at the same position: the force is singular")
+    x = r / debye_length
+    factor = (1.0 + x) if law == "gradient" else 1.0
+    if law not in LAWS:
+        raise ValueError(f"law = {law!r} is invalid: valid values are {LAWS}")
+    return K_COULOMB * q_i * q_j * factor * math.exp(-x) / r**3 * np.asarray(r_ij, dtype=float)
+
+
+def point_charge_forces(positions: np.ndarray, charges: np.ndarray, debye_length: float,
+                        law: str = "gradient") -> np.ndarray:
+    """Forces [N] on N point charges (N x 3), summed pairwise so that they cancel exactly."""
+    P = np.asarray(positions, dtype=float)
+    q = np.asarray(charges, dtype=float)
+    F = np.zeros_like(P)
+    for i in range(len(q)):
+        for j in range(i + 1, len(q)):
+            f = pair_force(q[i], q[j], P[j] - P[i], debye_length, law)
+            F[j] += f
+            F[i] -= f
+    return F
