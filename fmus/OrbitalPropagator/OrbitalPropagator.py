@@ -66,6 +66,7 @@ class OrbitalPropagator(Fmi2Slave):
         self.mass = p["mass"]
         self.n = p["mean_motion"]
         self.chief = rm.ChiefOrbit(mu=p["mu"], mean_motion=self.n, eccentricity=p["eccentricity"], M0=p["M0"])
+        self.radius = self.chief.semi_major_axis
         if self.model != 3 and p["eccentricity"] != 0.0:
             self.fail(f"eccentricity = {p['eccentricity']!r} is invalid for model {self.model}: "
                       "valid range is [0, 0] (only model 3 has an eccentric chief)")
@@ -100,21 +101,21 @@ class OrbitalPropagator(Fmi2Slave):
         else:
             def accel_N(tau):
                 return rm.hill_dcm_NH(self.chief.M0 + self.n * tau) @ a_H + self.srp_force_N / self.mass
-            radius = self.chief.semi_major_axis
             self.state = self.integrate(rm.encke_rhs, t, h, self.state,
-                                        (self.chief.mu, radius, self.n, self.chief.M0, accel_N), self.rtol, self.atol)
+                                        (self.chief.mu, self.radius, self.n, self.chief.M0, accel_N),
+                                        self.rtol, self.atol)
         self._publish(t + h)
 
     def _publish(self, t):
         if self.model == 4:
             theta = self.chief.M0 + self.n * t
             r, v = rm.inertial_to_hill(self.state[0:3], self.state[3:6], theta, self.n)
-            R_ref, V_ref = rm.reference_state_N(t, self.chief.mu, self.chief.semi_major_axis, self.chief.M0)
+            R_ref, V_ref = rm.reference_state_N(t, self.chief.mu, self.radius, self.chief.M0)
             R_N, V_N = R_ref + self.state[0:3], V_ref + self.state[3:6]
         else:
             r, v = self.state[0:3], self.state[3:6]
-            theta, _, w, _ = self.chief.anomaly_rates(t)
-            R_c, V_c = self.chief.state_N(t)
+            theta, d, w, _ = self.chief.anomaly_rates(t)  # one Kepler solve per output
+            R_c, V_c = self.chief.state_from_anomaly(theta, d, w)
             dR, dV = rm.hill_to_inertial(r, v, theta, w)
             R_N, V_N = R_c + dR, V_c + dV
         self.set_vec("r", r)

@@ -88,10 +88,12 @@ class ChiefOrbit:
     def state_N(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Chief position [m] and velocity [m/s] in N at time t."""
         nu, d, nu_dot, _ = self.anomaly_rates(t)
-        e = self.eccentricity
-        p = self.semilatus_rectum
+        return self.state_from_anomaly(nu, d, nu_dot)
+
+    def state_from_anomaly(self, nu: float, d: float, nu_dot: float) -> tuple[np.ndarray, np.ndarray]:
+        """Chief position and velocity in N from (nu, d, nu') of :meth:`anomaly_rates`."""
         c, s = math.cos(nu), math.sin(nu)
-        r_dot = math.sqrt(self.mu / p) * e * math.sin(nu)
+        r_dot = math.sqrt(self.mu / self.semilatus_rectum) * self.eccentricity * s
         R = d * np.array([c, s, 0.0])
         V = r_dot * np.array([c, s, 0.0]) + d * nu_dot * np.array([-s, c, 0.0])
         return R, V
