@@ -89,3 +89,27 @@ def test_msm_two_unit_spheres_against_image_series(d_over_a, max_err):
     c11, c12 = exact_two_sphere_capacitance(a, d_over_a * a)
     assert abs(C[0, 0] / c11 - 1) < max_err
     assert abs(C[0, 1] / c12 - 1) < 2 * max_err
+
+
+def three_sphere_rod(length=3.0, radius=0.5):
+    return np.array([[-length / 3, 0, 0], [0, 0, 0], [length / 3, 0, 0]]), np.full(3, radius)
+
+
+def test_block_solver_exact_equals_full_system_and_first_order_converges():
+    # Exact path: the same charges as assembling and solving the whole [S].
+    # First-order path (seed 000 Eq. 35): its error is second order in R/d, so a
+    # doubling of the separation must cut it by about 4 or more.
+    rod = three_sphere_rod()
+    sphere = (np.zeros((1, 3)), np.array([1.0]))
+    blocks = msm.BlockElastance([rod, sphere])
+    V = np.array([20e3, -5e3])
+    errs = []
+    for d in (10.0, 20.0, 40.0):
+        centres = blocks.sphere_centres([np.zeros(3), np.array([0.0, d, 0.0])], [np.eye(3), np.eye(3)])
+        full = msm.solve_charges(msm.elastance_matrix(centres, np.concatenate((rod[1], sphere[1]))),
+                                 np.array([V[0]] * 3 + [V[1]]))
+        exact = blocks.charges(centres, V)
+        assert np.allclose(exact, full, rtol=1e-12)
+        approx = blocks.charges(centres, V, exact=False)
+        errs.append(np.linalg.norm(approx - exact) / np.linalg.norm(exact))
+    assert errs[0] < 0.02 and errs[0] / errs[1] > 3.5 and errs[1] / errs[2] > 3.5
