@@ -70,7 +70,7 @@ class OrbitalPropagator(Fmi2Slave):
         if self.model != 3 and p["eccentricity"] != 0.0:
             self.fail(f"eccentricity = {p['eccentricity']!r} is invalid for model {self.model}: "
                       "valid range is [0, 0] (only model 3 has an eccentric chief)")
-        self.srp_force_N = np.zeros(3)
+        self.srp_accel_N = np.zeros(3)
         if p["srp_area"] > 0.0:
             if self.model != 4:
                 self.warn(f"srp_area = {p['srp_area']} m2 is ignored: SRP is applied by model 4 only")
@@ -78,7 +78,7 @@ class OrbitalPropagator(Fmi2Slave):
                 sun = self.vec("sun_dir", 3)
                 if not np.linalg.norm(sun) > 0.0:
                     self.fail("sun_dir = [0, 0, 0] is invalid: valid range is any non-zero vector")
-                self.srp_force_N = srp_force(p["srp_area"], p["srp_reflectivity"], sun, p["solar_flux"])
+                self.srp_accel_N = srp_force(p["srp_area"], p["srp_reflectivity"], sun, p["solar_flux"]) / self.mass
         r0, v0 = self.vec("r0", 3), self.vec("v0", 3)
         scale = max(float(np.linalg.norm(r0)), 1.0)
         tol = p["tolerance"]
@@ -100,7 +100,7 @@ class OrbitalPropagator(Fmi2Slave):
                                         self.rtol, self.atol)
         else:
             def accel_N(tau):
-                return rm.hill_dcm_NH(self.chief.M0 + self.n * tau) @ a_H + self.srp_force_N / self.mass
+                return rm.hill_dcm_NH(self.chief.M0 + self.n * tau) @ a_H + self.srp_accel_N
             self.state = self.integrate(rm.encke_rhs, t, h, self.state,
                                         (self.chief.mu, self.radius, self.n, self.chief.M0, accel_N),
                                         self.rtol, self.atol)

@@ -36,13 +36,13 @@ def shielded_potential(q: float, r: float, debye_length: float) -> float:
 
 def pair_force(q_i: float, q_j: float, r_ij: np.ndarray, debye_length: float, law: str = "gradient") -> np.ndarray:
     """Force [N] on charge j from charge i, r_ij = r_j - r_i [m]."""
+    if law not in LAWS:
+        raise ValueError(f"law = {law!r} is invalid: valid values are {LAWS}")
     r = float(np.linalg.norm(r_ij))
     if not r > 0.0:
         raise ValueError("two point charges at the same position: the force is singular")
     x = r / debye_length
     factor = (1.0 + x) if law == "gradient" else 1.0
-    if law not in LAWS:
-        raise ValueError(f"law = {law!r} is invalid: valid values are {LAWS}")
     return K_COULOMB * q_i * q_j * factor * math.exp(-x) / r**3 * np.asarray(r_ij, dtype=float)
 
 
