@@ -113,3 +113,221 @@ def test_block_solver_exact_equals_full_system_and_first_order_converges():
         approx = blocks.charges(centres, V, exact=False)
         errs.append(np.linalg.norm(approx - exact) / np.linalg.norm(exact))
     assert errs[0] < 0.02 and errs[0] / errs[1] > 3.5 and errs[1] / errs[2] > 3.5
+
+
+# --- N-body interaction models, body models, AFM (issue 3) --------------------------------------
+
+from coulombfmu.analysis import electrostatic_accuracy as acc
+from coulombfmu.physics import afm
+from coulombfmu.physics import body_models as bm
+from coulombfmu.physics.interaction import AfmModel, GeometryError, MsmModel, PointChargeModel, check_separation
+from coulombfmu.physics.rotations import dcm_from_quaternion
+
+SPHERE = bm.load_body_model("sphere_r1m")
+CYL = bm.load_body_model("cylinder_3x1_smsm")
+CYL3 = bm.load_body_model("cylinder_3x1_vmsm3")
+BOX = bm.load_body_model("box_panel_smsm")
+TUG = bm.load_body_model("sphere_d1m")
+
+
+def random_scene(n, models, spacing=25.0, seed=5):
+    rng = np.random.default_rng(seed)
+    ang = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    positions = np.column_stack((spacing * np.cos(ang), spacing * np.sin(ang), rng.normal(size=n)))
+    dcms = [acc.random_dcm(rng) for _ in range(n)]
+    V = rng.uniform(-20e3, 20e3, n)
+    return [models[i % len(models)] for i in range(n)], positions, dcms, V
+
+
+ALL_MODELS = [
+    ("point", lambda m: PointChargeModel(m), {}),
+    ("point, mutual capacitance", lambda m: PointChargeModel(m, mutual_capacitance=True), {}),
+    ("point, seed 001 law", lambda m: PointChargeModel(m, law="king"), {}),
+    ("MSM direct", lambda m: MsmModel(m), {}),
+    ("MSM block", lambda m: MsmModel(m), {"method": "block"}),
+    ("MSM first order", lambda m: MsmModel(m), {"exact": False}),
+    ("AFM 0", lambda m: AfmModel(m, 0), {}),
+    ("AFM 1", lambda m: AfmModel(m, 1), {}),
+    ("AFM 2", lambda m: AfmModel(m, 2), {}),
+]
+
+
+@pytest.mark.parametrize("n", [2, 3, 7])
+@pytest.mark.parametrize("label, make, kw", ALL_MODELS, ids=[m[0] for m in ALL_MODELS])
+def test_newtons_third_law_for_every_model(n, label, make, kw):
+    models, positions, dcms, V = random_scene(n, [SPHERE, CYL3, TUG])
+    res = make(models).evaluate(positions, dcms, V, 150.0, **kw)
+    assert np.linalg.norm(res.F_W.sum(axis=0)) <= 1e-14 * np.abs(res.F_W).max() * n
+
+
+TORQUE_MODELS = [("MSM", lambda m: MsmModel(m))] + [(f"AFM {k}", lambda m, k=k: AfmModel(m, k)) for k in (0, 1, 2)]
+
+
+@pytest.mark.parametrize("n", [2, 3, 7])
+@pytest.mark.parametrize("label, make", TORQUE_MODELS, ids=[m[0] for m in TORQUE_MODELS])
+def test_total_torque_about_a_common_point_is_zero(n, label, make):
+    # Internal forces cannot change the total angular momentum (seed 000 after
+    # Table 2): sum_b (L_b + r_b x F_b) = 0, with L_b rotated back to W. It holds
+    # exactly for MSM (central pair forces) and, as measured, also for each AFM
+    # truncation order (its torque and force terms are truncated consistently).
+    models, positions, dcms, V = random_scene(n, [CYL, TUG, CYL3, BOX])
+    res = make(models).evaluate(positions, dcms, V, 150.0)
+    total = sum(dcms[b].T @ res.L_B[b] + np.cross(positions[b], res.F_W[b]) for b in range(n))
+    scale = np.abs(res.F_W).max() * np.abs(positions).max()
+    assert np.linalg.norm(total) < 1e-12 * scale
+
+
+def test_msm_one_sphere_per_body_equals_point_charges_with_mutual_capacitance():
+    models, positions, dcms, V = random_scene(3, [SPHERE, TUG])
+    a = MsmModel(models, shielding=False).evaluate(positions, dcms, V, np.inf)
+    b = PointChargeModel(models, mutual_capacitance=True).evaluate(positions, dcms, V, np.inf)
+    assert np.allclose(a.F_W, b.F_W, rtol=1e-11, atol=0) and np.allclose(a.Q, b.Q, rtol=1e-12)
+
+
+def exact_two_sphere_force(d, V1, V2, a=1.0, h=1e-6):
+    """Force between two equal spheres held at V1, V2: F = 1/2 sum V_i V_j dC_ij/dd (energy method
+    at constant potentials) with Smythe's coefficients, differentiated by central differences."""
+    p, m = exact_two_sphere_capacitance(a, d + h), exact_two_sphere_capacitance(a, d - h)
+    dc11, dc12 = (p[0] - m[0]) / (2 * h), (p[1] - m[1]) / (2 * h)
+    return 0.5 * (V1**2 + V2**2) * dc11 + V1 * V2 * dc12
+
+
+@pytest.mark.parametrize("d, one_sphere_err, smsm_err", [(3, 0.23, 1e-4), (5, 0.045, 6e-5), (10, 0.006, 2e-5),
+                                                         (20, 8e-4, 5e-6)])
+def test_two_sphere_force_against_image_series(d, one_sphere_err, smsm_err):
+    # Measured (V1 = 10 kV, V2 = -4 kV): one sphere per body -22.5 %, -4.4 %,
+    # -0.54 %, -0.069 % at 3, 5, 10, 20 radii; the 200-sphere SMSM model
+    # 4.6e-5, 2.7e-5, 8.7e-6, 2.2e-6 (bounds just above).
+    V = np.array([10e3, -4e3])
+    exact = exact_two_sphere_force(float(d), *V)
+    pos = np.array([[0, 0, 0], [float(d), 0, 0]])
+    one = MsmModel([SPHERE, SPHERE], shielding=False).evaluate(pos, [np.eye(3)] * 2, V, np.inf).F_W[1, 0]
+    smsm_model = bm.load_body_model("sphere_r1m_smsm")
+    fine = MsmModel([smsm_model, smsm_model], shielding=False).evaluate(pos, [np.eye(3)] * 2, V, np.inf).F_W[1, 0]
+    assert abs(one / exact - 1) < one_sphere_err
+    assert abs(fine / exact - 1) < smsm_err
+
+
+def test_block_gauss_seidel_is_exact_and_first_order_is_close():
+    models, positions, dcms, V = random_scene(3, [BOX, CYL])
+    direct = MsmModel(models).evaluate(positions, dcms, V, 150.0)
+    block = MsmModel(models).evaluate(positions, dcms, V, 150.0, method="block")
+    first = MsmModel(models).evaluate(positions, dcms, V, 150.0, exact=False)
+    assert np.allclose(block.F_W, direct.F_W, rtol=1e-10, atol=1e-10 * np.abs(direct.F_W).max())
+    assert np.max(np.abs(first.F_W - direct.F_W)) < 0.05 * np.abs(direct.F_W).max()
+
+
+def test_afm_expansion_converges_at_its_order_for_known_charges():
+    # With the measures of a fixed charge distribution, the Eq. 17 / Eq. 24
+    # truncation error falls like (size / R_c)^(order + 1).
+    rng = np.random.default_rng(0)
+    p1, p2 = rng.normal(size=(5, 3)) * 0.8, rng.normal(size=(4, 3)) * 0.6
+    q1, q2 = rng.normal(size=5) * 1e-6, rng.normal(size=4) * 1e-6
+    m1, m2 = afm.measures(p1, q1), afm.measures(p2, q2)
+    u = np.array([0.3, 0.8, 0.5]) / np.linalg.norm([0.3, 0.8, 0.5])
+    err = {}
+    for d in (40.0, 80.0):
+        Rc = u * d
+        F, L = msm.body_forces_torques(np.vstack([p1, p2 + Rc]), np.concatenate([q1, q2]),
+                                       np.array([0] * 5 + [1] * 4), np.array([np.zeros(3), Rc]))
+        for k in (0, 1, 2):
+            err[("F", k, d)] = np.linalg.norm(afm.two_body_force(m1, m2, Rc, k) - F[1]) / np.linalg.norm(F[1])
+        for k in (1, 2):
+            err[("L", k, d)] = np.linalg.norm(afm.two_body_torque(m1, m2, Rc, k) - L[1]) / np.linalg.norm(L[1])
+    for k in (0, 1, 2):
+        assert 2 ** (k + 1) * 0.8 < err[("F", k, 40.0)] / err[("F", k, 80.0)] < 2 ** (k + 1) * 1.25
+    for k in (1, 2):
+        assert 2 ** k * 0.8 < err[("L", k, 40.0)] / err[("L", k, 80.0)] < 2 ** k * 1.25
+
+
+def test_flat_field_afm_equals_msm_to_machine_precision():
+    # Seed 000 "Numerical Validation": in a flat field AFMs and MSM agree exactly.
+    A = np.array([3.0, -1.0, 2.0])  # V/m
+    V = 5e3
+    S = msm.elastance_matrix(BOX.positions, BOX.radii)
+    q = np.linalg.solve(S, V + BOX.positions @ A)           # sphere charges in the field
+    F_msm = q.sum() * A
+    L_msm = np.cross(BOX.positions, np.outer(q, A)).sum(axis=0)
+    F, L = afm.flat_field(afm.flat_field_measures(afm.susceptibilities(BOX.positions, BOX.radii), V, A), A)
+    assert np.allclose(F, F_msm, rtol=1e-10) and np.allclose(L, L_msm, rtol=1e-9)
+
+
+def test_afm_error_against_smsm_on_golden_spiral_shells():
+    # Seed 000 Fig. 4 procedure (coarser: 5 shells, 10 points): errors fall with
+    # separation and with order, and the second-order force and torque errors
+    # are below 5 % beyond 6 craft spans (6 x 8 m = 48 m; seed 000 abstract).
+    table = acc.afm_error_table(BOX, BOX, np.geomspace(15, 200, 5), points_per_shell=10, seed=1)
+    f = {k: np.array([s.force_mean[k] for s in table]) for k in (0, 1, 2)}
+    t = {k: np.array([s.torque_mean[k] for s in table]) for k in (1, 2)}
+    for series in (*f.values(), *t.values()):
+        assert series[-1] < series[0] / 10
+    assert np.all(f[2][1:] < f[1][1:]) and np.all(f[1][1:] < f[0][1:]) and np.all(t[2] < t[1])
+    far = np.array([s.radius for s in table]) >= 48.0
+    assert np.all(f[2][far] < 5.0) and np.all(t[2][far] < 5.0)
+
+
+def test_cylinder_torque_follows_sin_2theta_with_the_published_gamma():
+    # Seed 000 Eq. 61, 69: a 3 m x 1 m cylinder, a 1 m diameter sphere at 15 m,
+    # V_sphere = phi, V_cylinder = |phi|. Published: gamma = 2.234e-14 (MSM fit of
+    # ref. 33) and G = 2.531e-14 (AFM). Ours: gamma 2.13e-14, G 2.38e-14.
+    thetas = np.linspace(0.05, np.pi - 0.05, 12)
+    L = acc.cylinder_torque(CYL, TUG, 15.0, thetas, 10e3)
+    gamma, resid = acc.fit_sin2theta(thetas, L, 10e3)
+    assert resid < 0.02
+    assert abs(gamma / 2.234e-14 - 1) < 0.20
+    G = acc.afm_G(CYL, TUG, 15.0)
+    assert abs(G / 2.234e-14 - 1) < 0.20 and abs(G / 2.531e-14 - 1) < 0.20
+
+
+def test_attraction_torque_exceeds_repulsion_in_the_near_field_only():
+    # Seed 000 Eq. 66-67 and Fig. 6: gamma_a > gamma_r at 2.5 m, nearly equal far away.
+    th = np.linspace(0.1, 1.4, 5)
+    ratios = []
+    for d in (2.5, 15.0):
+        g_r, _ = acc.fit_sin2theta(th, acc.cylinder_torque(CYL, TUG, d, th, 10e3), 10e3)
+        g_a, _ = acc.fit_sin2theta(th, acc.cylinder_torque(CYL, TUG, d, th, -10e3), -10e3)
+        ratios.append(g_a / g_r)
+    assert ratios[0] > 3 and 1 < ratios[1] < 1.5
+
+
+def test_cm_offset_adds_a_cos_theta_term_linear_in_the_offset():
+    # Seed 000 Eq. 70: an offset of the CM along the axis adds chi_S cos(theta);
+    # chi_S grows linearly with the offset, and AFM predicts the MSM coefficient.
+    th = np.linspace(0, 2 * np.pi, 25)
+    basis = np.column_stack([np.cos(th), np.sin(2 * th)])
+    coef = {}
+    for delta in (0.02, 0.04):
+        body = CYL.shifted([0, delta, 0])
+        coef[delta] = np.linalg.lstsq(basis, acc.cylinder_torque(body, TUG, 15.0, th, 10e3), rcond=None)[0]
+        afm_coef = np.linalg.lstsq(basis, acc.cylinder_torque(body, TUG, 15.0, th, 10e3, "afm"), rcond=None)[0]
+        assert abs(afm_coef[0] / coef[delta][0] - 1) < 0.05
+    assert abs(coef[0.04][0] / coef[0.02][0] - 2) < 0.02
+
+
+def test_body_model_library_and_files(tmp_path):
+    assert {"sphere_r1m", "cylinder_3x1_smsm", "cylinder_3x1_vmsm3", "box_panel_smsm"} <= set(bm.library_names())
+    f = tmp_path / "mine.json"
+    f.write_text(CYL3.to_json())
+    assert np.allclose(bm.load_body_model(str(f)).positions, CYL3.positions)
+    with pytest.raises(ValueError, match="neither a library body model"):
+        bm.load_body_model("no_such_model")
+    f.write_text('{"name": "bad", "spheres": [{"position": [0, 0, 0], "radius": -1}]}')
+    with pytest.raises(ValueError, match="radius = -1.0 m is invalid"):
+        bm.load_body_model(str(f))
+    f.write_text('{"name": "bad", "spheres": [{"position": [0, 0]}]}')
+    with pytest.raises(ValueError, match="malformed"):
+        bm.load_body_model(str(f))
+
+
+def test_method_of_moments_reference_and_smsm_sizing():
+    # The extrapolated method-of-moments capacitance of a sphere is exact to
+    # 0.05 %; the library SMSM models reproduce their reference capacitance.
+    C = bm.reference_capacitance(lambda h: bm.surface_sphere(1.0, h), 0.2)
+    assert abs(C / bm.sphere_capacitance(1.0) - 1) < 5e-4
+    cyl_ref = bm.reference_capacitance(lambda h: bm.surface_cylinder(3.0, 0.5, h, axis=1), 0.2)
+    assert abs(afm.susceptibilities(CYL.positions, CYL.radii).C_S / cyl_ref - 1) < 5e-3
+
+
+def test_overlapping_bodies_are_rejected():
+    with pytest.raises(GeometryError, match="bodies 1 and 2"):
+        check_separation([CYL, CYL], np.array([[0, 0, 0], [2.0, 0, 0]]))

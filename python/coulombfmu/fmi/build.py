@@ -137,7 +137,8 @@ def build_fmu(src: SlaveSource, dest_dir: Path, package_dir: Path = PACKAGE_DIR,
         xml = model_description_xml(
             slave_cls.model_name or src.name, slave_cls.summary, slave_cls.variables, slave_cls.experiment,
             version=__version__, generation_tool=f"coulombfmu {__version__} (pythonfmu "
-                                                 f"{metadata.version('pythonfmu')}), build {tag}")
+                                                 f"{metadata.version('pythonfmu')}), build {tag}",
+            direct_feedthrough=slave_cls.direct_feedthrough)
         _postprocess(raw / f"{src.name}.fmu", fmu_path, src, module, xml)
     stamp.write_text(fp)
     log(f"  {src.name}: built {fmu_path} (build {tag})")

@@ -64,7 +64,7 @@ def _fmt(x) -> str:
 
 def model_description_xml(model_name: str, summary: str, variables: list[Variable],
                           experiment: tuple[float, float, float], version: str,
-                          generation_tool: str) -> bytes:
+                          generation_tool: str, direct_feedthrough: bool = False) -> bytes:
     root = etree.Element("fmiModelDescription", {
         "fmiVersion": "2.0",
         "modelName": model_name,
@@ -121,10 +121,14 @@ def model_description_xml(model_name: str, summary: str, variables: list[Variabl
 
     ms = etree.SubElement(root, "ModelStructure")
     outputs = [i + 1 for i, v in enumerate(variables) if v.causality == "output"]
+    # Stateful FMUs change outputs only in fmi2DoStep (no dependency on inputs);
+    # algebraic ones depend on every continuous input.
+    deps = " ".join(str(i + 1) for i, v in enumerate(variables)
+                    if v.causality == "input" and v.type == "Real") if direct_feedthrough else ""
     if outputs:
         out_el = etree.SubElement(ms, "Outputs")
         for idx in outputs:
-            etree.SubElement(out_el, "Unknown", {"index": str(idx), "dependencies": ""})
+            etree.SubElement(out_el, "Unknown", {"index": str(idx), "dependencies": deps})
     initial = [i + 1 for i, v in enumerate(variables)
                if (v.causality == "output" and v.fmi_initial in ("approx", "calculated"))
                or v.causality == "calculatedParameter"]

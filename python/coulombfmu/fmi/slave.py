@@ -59,6 +59,10 @@ class Fmi2Slave(_PythonFmuSlave):
     model_name: ClassVar[str] = ""
     summary: ClassVar[str] = ""
     experiment: ClassVar[tuple[float, float, float]] = (0.0, 86400.0, 10.0)  # start, stop, step [s]
+    #: outputs are algebraic functions of the current inputs (no state): they are
+    #: recomputed by :meth:`evaluate` whenever inputs changed and outputs are read,
+    #: and modelDescription.xml declares the dependency on the inputs.
+    direct_feedthrough: ClassVar[bool] = False
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -75,6 +79,7 @@ class Fmi2Slave(_PythonFmuSlave):
         self.state: np.ndarray | None = None
         self.start_time = 0.0
         self._initialized = False
+        self._inputs_changed = False
 
     # -- registration ---------------------------------------------------------
     def _register(self, var: Variable) -> None:
@@ -144,6 +149,10 @@ class Fmi2Slave(_PythonFmuSlave):
         """Set up the state from validated parameters and compute the initial outputs."""
         raise NotImplementedError
 
+    def evaluate(self) -> None:
+        """Direct-feedthrough slaves: compute the outputs from the current inputs."""
+        raise NotImplementedError
+
     def step(self, t: float, h: float) -> None:
         """Advance from t (seconds since the experiment's start time) by h: update ``self.state`` and the outputs in ``self.values``."""
         raise NotImplementedError
@@ -167,6 +176,33 @@ class Fmi2Slave(_PythonFmuSlave):
                            f"{traceback.format_exc(limit=4)}") from exc
         self._check_outputs("initialization")
         self._initialized = True
+
+    def set_real(self, vrs, values):
+        super().set_real(vrs, values)
+        self._inputs_changed = True
+
+    def get_real(self, vrs):
+        if self.direct_feedthrough and self._initialized and self._inputs_changed:
+            self._refresh_outputs()
+        return super().get_real(vrs)
+
+    def _refresh_outputs(self) -> bool:
+        """Recompute algebraic outputs; on failure log it and keep the last valid outputs."""
+        bad = [f"{n} = {self.values[n]!r}" for n in self._real_inputs if not math.isfinite(self.values[n])]
+        saved = dict(self.values)
+        try:
+            if bad:
+                raise FmuError(f"non-finite input: {', '.join(bad)} (valid range: finite)")
+            self.evaluate()
+            self._check_outputs("the evaluation")
+        except Exception as exc:
+            self.values = saved
+            detail = str(exc) if isinstance(exc, FmuError) else f"{type(exc).__name__}: {exc}"
+            self.log(f"{self.label}: outputs not updated: {detail}; the last valid outputs are kept",
+                     Fmi2Status.error)
+            return False
+        self._inputs_changed = False
+        return True
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         if not self._initialized:

@@ -34,4 +34,5 @@ UNITS: dict[str, tuple[dict[str, int], float]] = {
     "eV": ({"kg": 1, "m": 2, "s": -2}, ELEMENTARY_CHARGE),
     "kg/s": ({"kg": 1, "s": -1}, 1.0),
     "N.m.s": ({"kg": 1, "m": 2, "s": -1}, 1.0),
+    "C.m": ({"A": 1, "s": 1, "m": 1}, 1.0),
 }

@@ -46,23 +46,42 @@ def solve_charges(S: np.ndarray, sphere_potentials: np.ndarray) -> np.ndarray:
 
 
 def body_forces_torques(centres: np.ndarray, charges: np.ndarray, body_of_sphere: np.ndarray,
-                        body_com: np.ndarray, debye_length: float = np.inf) -> tuple[np.ndarray, np.ndarray]:
-    """Force [N] on each body and torque [N m] about each body's centre of mass, in the common frame."""
+                        body_com: np.ndarray, debye_length: float = np.inf,
+                        law: str = "gradient") -> tuple[np.ndarray, np.ndarray]:
+    """Force [N] on each body and torque [N m] about each body's centre of mass, in the common frame.
+
+    Sums the sphere-pair forces of :func:`electrostatics.pair_force` (same law,
+    vectorized over each pair of bodies); each pair force is added to one body
+    and subtracted from the other, so forces cancel to round-off.
+    """
+    if law not in ("gradient", "king"):
+        raise ValueError(f"law = {law!r} is invalid: valid values are ('gradient', 'king')")
     c = np.asarray(centres, dtype=float)
     q = np.asarray(charges, dtype=float)
     b = np.asarray(body_of_sphere)
-    n_bodies = len(body_com)
+    com = np.asarray(body_com, dtype=float)
+    n_bodies = len(com)
+    groups = [np.flatnonzero(b == k) for k in range(n_bodies)]
     F = np.zeros((n_bodies, 3))
     L = np.zeros((n_bodies, 3))
-    for i in range(len(q)):
-        for j in range(i + 1, len(q)):
-            if b[i] == b[j]:
-                continue
-            f = pair_force(q[i], q[j], c[j] - c[i], debye_length)  # on sphere j
-            F[b[j]] += f
-            F[b[i]] -= f
-            L[b[j]] += np.cross(c[j] - body_com[b[j]], f)
-            L[b[i]] -= np.cross(c[i] - body_com[b[i]], f)
+    for i in range(n_bodies):
+        for j in range(i + 1, n_bodies):
+            gi, gj = groups[i], groups[j]
+            D = c[gj][None, :, :] - c[gi][:, None, :]          # from sphere of i to sphere of j
+            r = np.linalg.norm(D, axis=-1)
+            if np.any(r <= 0.0):
+                raise ValueError(f"spheres of bodies {i + 1} and {j + 1} coincide: the force is singular")
+            x = r / debye_length
+            factor = K_COULOMB * np.outer(q[gi], q[gj]) * np.exp(-x) / r**3
+            if law == "gradient":
+                factor = factor * (1.0 + x)
+            f = factor[:, :, None] * D                          # on sphere j from sphere i
+            f_j = f.sum(axis=0)                                 # per sphere of j
+            f_i = -f.sum(axis=1)                                # per sphere of i
+            F[j] += f_j.sum(axis=0)
+            F[i] += f_i.sum(axis=0)
+            L[j] += np.cross(c[gj] - com[j], f_j).sum(axis=0)
+            L[i] += np.cross(c[gi] - com[i], f_i).sum(axis=0)
     return F, L
 
 
@@ -102,11 +121,37 @@ class BlockElastance:
         """Sphere centres in the common frame: r_b + [BN]^T p for each body's body-frame centres p."""
         return np.vstack([np.asarray(r) + p @ np.asarray(C) for (p, _), r, C in zip(self.models, positions, dcms_BN)])
 
-    def charges(self, centres: np.ndarray, potentials: np.ndarray, exact: bool = True) -> np.ndarray:
-        """Sphere charges [C] for common-frame sphere centres and body potentials [V]."""
+    def charges(self, centres: np.ndarray, potentials: np.ndarray, exact: bool = True,
+                method: str = "direct", rtol: float = 1e-13, max_iter: int = 200) -> np.ndarray:
+        """Sphere charges [C] for common-frame sphere centres and body potentials [V].
+
+        ``exact=False``: the first-order block inverse (seed 000 Eq. 35).
+        ``exact=True`` with ``method="direct"``: assemble [S] and solve it.
+        ``exact=True`` with ``method="block"``: block Gauss-Seidel on the
+        coupled system with the pre-factored self blocks,
+        ``q_b <- C_b (V_b 1 - sum_{c != b} S_bc q_c)``, started from the
+        first-order solution and iterated to ``rtol``: O(M^2) per sweep instead
+        of O(M^3), exact to round-off (falls back to ``direct`` if it stalls).
+        """
         V = np.asarray(potentials, dtype=float)
         sl = self.slices
         n = len(self.models)
+        if exact and method == "block":
+            mutual = {(b, c): self._mutual(centres[sl[b]], centres[sl[c]]) for b in range(n) for c in range(n) if b != c}
+            q = self.charges(centres, V, exact=False)
+            for _ in range(max_iter):
+                change = 0.0
+                for b in range(n):
+                    rhs = np.full(len(self.unit_charges[b]), V[b])
+                    for c in range(n):
+                        if c != b:
+                            rhs -= mutual[(b, c)] @ q[sl[c]]
+                    new = cho_solve(self.factors[b], rhs)
+                    change = max(change, float(np.max(np.abs(new - q[sl[b]]))))
+                    q[sl[b]] = new
+                if change <= rtol * float(np.max(np.abs(q))):
+                    return q
+            method = "direct"
         if exact:
             M = sl[-1].stop
             S = np.empty((M, M))

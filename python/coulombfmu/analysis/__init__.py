@@ -1,0 +1,1 @@
+"""Paper analyses built on ``coulombfmu.physics`` (equilibria, periodic orbits, Floquet, AFM accuracy)."""

@@ -1,0 +1,154 @@
+"""Appropriate Fidelity Measures (seed 000, Hughes & Schaub): force and torque from charge moments.
+
+Measures of a charge distribution about a body's centre of mass (Eq. 6):
+``Q = sum q_i``, dipole ``q = sum r_i q_i``, charge tensor ``[Q] = sum -[r_i~][r_i~] q_i``.
+
+Two-body force on body 2 (Eq. 17, Table 1) and torque on body 2 about its CM
+(Eq. 24, Table 2), with ``R_c`` from the CM of body 1 to the CM of body 2,
+truncated at order 0, 1 or 2 in (body size / R_c). All vectors and tensors in
+one common frame. The radial-field case (Eq. 26-27) is the two-body case with
+body 1 a point charge; the flat-field case is Eq. 29-30.
+
+Susceptibilities (Eq. 40-53) predict the measures from the potentials with the
+first-order mutual coupling of Eq. 36-39 (every mutual elastance ~ k_c/R_c):
+``Q = C_S V + C_M V_other``, ``q = chi_S V + chi_M V_other``,
+``[Q] = psi_S V + psi_M V_other``, with ``C_M = -k_c C_S C_S,other / R_c`` and
+``chi_M``, ``psi_M`` the self terms times ``-k_c C_S,other / R_c``. For N bodies
+the same first-order coupling sums over the others, so each body's measures
+are its self susceptibilities times an effective potential
+``V_eff,b = V_b - sum_{c != b} k_c C_S,c V_c / R_bc`` (for N = 2 this is exactly
+Eq. 41, 46, 51).
+
+Two sign slips in the printed seed are corrected here (and tested against MSM):
+Eq. 30 prints the flat-field torque as ``(E + v x B) x q``; the integral
+``int r x A dq`` is ``q x A``. Eq. 56 prints ``Q = [C](V - [R]^T A)``; with the
+sphere potentials of Eq. 55 it is ``Q = [C](V + [R]^T A)``, which is what makes
+the ambient susceptibility of Eq. 59, ``[R][C][R]^T``, positive.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..constants import K_COULOMB
+
+
+def skew(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+@dataclass(frozen=True)
+class Measures:
+    """Q [C], dipole q [C m] and charge tensor [Q] [C m^2] of one body (seed 000 Eq. 6)."""
+
+    Q: float
+    q: np.ndarray
+    QT: np.ndarray
+
+    def rotated(self, C_NB: np.ndarray) -> "Measures":
+        """The measures resolved in another frame: q_N = [NB] q_B, [Q]_N = [NB][Q]_B[NB]^T."""
+        return Measures(self.Q, C_NB @ self.q, C_NB @ self.QT @ C_NB.T)
+
+
+def measures(positions: np.ndarray, charges: np.ndarray) -> Measures:
+    """Measures of a set of point charges at ``positions`` relative to the CM (seed 000 Eq. 6, 44, 49)."""
+    r = np.asarray(positions, dtype=float)
+    c = np.asarray(charges, dtype=float)
+    r2 = np.einsum("ij,ij->i", r, r)
+    QT = np.einsum("i,jk->jk", c * r2, np.eye(3)) - np.einsum("i,ij,ik->jk", c, r, r)  # -[r~][r~] = r^2 I - r r^T
+    return Measures(float(c.sum()), c @ r, QT)
+
+
+def two_body_force(m1: Measures, m2: Measures, Rc: np.ndarray, order: int = 2) -> np.ndarray:
+    """Force [N] on body 2 (seed 000 Eq. 17 / Table 1), truncated at ``order`` (0, 1, 2)."""
+    R = np.asarray(Rc, dtype=float)
+    R2 = float(R @ R)
+    Q1, Q2, q1, q2, T1, T2 = m1.Q, m2.Q, m1.q, m2.q, m1.QT, m2.QT
+    F = Q1 * Q2 * R
+    if order >= 1:
+        F = F + 3 * Q2 / R2 * (R @ q1) * R - Q2 * q1 + Q1 * q2 - 3 * Q1 / R2 * (R @ q2) * R
+    if order >= 2:
+        for Qa, Ta in ((Q2, T1), (Q1, T2)):
+            F = F + (1.5 * Qa / R2 * np.trace(Ta) * R - 7.5 * Qa / R2**2 * (R @ Ta @ R) * R
+                     + 3 * Qa / R2 * (Ta @ R))
+        F = F + (3 / R2 * (q2 @ q1) * R - 15 / R2**2 * (R @ q2) * (R @ q1) * R
+                 + 3 * (R @ q1) / R2 * q2 + 3 * (R @ q2) / R2 * q1)
+    return K_COULOMB * F / R2**1.5
+
+
+def two_body_torque(m1: Measures, m2: Measures, Rc: np.ndarray, order: int = 2) -> np.ndarray:
+    """Torque [N m] on body 2 about its CM (seed 000 Eq. 24 / Table 2); order 0 has no torque."""
+    R = np.asarray(Rc, dtype=float)
+    R2 = float(R @ R)
+    L = np.zeros(3)
+    if order >= 1:
+        L = L + m1.Q * np.cross(m2.q, R)
+    if order >= 2:
+        L = L + (3 / R2 * (R @ m1.q) * np.cross(m2.q, R) + np.cross(m1.q, m2.q)
+                 - 3 * m1.Q / R2 * np.cross(R, m2.QT @ R))
+    return K_COULOMB * L / R2**1.5
+
+
+def radial_field(Q1: float, m2: Measures, Rc: np.ndarray, order: int = 2) -> tuple[np.ndarray, np.ndarray]:
+    """Force and torque on body 2 from a point charge Q1 (seed 000 Eq. 26-27)."""
+    point = Measures(Q1, np.zeros(3), np.zeros((3, 3)))
+    return two_body_force(point, m2, Rc, order), two_body_torque(point, m2, Rc, order)
+
+
+def flat_field(m: Measures, A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Force Q A and torque q x A in a uniform field A = E + v x B (seed 000 Eq. 29-30, sign of Eq. 30 fixed)."""
+    A = np.asarray(A, dtype=float)
+    return m.Q * A, np.cross(m.q, A)
+
+
+@dataclass(frozen=True)
+class Susceptibilities:
+    """Self susceptibilities of one body model, in its body frame (seed 000 Eq. 42, 47, 52, 58-59).
+
+    ``C_S`` [F], ``chi_S`` [C m / V], ``psi_S`` [C m^2 / V], ``chi_A`` [C m^2 / V] (flat field).
+    """
+
+    C_S: float
+    chi_S: np.ndarray
+    psi_S: np.ndarray
+    chi_A: np.ndarray
+
+    def measures(self, V_eff: float) -> Measures:
+        return Measures(self.C_S * V_eff, self.chi_S * V_eff, self.psi_S * V_eff)
+
+
+def susceptibilities(positions: np.ndarray, radii: np.ndarray) -> Susceptibilities:
+    """From an MSM body model: C_1 = S_1^-1 and the sums of Eq. 42, 47, 52, 59."""
+    from .msm import elastance_matrix
+    S = elastance_matrix(positions, radii)
+    C = np.linalg.inv(S)
+    C = 0.5 * (C + C.T)
+    c1 = C.sum(axis=1)                       # [C_1] 1: sphere charges at 1 V
+    m = measures(positions, c1)
+    R = np.asarray(positions, dtype=float).T  # [R], 3 x n (Eq. 45)
+    return Susceptibilities(m.Q, m.q, m.QT, R @ C @ R.T)
+
+
+def effective_potentials(potentials: np.ndarray, self_capacitances: np.ndarray,
+                         centres: np.ndarray) -> np.ndarray:
+    """V_eff,b = V_b - sum_{c != b} k_c C_S,c V_c / R_bc: the first-order mutual coupling (Eq. 38-39)."""
+    V = np.asarray(potentials, dtype=float)
+    Cs = np.asarray(self_capacitances, dtype=float)
+    X = np.asarray(centres, dtype=float)
+    d = np.linalg.norm(X[:, None] - X[None, :], axis=-1)
+    np.fill_diagonal(d, np.inf)
+    return V - K_COULOMB * (1.0 / d) @ (Cs * V)
+
+
+def flat_field_measures(sus: Susceptibilities, V: float, A_B: np.ndarray) -> Measures:
+    """Measures of a conductor at potential V (relative to the field's potential at its CM) in a flat field.
+
+    From ``Q_spheres = [C](V 1 + [R]^T A)``: ``q = chi_S V + [chi_A] A`` (seed 000 Eq. 57-59)
+    and ``Q = C_S V + chi_S . A``. Seed 000 Eq. 54 states ``Q = C V``, which holds when the
+    centre of charge is at the CM (chi_S = 0). The charge tensor is returned as its
+    field-free value psi_S V (the flat-field force and torque do not use it).
+    """
+    A = np.asarray(A_B, dtype=float)
+    return Measures(sus.C_S * V + float(sus.chi_S @ A), sus.chi_S * V + sus.chi_A @ A, sus.psi_S * V)

@@ -1,0 +1,135 @@
+"""Electrostatic interaction of N charged bodies at three fidelity levels.
+
+This is the layer the ElectrostaticForce FMU, the analyses and the tests call.
+Inputs are per body: the position of its CM in a common frame W (any frame,
+e.g. the Hill frame), the DCM [BW] from W to the body frame, and the potential.
+Outputs are per body: force in W, torque about the CM in B, total charge, and
+dipole moment in B.
+
+- :class:`PointChargeModel`: each body a point charge ``Q = C_S V`` (its
+  self-capacitance; for a sphere ``R V / k_c``, seed 004 Eq. 1), or, with
+  ``mutual_capacitance``, charges from the one-sphere-per-body elastance
+  (seed 000 Eq. 31 with equivalent radii ``k_c C_S``), forces from the
+  Debye-shielded law (seed 004 Eq. 5, or seed 001 Eq. 1).
+- :class:`MsmModel`: the Multi-Sphere Method (seed 000 Eq. 31-35) with the
+  inter-body elastances and forces optionally Debye-shielded (seed 001 Eq. 3).
+  Self blocks are left unshielded (intra-body distances << lambda_D) so they
+  are factored once.
+- :class:`AfmModel`: Appropriate Fidelity Measures (seed 000 Eq. 17, 24) with
+  measures predicted by the susceptibilities (Eq. 40-53), no system solve per
+  evaluation. Vacuum theory: no Debye shielding.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..constants import K_COULOMB
+from . import afm, electrostatics as es, msm
+from .body_models import BodyModel
+
+
+@dataclass
+class Interaction:
+    F_W: np.ndarray       # (N, 3) force in the common frame [N]
+    L_B: np.ndarray       # (N, 3) torque about the CM, in each body frame [N m]
+    Q: np.ndarray         # (N,) total charge [C]
+    dipole_B: np.ndarray  # (N, 3) dipole moment about the CM, in each body frame [C m]
+
+
+class GeometryError(ValueError):
+    """Singular geometry: coincident or overlapping bodies."""
+
+
+def check_separation(models: list[BodyModel], positions: np.ndarray) -> None:
+    """Raise GeometryError if any two bodies' bounding spheres overlap (MSM and AFM are invalid there)."""
+    n = len(models)
+    for i in range(n):
+        for j in range(i + 1, n):
+            d = float(np.linalg.norm(positions[j] - positions[i]))
+            limit = models[i].bounding_radius + models[j].bounding_radius
+            if not d > limit:
+                raise GeometryError(f"bodies {i + 1} and {j + 1} are {d:.6g} m apart, which is not more than "
+                                    f"the sum of their bounding radii ({limit:.6g} m): they overlap or coincide")
+
+
+def _mutual_elastance(d: np.ndarray, debye_length: float) -> np.ndarray:
+    S = K_COULOMB / d
+    return S * np.exp(-d / debye_length) if np.isfinite(debye_length) else S
+
+
+class PointChargeModel:
+    def __init__(self, models: list[BodyModel], law: str = "gradient", mutual_capacitance: bool = False):
+        self.models = models
+        self.law = law
+        self.mutual = mutual_capacitance
+        self.C_S = np.array([afm.susceptibilities(m.positions, m.radii).C_S for m in models])
+
+    def charges(self, positions: np.ndarray, V: np.ndarray, debye_length: float) -> np.ndarray:
+        if not self.mutual:
+            return self.C_S * V
+        d = np.linalg.norm(positions[:, None] - positions[None, :], axis=-1)
+        np.fill_diagonal(d, 1.0)
+        S = _mutual_elastance(d, debye_length)
+        np.fill_diagonal(S, 1.0 / self.C_S)
+        return msm.solve_charges(S, V)
+
+    def evaluate(self, positions, dcms_BW, V, debye_length) -> Interaction:
+        Q = self.charges(positions, V, debye_length)
+        F = es.point_charge_forces(positions, Q, debye_length, self.law)
+        n = len(Q)
+        return Interaction(F, np.zeros((n, 3)), Q, np.zeros((n, 3)))
+
+
+class MsmModel:
+    def __init__(self, models: list[BodyModel], exact: bool = True, shielding: bool = True,
+                 law: str = "gradient"):
+        self.models = models
+        self.exact = exact
+        self.shielding = shielding
+        self.law = law
+        self.blocks = msm.BlockElastance([(m.positions, m.radii) for m in models])
+        self.body_of_sphere = np.concatenate([np.full(len(m.radii), b) for b, m in enumerate(models)])
+
+    def evaluate(self, positions, dcms_BW, V, debye_length, exact: bool | None = None,
+                 method: str = "direct") -> Interaction:
+        lam = debye_length if self.shielding else np.inf
+        self.blocks.debye_length = lam
+        centres = self.blocks.sphere_centres(positions, dcms_BW)
+        q = self.blocks.charges(centres, V, exact=self.exact if exact is None else exact, method=method)
+        F, L_W = msm.body_forces_torques(centres, q, self.body_of_sphere, positions, lam, self.law)
+        n = len(self.models)
+        Q = np.array([q[s].sum() for s in self.blocks.slices])
+        L_B = np.array([dcms_BW[b] @ L_W[b] for b in range(n)])
+        dip = np.array([self.models[b].positions.T @ q[self.blocks.slices[b]] for b in range(n)])
+        return Interaction(F, L_B, Q, dip)
+
+
+class AfmModel:
+    def __init__(self, models: list[BodyModel], order: int = 2):
+        if order not in (0, 1, 2):
+            raise ValueError(f"afm_order = {order!r} is invalid: valid values are 0, 1, 2")
+        self.models = models
+        self.order = order
+        self.sus = [afm.susceptibilities(m.positions, m.radii) for m in models]
+        self.C_S = np.array([s.C_S for s in self.sus])
+
+    def evaluate(self, positions, dcms_BW, V, debye_length=np.inf) -> Interaction:
+        n = len(self.models)
+        V_eff = afm.effective_potentials(V, self.C_S, positions)
+        local = [self.sus[b].measures(V_eff[b]) for b in range(n)]
+        world = [local[b].rotated(dcms_BW[b].T) for b in range(n)]
+        F = np.zeros((n, 3))
+        L_W = np.zeros((n, 3))
+        for i in range(n):
+            for j in range(i + 1, n):
+                Rc = positions[j] - positions[i]
+                f = afm.two_body_force(world[i], world[j], Rc, self.order)   # on j
+                F[j] += f
+                F[i] -= f   # Eq. 17 is antisymmetric under exchange (Newton's third law)
+                L_W[j] += afm.two_body_torque(world[i], world[j], Rc, self.order)
+                L_W[i] += afm.two_body_torque(world[j], world[i], -Rc, self.order)
+        L_B = np.array([dcms_BW[b] @ L_W[b] for b in range(n)])
+        return Interaction(F, L_B, np.array([m.Q for m in local]), np.array([m.q for m in local]))
