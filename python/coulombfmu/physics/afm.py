@@ -35,6 +35,22 @@ import numpy as np
 from ..constants import K_COULOMB
 
 
+# The AFM kernels run once per body pair per evaluation on 3-vectors and 3x3
+# tensors, where numpy's per-call overhead (~1 us) exceeds the arithmetic; they
+# work on Python floats through these helpers (4x faster than array code).
+
+def _cross(a, b) -> list:
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def _dot(a, b) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _matvec(M, v) -> list:
+    return [_dot(M[0], v), _dot(M[1], v), _dot(M[2], v)]
+
+
 def skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
@@ -62,33 +78,55 @@ def measures(positions: np.ndarray, charges: np.ndarray) -> Measures:
 
 
 def two_body_force(m1: Measures, m2: Measures, Rc: np.ndarray, order: int = 2) -> np.ndarray:
-    """Force [N] on body 2 (seed 000 Eq. 17 / Table 1), truncated at ``order`` (0, 1, 2)."""
-    R = np.asarray(Rc, dtype=float)
-    R2 = float(R @ R)
-    Q1, Q2, q1, q2, T1, T2 = m1.Q, m2.Q, m1.q, m2.q, m1.QT, m2.QT
-    F = Q1 * Q2 * R
+    """Force [N] on body 2 (seed 000 Eq. 17 / Table 1), truncated at ``order`` (0, 1, 2).
+
+    Every term of Table 1 is a scalar times one of R_c, q_1, q_2, [Q_1]R_c, [Q_2]R_c,
+    so the sum is written as those five coefficients.
+    """
+    R = [float(x) for x in Rc]
+    R2 = _dot(R, R)
+    Q1, Q2 = m1.Q, m2.Q
+    q1, q2 = m1.q.tolist(), m2.q.tolist()
+    c_R, c_q1, c_q2, c_T1, c_T2 = Q1 * Q2, 0.0, 0.0, 0.0, 0.0
+    T1R = T2R = (0.0, 0.0, 0.0)
     if order >= 1:
-        F = F + 3 * Q2 / R2 * (R @ q1) * R - Q2 * q1 + Q1 * q2 - 3 * Q1 / R2 * (R @ q2) * R
+        Rq1, Rq2 = _dot(R, q1), _dot(R, q2)
+        c_R += 3.0 * (Q2 * Rq1 - Q1 * Rq2) / R2
+        c_q1, c_q2 = -Q2, Q1
     if order >= 2:
-        for Qa, Ta in ((Q2, T1), (Q1, T2)):
-            F = F + (1.5 * Qa / R2 * np.trace(Ta) * R - 7.5 * Qa / R2**2 * (R @ Ta @ R) * R
-                     + 3 * Qa / R2 * (Ta @ R))
-        F = F + (3 / R2 * (q2 @ q1) * R - 15 / R2**2 * (R @ q2) * (R @ q1) * R
-                 + 3 * (R @ q1) / R2 * q2 + 3 * (R @ q2) / R2 * q1)
-    return K_COULOMB * F / R2**1.5
+        T1, T2 = m1.QT.tolist(), m2.QT.tolist()
+        T1R, T2R = _matvec(T1, R), _matvec(T2, R)
+        c_R += (1.5 * (Q2 * (T1[0][0] + T1[1][1] + T1[2][2]) + Q1 * (T2[0][0] + T2[1][1] + T2[2][2])) / R2
+                - 7.5 * (Q2 * _dot(R, T1R) + Q1 * _dot(R, T2R)) / R2**2
+                + 3.0 * _dot(q1, q2) / R2 - 15.0 * Rq1 * Rq2 / R2**2)
+        c_q1 += 3.0 * Rq2 / R2
+        c_q2 += 3.0 * Rq1 / R2
+        c_T1, c_T2 = 3.0 * Q2 / R2, 3.0 * Q1 / R2
+    k = K_COULOMB / R2**1.5
+    return np.array([k * (c_R * R[i] + c_q1 * q1[i] + c_q2 * q2[i] + c_T1 * T1R[i] + c_T2 * T2R[i])
+                     for i in range(3)])
 
 
 def two_body_torque(m1: Measures, m2: Measures, Rc: np.ndarray, order: int = 2) -> np.ndarray:
-    """Torque [N m] on body 2 about its CM (seed 000 Eq. 24 / Table 2); order 0 has no torque."""
-    R = np.asarray(Rc, dtype=float)
-    R2 = float(R @ R)
-    L = np.zeros(3)
-    if order >= 1:
-        L = L + m1.Q * np.cross(m2.q, R)
-    if order >= 2:
-        L = L + (3 / R2 * (R @ m1.q) * np.cross(m2.q, R) + np.cross(m1.q, m2.q)
-                 - 3 * m1.Q / R2 * np.cross(R, m2.QT @ R))
-    return K_COULOMB * L / R2**1.5
+    """Torque [N m] on body 2 about its CM (seed 000 Eq. 24 / Table 2); order 0 has no torque.
+
+    ``L = (Q_1 + 3 (R.q_1)/R^2) q_2 x R + q_1 x q_2 - 3 Q_1/R^2 R x [Q_2]R``, the
+    second-order parts (``3 (R.q_1)/R^2``, ``q_1 x q_2``, the charge tensor) kept for order 2.
+    """
+    if order < 1:
+        return np.zeros(3)
+    R = [float(x) for x in Rc]
+    R2 = _dot(R, R)
+    q1, q2 = m1.q.tolist(), m2.q.tolist()
+    k = K_COULOMB / R2**1.5
+    a = _cross(q2, R)
+    if order == 1:
+        return np.array([k * m1.Q * x for x in a])
+    c_a = m1.Q + 3.0 * _dot(R, q1) / R2
+    b = _cross(q1, q2)
+    c = _cross(R, _matvec(m2.QT.tolist(), R))
+    c_c = -3.0 * m1.Q / R2
+    return np.array([k * (c_a * a[i] + b[i] + c_c * c[i]) for i in range(3)])
 
 
 def radial_field(Q1: float, m2: Measures, Rc: np.ndarray, order: int = 2) -> tuple[np.ndarray, np.ndarray]:
@@ -100,7 +138,7 @@ def radial_field(Q1: float, m2: Measures, Rc: np.ndarray, order: int = 2) -> tup
 def flat_field(m: Measures, A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Force Q A and torque q x A in a uniform field A = E + v x B (seed 000 Eq. 29-30, sign of Eq. 30 fixed)."""
     A = np.asarray(A, dtype=float)
-    return m.Q * A, np.cross(m.q, A)
+    return m.Q * A, np.array(_cross(m.q, A))
 
 
 @dataclass(frozen=True)

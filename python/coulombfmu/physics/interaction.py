@@ -22,6 +22,7 @@ dipole moment in B.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -108,6 +109,8 @@ class MsmModel:
 
 
 class AfmModel:
+    """AFM for N bodies; the susceptibilities of every body model are computed once here."""
+
     def __init__(self, models: list[BodyModel], order: int = 2):
         if order not in (0, 1, 2):
             raise ValueError(f"afm_order = {order!r} is invalid: valid values are 0, 1, 2")
@@ -118,7 +121,7 @@ class AfmModel:
 
     def evaluate(self, positions, dcms_BW, V, debye_length=np.inf) -> Interaction:
         n = len(self.models)
-        V_eff = afm.effective_potentials(V, self.C_S, positions)
+        V_eff = afm.effective_potentials(V, self.C_S, positions) if n > 2 else self._two_body_potentials(positions, V)
         local = [self.sus[b].measures(V_eff[b]) for b in range(n)]
         world = [local[b].rotated(dcms_BW[b].T) for b in range(n)]
         F = np.zeros((n, 3))
@@ -131,5 +134,11 @@ class AfmModel:
                 F[i] -= f   # Eq. 17 is antisymmetric under exchange (Newton's third law)
                 L_W[j] += afm.two_body_torque(world[i], world[j], Rc, self.order)
                 L_W[i] += afm.two_body_torque(world[j], world[i], -Rc, self.order)
-        L_B = np.array([dcms_BW[b] @ L_W[b] for b in range(n)])
+        L_B = np.einsum("bij,bj->bi", np.asarray(dcms_BW), L_W)
         return Interaction(F, L_B, np.array([m.Q for m in local]), np.array([m.q for m in local]))
+
+    def _two_body_potentials(self, positions, V):
+        """:func:`afm.effective_potentials` for two bodies without the matrix set-up (hot path)."""
+        dx, dy, dz = (positions[1] - positions[0]).tolist()
+        d = math.sqrt(dx * dx + dy * dy + dz * dz)
+        return np.array([V[0] - K_COULOMB * self.C_S[1] * V[1] / d, V[1] - K_COULOMB * self.C_S[0] * V[0] / d])

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.linalg import cho_factor, cho_solve, lu_factor, lu_solve
+from scipy.spatial.distance import cdist
 
 from ..constants import K_COULOMB
 from .electrostatics import pair_force
@@ -66,22 +67,21 @@ def body_forces_torques(centres: np.ndarray, charges: np.ndarray, body_of_sphere
     L = np.zeros((n_bodies, 3))
     for i in range(n_bodies):
         for j in range(i + 1, n_bodies):
-            gi, gj = groups[i], groups[j]
-            D = c[gj][None, :, :] - c[gi][:, None, :]          # from sphere of i to sphere of j
-            r = np.linalg.norm(D, axis=-1)
+            ci, cj = c[groups[i]], c[groups[j]]
+            r = cdist(ci, cj)                                   # sphere of i to sphere of j
             if np.any(r <= 0.0):
                 raise ValueError(f"spheres of bodies {i + 1} and {j + 1} coincide: the force is singular")
             x = r / debye_length
-            factor = K_COULOMB * np.outer(q[gi], q[gj]) * np.exp(-x) / r**3
+            w = K_COULOMB * np.outer(q[groups[i]], q[groups[j]]) * np.exp(-x) / r**3
             if law == "gradient":
-                factor = factor * (1.0 + x)
-            f = factor[:, :, None] * D                          # on sphere j from sphere i
-            f_j = f.sum(axis=0)                                 # per sphere of j
-            f_i = -f.sum(axis=1)                                # per sphere of i
+                w = w * (1.0 + x)
+            # force on sphere j from all of i: sum_i w_ij (c_j - c_i), and the reaction on i
+            f_j = cj * w.sum(axis=0)[:, None] - w.T @ ci
+            f_i = ci * w.sum(axis=1)[:, None] - w @ cj
             F[j] += f_j.sum(axis=0)
             F[i] += f_i.sum(axis=0)
-            L[j] += np.cross(c[gj] - com[j], f_j).sum(axis=0)
-            L[i] += np.cross(c[gi] - com[i], f_i).sum(axis=0)
+            L[j] += np.cross(cj - com[j], f_j).sum(axis=0)
+            L[i] += np.cross(ci - com[i], f_i).sum(axis=0)
     return F, L
 
 
@@ -111,7 +111,7 @@ class BlockElastance:
             start += len(r)
 
     def _mutual(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        d = np.linalg.norm(a[:, None, :] - b[None, :, :], axis=-1)
+        d = cdist(a, b)
         S = K_COULOMB / d
         if np.isfinite(self.debye_length):
             S *= np.exp(-d / self.debye_length)
@@ -136,9 +136,22 @@ class BlockElastance:
         V = np.asarray(potentials, dtype=float)
         sl = self.slices
         n = len(self.models)
-        if exact and method == "block":
-            mutual = {(b, c): self._mutual(centres[sl[b]], centres[sl[c]]) for b in range(n) for c in range(n) if b != c}
-            q = self.charges(centres, V, exact=False)
+        mutual = {}
+        for b in range(n):
+            for c in range(b + 1, n):
+                mutual[(b, c)] = self._mutual(centres[sl[b]], centres[sl[c]])
+                mutual[(c, b)] = mutual[(b, c)].T
+        # first-order block inverse (seed 000 Eq. 35), also the start of the iteration
+        q = np.empty(sl[-1].stop)
+        for b in range(n):
+            coupling = np.zeros(len(self.unit_charges[b]))
+            for c in range(n):
+                if c != b:
+                    coupling += mutual[(b, c)] @ (V[c] * self.unit_charges[c])
+            q[sl[b]] = V[b] * self.unit_charges[b] - cho_solve(self.factors[b], coupling)
+        if not exact:
+            return q
+        if method == "block":
             for _ in range(max_iter):
                 change = 0.0
                 for b in range(n):
@@ -151,23 +164,13 @@ class BlockElastance:
                     q[sl[b]] = new
                 if change <= rtol * float(np.max(np.abs(q))):
                     return q
-            method = "direct"
-        if exact:
-            M = sl[-1].stop
-            S = np.empty((M, M))
-            rhs = np.empty(M)
-            for b in range(n):
-                S[sl[b], sl[b]] = self.self_blocks[b]
-                rhs[sl[b]] = V[b]
-                for c in range(b + 1, n):
-                    S[sl[b], sl[c]] = self._mutual(centres[sl[b]], centres[sl[c]])
-                    S[sl[c], sl[b]] = S[sl[b], sl[c]].T
-            return solve_charges(S, rhs)
-        q = np.empty(sl[-1].stop)
+        M = sl[-1].stop
+        S = np.empty((M, M))
+        rhs = np.empty(M)
         for b in range(n):
-            coupling = np.zeros(len(self.unit_charges[b]))
+            S[sl[b], sl[b]] = self.self_blocks[b]
+            rhs[sl[b]] = V[b]
             for c in range(n):
                 if c != b:
-                    coupling += self._mutual(centres[sl[b]], centres[sl[c]]) @ (V[c] * self.unit_charges[c])
-            q[sl[b]] = V[b] * self.unit_charges[b] - cho_solve(self.factors[b], coupling)
-        return q
+                    S[sl[b], sl[c]] = mutual[(b, c)]
+        return solve_charges(S, rhs)
