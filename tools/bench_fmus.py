@@ -24,6 +24,11 @@ CASES = {
     "OrbitalPropagator": [(f"model {m}", {"model": m, "r0[1]": 10.0, "v0[2]": -1.4584e-3,
                                           "eccentricity": 0.1 if m == 3 else 0.0}, 10.0)
                           for m in (1, 2, 3, 4)],
+    "ElectrostaticForce": [("point charges", {"model": 1, "body[1].V": 1e4, "body[2].V": 1e4}, 10.0),
+                           ("MSM 156+1 spheres", {"model": 2, "body[2].geometry": "cylinder_3x1_smsm",
+                                                  "body[2].r[1]": 15.0, "body[1].V": 1e4, "body[2].V": 1e4}, 10.0),
+                           ("AFM order 2", {"model": 3, "body[2].geometry": "cylinder_3x1_smsm",
+                                            "body[2].r[1]": 15.0, "body[1].V": 1e4, "body[2].V": 1e4}, 10.0)],
     "Attitude": [("torque-free", {"omega0[1]": 0.01, "omega0[2]": 0.02}, 10.0),
                  ("gravity gradient", {"omega0[1]": 0.01, "gravity_gradient": True}, 10.0)],
 }

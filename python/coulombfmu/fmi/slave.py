@@ -176,6 +176,7 @@ class Fmi2Slave(_PythonFmuSlave):
                            f"{traceback.format_exc(limit=4)}") from exc
         self._check_outputs("initialization")
         self._initialized = True
+        self._inputs_changed = False
 
     def set_real(self, vrs, values):
         super().set_real(vrs, values)
@@ -222,6 +223,7 @@ class Fmi2Slave(_PythonFmuSlave):
         try:
             self.step(current_time - self.start_time, step_size)
             self._check_outputs(f"the step from t = {current_time:.9g} s")
+            self._inputs_changed = False  # outputs now match the inputs
         except Exception as exc:
             self.state, self.values = saved_state, saved_values
             detail = str(exc) if isinstance(exc, FmuError) else f"{type(exc).__name__}: {exc}"

@@ -13,5 +13,8 @@ Modules:
 - ``rotations``       quaternions and direction cosine matrices (seed 002 Appendix A1)
 - ``rigid_body``      Euler's equations and gravity-gradient torque (seed 002 Eq. 4.22-4.23, 4.44)
 - ``electrostatics``  point charges with Debye shielding (seed 004 Eq. 1-2, 5; seed 001 Eq. 1)
-- ``msm``             Multi-Sphere Method elastance, charges, forces, torques (seed 000 Eq. 31-33)
+- ``msm``             Multi-Sphere Method elastance, charges, forces, torques (seed 000 Eq. 31-35)
+- ``body_models``     sphere models as data, Surface-MSM generators, method-of-moments capacitance
+- ``afm``             Appropriate Fidelity Measures and susceptibilities (seed 000 Eq. 6-59)
+- ``interaction``     N-body electrostatics at the three fidelity levels (used by ElectrostaticForce)
 """
