@@ -331,3 +331,39 @@ def test_method_of_moments_reference_and_smsm_sizing():
 def test_overlapping_bodies_are_rejected():
     with pytest.raises(GeometryError, match="bodies 1 and 2"):
         check_separation([CYL, CYL], np.array([[0, 0, 0], [2.0, 0, 0]]))
+
+
+def test_susceptibilities_give_the_measures_of_the_first_order_charges():
+    # Eq. 38: q_1 = [C_1] 1 V_1 - [C_1] 1(n1, n2) [C_2] 1 V_2 k_c / R_c; the measures of
+    # these sphere charges must equal C_S V_1 + C_M V_2, chi_S V_1 + chi_M V_2,
+    # psi_S V_1 + psi_M V_2 (Eq. 41, 46, 51) and the effective-potential form.
+    s1 = afm.susceptibilities(BOX.positions, BOX.radii)
+    s2 = afm.susceptibilities(CYL.positions, CYL.radii)
+    V1, V2, Rc = 12e3, -7e3, 30.0
+    C1 = np.linalg.inv(msm.elastance_matrix(BOX.positions, BOX.radii))
+    C2 = np.linalg.inv(msm.elastance_matrix(CYL.positions, CYL.radii))
+    q1 = C1.sum(axis=1) * V1 - C1.sum(axis=1) * C2.sum() * V2 * K_COULOMB / Rc
+    direct = afm.measures(BOX.positions, q1)
+    C_M, chi_M, psi_M = afm.mutual_susceptibilities(s1, s2, Rc)
+    assert math.isclose(direct.Q, s1.C_S * V1 + C_M * V2, rel_tol=1e-10)
+    assert np.allclose(direct.q, s1.chi_S * V1 + chi_M * V2, rtol=1e-8, atol=1e-12 * np.abs(direct.q).max())
+    assert np.allclose(direct.QT, s1.psi_S * V1 + psi_M * V2, rtol=1e-8)
+    V_eff = afm.effective_potentials(np.array([V1, V2]), np.array([s1.C_S, s2.C_S]), np.array([[0, 0, 0], [Rc, 0, 0]]))
+    assert np.allclose(s1.measures(V_eff[0]).QT, direct.QT, rtol=1e-8)
+
+
+def test_radial_field_is_the_point_charge_limit_of_msm():
+    # Seed 000 Eq. 26-27: a body near a point charge; truth is the exact force of
+    # the point charge on the body's MSM charges (held fixed), error third order.
+    q_body = np.linalg.solve(msm.elastance_matrix(CYL.positions, CYL.radii), np.full(len(CYL.radii), 5e3))
+    m2 = afm.measures(CYL.positions, q_body)
+    errs = []
+    for d in (20.0, 40.0):
+        Rc = np.array([0.6, 0.8, 0.0]) * d
+        centres = np.vstack([[0, 0, 0], CYL.positions + Rc])
+        F, L = msm.body_forces_torques(centres, np.concatenate([[2e-6], q_body]),
+                                       np.array([0] + [1] * len(q_body)), np.array([np.zeros(3), Rc]))
+        Fa, La = afm.radial_field(2e-6, m2, Rc)
+        errs.append((np.linalg.norm(Fa - F[1]) / np.linalg.norm(F[1]), np.linalg.norm(La - L[1]) / np.linalg.norm(L[1])))
+    assert errs[0][0] < 1e-3 and errs[0][1] < 0.05
+    assert errs[0][0] / errs[1][0] > 6 and errs[0][1] / errs[1][1] > 3

@@ -169,6 +169,17 @@ def susceptibilities(positions: np.ndarray, radii: np.ndarray) -> Susceptibiliti
     return Susceptibilities(m.Q, m.q, m.QT, R @ C @ R.T)
 
 
+def mutual_susceptibilities(sus1: Susceptibilities, sus2: Susceptibilities, separation: float
+                            ) -> tuple[float, np.ndarray, np.ndarray]:
+    """(C_M, chi_M, psi_M) of body 1 with respect to body 2's potential (seed 000 Eq. 43, 48, 53).
+
+    With every mutual elastance k_c/R_c (Eq. 36): ``C_M = -k_c C_S1 C_S2 / R_c`` and
+    chi_M, psi_M the self terms of body 1 scaled by ``-k_c C_S2 / R_c``.
+    """
+    scale = -K_COULOMB * sus2.C_S / separation
+    return sus1.C_S * scale, sus1.chi_S * scale, sus1.psi_S * scale
+
+
 def effective_potentials(potentials: np.ndarray, self_capacitances: np.ndarray,
                          centres: np.ndarray) -> np.ndarray:
     """V_eff,b = V_b - sum_{c != b} k_c C_S,c V_c / R_bc: the first-order mutual coupling (Eq. 38-39)."""
