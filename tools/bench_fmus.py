@@ -29,6 +29,8 @@ CASES = {
                                                   "body[2].r[1]": 15.0, "body[1].V": 1e4, "body[2].V": 1e4}, 10.0),
                            ("AFM order 2", {"model": 3, "body[2].geometry": "cylinder_3x1_smsm",
                                             "body[2].r[1]": 15.0, "body[1].V": 1e4, "body[2].V": 1e4}, 10.0)],
+    "PlasmaEnvironment": [("local-time Debye model", {"debye_model": 1}, 60.0)],
+    "PlasmaCharging": [("hold +20 kV", {"V_cmd": 20e3}, 10.0), ("hold -20 kV", {"V_cmd": -20e3}, 600.0)],
     "Attitude": [("torque-free", {"omega0[1]": 0.01, "omega0[2]": 0.02}, 10.0),
                  ("gravity gradient", {"omega0[1]": 0.01, "gravity_gradient": True}, 10.0)],
 }

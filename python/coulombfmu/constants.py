@@ -17,3 +17,24 @@ OBLIQUITY_DEG = 23.4
 
 #: Coulomb constant k_c = 1/(4 pi eps0) [N m^2/C^2] (seed 001 Eq. 1, seed 004 Eq. 2).
 K_COULOMB = 8.9875517923e9
+
+#: Elementary charge [C] (exact, SI 2019).
+ELEMENTARY_CHARGE = 1.602176634e-19
+
+#: Vacuum permittivity [F/m] (CODATA 2018).
+EPSILON_0 = 8.8541878128e-12
+
+#: Boltzmann constant [J/K] (exact, SI 2019).
+BOLTZMANN = 1.380649e-23
+
+#: Electron mass [kg] (CODATA 2018).
+ELECTRON_MASS = 9.1093837015e-31
+
+#: Proton mass [kg] (CODATA 2018).
+PROTON_MASS = 1.67262192369e-27
+
+#: Atomic mass unit [kg] (CODATA 2018).
+ATOMIC_MASS_UNIT = 1.66053906660e-27
+
+#: Standard gravity [m/s^2] (exact), the g_0 of the specific impulse (seed 001 Eq. 27).
+STANDARD_GRAVITY = 9.80665

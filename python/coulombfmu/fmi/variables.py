@@ -103,7 +103,7 @@ class Variable:
 
 
 def vector(name: str, n: int, causality: str, description: str, unit: str = "1",
-           start: Any = 0.0, labels: tuple[str, ...] = ("x", "y", "z", "w"), **kw) -> list[Variable]:
+           start: Any = 0.0, **kw) -> list[Variable]:
     """Structured-name vector ``name[1..n]`` (FMI 2.0 structured naming convention)."""
     starts = list(start) if isinstance(start, (list, tuple)) else [start] * n
     out = []

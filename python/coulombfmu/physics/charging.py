@@ -1,0 +1,167 @@
+"""Charging circuit of one craft and the figures of merit of charge control (seed 001 §4, seed 002 §2.4-2.5).
+
+- Circuit: ``dV/dt = (I_plasma(V) + I_beam) / C`` (seed 001 Eq. 22, with the
+  plasma current of :mod:`plasma`). The time constant ``C / (dI/dV)`` is
+  milliseconds at GEO, so it is integrated with an implicit, error-controlled
+  method (Radau) that is stable for any step.
+- Floating potential: the root of ``I_plasma(V) = 0`` (bracketed, brentq).
+- Emitter: an electron gun (beam current > 0, it removes electrons) and an ion
+  gun (< 0); the beam the control needs decides which one fires, limited to
+  ``|I_beam| <= min(I_max, P_max / |V|)`` (beam power ``P = |V I_beam|``, seed 001 Eq. 20).
+  Holding a positive potential thus uses electrons and a potential below the
+  floating potential uses ions (seed 001 §4.1); between the floating potential
+  and zero it is electrons again, which a gun chosen by the sign of the command
+  could not do.
+- Potential command: ``I_beam = -I_plasma(V) + C (V_cmd - V) / tau``, then
+  limited: a first-order approach to the command with time constant tau where
+  the emitter can deliver it, and the most the emitter can do where it cannot,
+  so the potential never overshoots (tested).
+- Ion mass flow ``I m_ion / q_ion`` (Eq. 25-26), exhaust speed ``sqrt(2 q V / m)``
+  (Eq. 31), jet force ``I sqrt(2 m V / q)`` (Eq. 32-33), Coulomb force from the
+  power (Eq. 21, through the shielded point-charge law of seed 001 Eq. 1) and
+  specific impulse ``F / (mdot g0)`` (Eq. 27-29).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from ..constants import ELECTRON_MASS, ELEMENTARY_CHARGE, PROTON_MASS, STANDARD_GRAVITY
+from . import electrostatics as es
+from .plasma import Collector, Environment, plasma_current
+
+
+@dataclass(frozen=True)
+class Emitter:
+    """Charge-control beam: current limit [A], power limit [W], ion mass [kg], response time [s]."""
+
+    I_max: float = 1e-3
+    P_max: float = 10.0
+    ion_mass: float = PROTON_MASS
+    response_time: float = 1e-3
+
+
+def beam_limit(V: float, em: Emitter) -> float:
+    """Largest |I_beam| [A] the emitter can deliver at potential V [V]."""
+    return em.I_max if V == 0 else min(em.I_max, em.P_max / abs(V))
+
+
+def limit_beam(I_wanted: float, V: float, em: Emitter) -> tuple[float, bool]:
+    """Clip a wanted beam current to the emitter's current and power limits; (current, clipped)."""
+    lim = beam_limit(V, em)
+    I = min(max(I_wanted, -lim), lim)
+    return I, I != I_wanted
+
+
+def potential_control_beam(V_cmd: float, V: float, I_plasma: float, C: float, em: Emitter) -> tuple[float, bool]:
+    """Beam for a first-order approach to V_cmd (time constant em.response_time), limited."""
+    return limit_beam(-I_plasma + C * (V_cmd - V) / em.response_time, V, em)
+
+
+def floating_potential(env: Environment, col: Collector, sunlit: bool = False, debye: float | None = None,
+                       v_max: float = 1e6) -> float:
+    """Potential [V] at which the plasma (and photo) current vanishes."""
+    f = lambda V: plasma_current(V, env, col, sunlit, debye)
+    if f(0.0) == 0.0:
+        return 0.0
+    direction = 1.0 if f(0.0) > 0 else -1.0   # net positive current charges the body up
+    hi = 1.0
+    while f(direction * hi) * f(0.0) > 0:
+        hi *= 2.0
+        if hi > v_max:
+            raise ValueError(f"no floating potential within +/-{v_max:g} V")
+    a, b = sorted((0.0, direction * hi))
+    return brentq(f, a, b, xtol=1e-12, rtol=1e-14, maxiter=500)
+
+
+@dataclass
+class ChargingStep:
+    V: float
+    I_plasma: float
+    I_beam: float
+    saturated: bool
+
+
+def charging_rhs(V: float, env: Environment, col: Collector, C: float, em: Emitter, mode: int,
+                 command: float, sunlit: bool, debye: float) -> tuple[float, float, bool]:
+    """(dV/dt, I_beam, saturated) for control ``mode`` 0 floating, 1 current command, 2 potential command."""
+    Ip = plasma_current(V, env, col, sunlit, debye)
+    if mode == 0:
+        Ib, sat = 0.0, False
+    elif mode == 1:
+        Ib, sat = limit_beam(command, V, em)
+    else:
+        Ib, sat = potential_control_beam(command, V, Ip, C, em)
+    return (Ip + Ib) / C, Ib, sat
+
+
+def propagate_potential(V0: float, h: float, env: Environment, col: Collector, C: float, em: Emitter,
+                        mode: int, command: float, sunlit: bool, debye: float,
+                        rtol: float = 1e-10, atol: float = 1e-7) -> ChargingStep:
+    """Potential after h [s] from V0 with constant environment and command (implicit Radau)."""
+    fun = lambda t, y: [charging_rhs(y[0], env, col, C, em, mode, command, sunlit, debye)[0]]
+    sol = solve_ivp(fun, (0.0, h), [V0], method="Radau", rtol=rtol, atol=atol)
+    if not sol.success:
+        raise RuntimeError(f"charging integration failed: {sol.message}")
+    V = float(sol.y[0, -1])
+    _, Ib, sat = charging_rhs(V, env, col, C, em, mode, command, sunlit, debye)
+    return ChargingStep(V, plasma_current(V, env, col, sunlit, debye), Ib, sat)
+
+
+def time_to_reach(V_target: float, env: Environment, col: Collector, C: float, em: Emitter, mode: int,
+                  command: float, t_max: float = 1.0, sunlit: bool = False, debye: float | None = None) -> float:
+    """First time [s] the potential reaches V_target from 0 V (seed 001 Fig. 12 transient); nan if never."""
+    from .plasma import debye_length
+    lam = debye_length(env) if debye is None else debye
+    fun = lambda t, y: [charging_rhs(y[0], env, col, C, em, mode, command, sunlit, lam)[0]]
+    event = lambda t, y: y[0] - V_target
+    event.terminal = True
+    sol = solve_ivp(fun, (0.0, t_max), [0.0], method="Radau", rtol=1e-10, atol=1e-6, events=event)
+    return float(sol.t_events[0][0]) if len(sol.t_events[0]) else math.nan
+
+
+def holding_power(V: float, env: Environment, col: Collector, sunlit: bool = False, debye: float | None = None) -> float:
+    """Beam power [W] to hold V in steady state: the beam cancels the plasma current, P = |V I| (Eq. 20)."""
+    return abs(V * plasma_current(V, env, col, sunlit, debye))
+
+
+def mass_flow(I_beam: float, particle_mass: float = PROTON_MASS, charge: float = ELEMENTARY_CHARGE) -> float:
+    """Propellant mass flow [kg/s] of an emitted current (seed 001 Eq. 25)."""
+    return abs(I_beam) * particle_mass / charge
+
+
+def beam_mass_flow(I_beam: float, em: Emitter) -> float:
+    """Mass flow of the actual beam: ions for I_beam < 0, electrons for I_beam > 0 (Eq. 25; electrons ~0)."""
+    return mass_flow(I_beam, em.ion_mass if I_beam < 0 else ELECTRON_MASS)
+
+
+def exhaust_speed(V: float, particle_mass: float = PROTON_MASS, charge: float = ELEMENTARY_CHARGE) -> float:
+    """u_e = sqrt(2 q |V| / m) [m/s] (seed 001 Eq. 31)."""
+    return math.sqrt(2.0 * charge * abs(V) / particle_mass)
+
+
+def jet_force(I_beam: float, V: float, particle_mass: float = PROTON_MASS, charge: float = ELEMENTARY_CHARGE) -> float:
+    """Reaction force of the beam, mdot u_e = |I| sqrt(2 m |V| / q) [N] (seed 001 Eq. 30-33)."""
+    return mass_flow(I_beam, particle_mass, charge) * exhaust_speed(V, particle_mass, charge)
+
+
+def coulomb_force_from_power(P: float, I_a: float, I_b: float, r_a: float, r_b: float, d: float,
+                             debye: float) -> float:
+    """Coulomb force [N] between two spheres held by beams of power P and currents I (seed 001 Eq. 21).
+
+    V = P / I, q = r V / k_c (seed 004 Eq. 1), force by the shielded law of seed 001 Eq. 1.
+    """
+    qa, qb = es.sphere_charge(P / I_a, r_a), es.sphere_charge(P / I_b, r_b)
+    return float(np.linalg.norm(es.pair_force(float(qa), float(qb), np.array([d, 0.0, 0.0]), debye, law="king")))
+
+
+def specific_impulse(P: float, I_e: float, r: float, d: float, debye: float,
+                     particle_mass: float = PROTON_MASS, charge: float = ELEMENTARY_CHARGE) -> float:
+    """I_sp [s] of a two-craft formation, F = 2 F_C over the total mass flow (seed 001 Eq. 27-29)."""
+    F = 2.0 * coulomb_force_from_power(P, I_e, I_e, r, r, d, debye)
+    return F / (2.0 * mass_flow(I_e, particle_mass, charge) * STANDARD_GRAVITY)

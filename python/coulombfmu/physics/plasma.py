@@ -1,0 +1,233 @@
+"""Space plasma environments and the currents they drive into a charged body.
+
+Environments are data (``coulombfmu/data/environments/*.json``; a user file
+of the same form works too): populations of electrons and ions, each a
+Maxwellian with density [1/m^3] and temperature [eV], plus the photoelectron
+emission of a sunlit surface (current density at normal incidence [A/m^2] and
+photoelectron temperature [eV]).
+
+- GEO two-Maxwellian average and worst case: seed 001 Tables 1-2 (Garrett and DeForest).
+- SEE Handbook GEO environments (worst case, ATS-6, 4 Sept 97): seed 001 Table 3.
+- Solar wind at d AU: seed 002 §2.2.1 table (n = 5e6/d^2, T_i = 10/d^(2/3), T_e = 15/d^(2/3),
+  photoelectron current 5e-6/d^2 A/m^2), :func:`solar_wind`.
+- Ions are protons unless a file says otherwise. The GEO tables give no
+  photoemission; the GEO files use 2e-5 A/m^2 and 2 eV, typical of spacecraft
+  surfaces at 1 AU (Whipple 1981), not a seed value.
+
+Equations:
+
+- Debye length ``lambda_D = sqrt(eps0 / (e sum_x n_x / T_x))`` with T in eV
+  (seed 002 Eq. 2.1, summed over all populations). :func:`electron_debye_length`
+  gives the electron-only value of each population, the quantity whose GEO
+  range seed 001 §2.1 quotes (140 m to more than 1400 m).
+- Thermal current density ``J_th = n e sqrt(e T / (2 pi m))`` (seed 002 Eq. 2.7,
+  identical to the saturation current ``1/4 n e v_mean`` of Eq. 2.13).
+- Collected current of a sphere, orbit-motion limited (OML): an attracted
+  species gives ``A J_th (1 + |V|/T)``, a repelled one ``A J_th exp(-|V|/T)``.
+  Photoemission in sunlight ``j_ph pi R^2`` for V <= 0 and
+  ``j_ph pi R^2 (1 + V/T_ph) exp(-V/T_ph)`` for V > 0 (returning photoelectrons).
+- Alternatives for the attracted electrons at positive potential: the
+  sheath-limited sphere and cuboid of seed 002 Eq. 2.8-2.9 (Bell), and the OML
+  wire of Eq. 2.10-2.11, ``A J_th (2/sqrt(pi)) sqrt(1 + X)`` for both species
+  (Eq. 2.10 prints the ion form with ``sqrt(T_i + F - V)``, which is not
+  dimensionally consistent with Eq. 2.11; the standard OML form is used).
+- Secondary electron emission and backscatter are **not** modelled; they
+  raise (less negative) floating potentials in eclipse.
+
+Sign convention: a current is positive when it carries positive charge onto the
+body (ions collected, electrons repelled or emitted raise V).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from ..constants import ELECTRON_MASS, ELEMENTARY_CHARGE, EPSILON_0, PROTON_MASS
+
+E = ELEMENTARY_CHARGE
+
+
+@dataclass(frozen=True)
+class Population:
+    """One Maxwellian population: density [1/m^3], temperature [eV], mass [kg], charge number (-1 e, +1 H+)."""
+
+    density: float
+    temperature: float
+    mass: float
+    charge_number: int
+
+    def __post_init__(self):
+        if not (math.isfinite(self.density) and self.density >= 0):
+            raise ValueError(f"density = {self.density!r} 1/m3 is invalid: valid range is [0, inf)")
+        if not (math.isfinite(self.temperature) and self.temperature > 0):
+            raise ValueError(f"temperature = {self.temperature!r} eV is invalid: valid range is (0, inf)")
+        if not self.mass > 0:
+            raise ValueError(f"mass = {self.mass!r} kg is invalid: valid range is (0, inf)")
+
+
+@dataclass(frozen=True)
+class Environment:
+    name: str
+    electrons: tuple[Population, ...]
+    ions: tuple[Population, ...]
+    photo_current_density: float = 0.0   # A/m^2 at normal incidence, in sunlight
+    photo_temperature: float = 2.0       # eV
+    source: str = ""
+
+    @property
+    def populations(self) -> tuple[Population, ...]:
+        return self.electrons + self.ions
+
+
+def thermal_current_density(p: Population) -> float:
+    """J_th = n e sqrt(e T / (2 pi m)) [A/m^2] (seed 002 Eq. 2.7; Eq. 2.13 is the same)."""
+    return p.density * E * math.sqrt(E * p.temperature / (2.0 * math.pi * p.mass))
+
+
+def debye_length(env: Environment) -> float:
+    """Debye length [m] of all populations together (seed 002 Eq. 2.1)."""
+    s = sum(p.density / p.temperature for p in env.populations)
+    return math.sqrt(EPSILON_0 / (E * s)) if s > 0 else math.inf
+
+
+def electron_debye_length(p: Population) -> float:
+    """Debye length [m] of one population alone, sqrt(eps0 T / (e n))."""
+    return math.sqrt(EPSILON_0 * p.temperature / (E * p.density)) if p.density > 0 else math.inf
+
+
+# -- collected currents ------------------------------------------------------------------------
+
+COLLECTION_MODELS = {1: "OML sphere", 2: "sheath-limited sphere (seed 002 Eq. 2.8)",
+                     3: "sheath-limited cuboid (seed 002 Eq. 2.9)", 4: "OML wire (seed 002 Eq. 2.10-2.11)"}
+
+
+@dataclass(frozen=True)
+class Collector:
+    """Geometry of the collecting surface.
+
+    ``model`` selects the collection law (:data:`COLLECTION_MODELS`); ``radius`` [m]
+    is the sphere radius (also the photoemission cross-section pi R^2 for every
+    model), ``cuboid`` the edges a, b, c [m], ``wire`` the wire radius and length [m],
+    ``flow_factor`` the gamma_a of Eq. 2.8-2.9 (about 3 in a flowing plasma, 0 at rest).
+    """
+
+    model: int = 1
+    radius: float = 0.5
+    cuboid: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    wire: tuple[float, float] = (1e-4, 10.0)
+    flow_factor: float = 0.0
+
+    @property
+    def area(self) -> float:
+        if self.model == 3:
+            a, b, c = self.cuboid
+            return 2.0 * (a * b + b * c + c * a)
+        if self.model == 4:
+            r, length = self.wire
+            return 2.0 * math.pi * r * length
+        return 4.0 * math.pi * self.radius**2
+
+
+def _attracted(p: Population, X: float, col: Collector, debye: float) -> float:
+    """Current magnitude [A] of an attracted population at normalized potential X = |V|/T."""
+    J = thermal_current_density(p)
+    A = col.area
+    if col.model == 4:
+        return A * J * 2.0 / math.sqrt(math.pi) * math.sqrt(1.0 + X)
+    if col.model == 2 and p.charge_number < 0:
+        return A * J * (1.0 + col.flow_factor) * (1.0 + 0.83 * (debye / col.radius) ** (2 / 3) * math.sqrt(X)) ** 2
+    if col.model == 3 and p.charge_number < 0:
+        a, b, c = col.cuboid
+        return A * J * (1.0 + col.flow_factor) * (
+            1.0 + debye * (a + b + c) / (a * b + b * c + c * a) * math.pi**1.25 * math.sqrt(2 / 9) * X**0.75)
+    return A * J * (1.0 + X)   # OML sphere (also attracted ions for models 2-3, which seed 002 leaves open)
+
+
+def _repelled(p: Population, X: float, col: Collector) -> float:
+    return col.area * thermal_current_density(p) * math.exp(-X)
+
+
+def plasma_current(V: float, env: Environment, col: Collector, sunlit: bool = False,
+                   debye: float | None = None) -> float:
+    """Net current [A] from the plasma (and photoemission) into a body at potential V [V]."""
+    debye = debye_length(env) if debye is None else debye
+    total = 0.0
+    for p in env.populations:
+        X = abs(V) / p.temperature
+        attracted = (p.charge_number > 0) == (V < 0)
+        mag = _attracted(p, X, col, debye) if attracted and V != 0 else (
+            _repelled(p, X, col) if V != 0 else col.area * thermal_current_density(p))
+        total += math.copysign(mag, p.charge_number)
+    if sunlit and env.photo_current_density > 0:
+        I0 = env.photo_current_density * math.pi * col.radius**2
+        Xp = V / env.photo_temperature
+        total += I0 if V <= 0 else I0 * (1.0 + Xp) * math.exp(-Xp)
+    return total
+
+
+# -- capacitance ---------------------------------------------------------------------------------
+
+def sphere_capacitance_vacuum(radius: float) -> float:
+    """4 pi eps0 R [F]."""
+    return 4.0 * math.pi * EPSILON_0 * radius
+
+
+def sphere_capacitance_sheath(radius: float, debye: float) -> float:
+    """Sphere inside a Debye sheath, a spherical capacitor R to R + lambda_D (seed 002 Eq. 2.14):
+    ``4 pi eps0 (R || -(R + lambda_D)) = 4 pi eps0 R (1 + R/lambda_D)`` (-> R^2/lambda_D for lambda_D << R)."""
+    return 4.0 * math.pi * EPSILON_0 * radius * (1.0 + radius / debye)
+
+
+# -- environments as data ------------------------------------------------------------------------
+
+def _library_dir() -> Path:
+    return Path(str(resources.files(__package__.rsplit(".", 1)[0]).joinpath("data", "environments")))
+
+
+def environment_names() -> list[str]:
+    return sorted([p.stem for p in _library_dir().glob("*.json")] + ["solar_wind"])
+
+
+def environment_from_dict(data: dict, source: str = "") -> Environment:
+    try:
+        def pops(key, default_mass, charge):
+            return tuple(Population(float(s["density"]), float(s["temperature_eV"]),
+                                    float(s.get("mass", default_mass)), charge) for s in data[key])
+        return Environment(data.get("name", source), pops("electrons", ELECTRON_MASS, -1),
+                           pops("ions", PROTON_MASS, +1), float(data.get("photo_current_density", 0.0)),
+                           float(data.get("photo_temperature_eV", 2.0)), data.get("source", source))
+    except (KeyError, TypeError) as exc:
+        raise ValueError(f"environment {source}: expected 'electrons' and 'ions' lists of "
+                         f"{{'density': ..., 'temperature_eV': ...}} ({exc!r} missing or malformed)") from None
+
+
+def solar_wind(distance_au: float) -> Environment:
+    """Solar wind at d AU, seed 002 §2.2.1 table (protons and electrons, one population each)."""
+    d = float(distance_au)
+    if not (math.isfinite(d) and d > 0):
+        raise ValueError(f"distance_au = {d!r} is invalid: valid range is (0, inf)")
+    n = 5e6 / d**2
+    return Environment(f"solar wind at {d:g} AU", (Population(n, 15.0 / d ** (2 / 3), ELECTRON_MASS, -1),),
+                       (Population(n, 10.0 / d ** (2 / 3), PROTON_MASS, +1),), 5e-6 / d**2, 2.0,
+                       "seed 002 §2.2.1")
+
+
+def load_environment(name_or_path: str, distance_au: float = 1.0) -> Environment:
+    if name_or_path == "solar_wind":
+        return solar_wind(distance_au)
+    lib = _library_dir() / f"{name_or_path}.json"
+    path = lib if lib.is_file() else Path(name_or_path)
+    if not path.is_file():
+        raise ValueError(f"environment = {name_or_path!r} is neither a library environment "
+                         f"({', '.join(environment_names())}) nor a readable file")
+    try:
+        data = json.loads(path.read_text())
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"environment file {path}: invalid JSON ({exc})") from None
+    return environment_from_dict(data, str(path))
