@@ -42,7 +42,7 @@ def time_steps(path, start, h, n_steps):
     real_inputs = [v for v in fmu.md.modelVariables if v.causality == "input" and v.type == "Real"]
     inputs = [v.valueReference for v in real_inputs]
     values = [float(v.start) for v in real_inputs]  # e.g. R_N must stay non-zero for gravity gradient
-    outputs = [v.valueReference for v in fmu.md.modelVariables if v.causality == "output"]
+    outputs = [v.valueReference for v in fmu.md.modelVariables if v.causality == "output" and v.type == "Real"]
     samples = []
     for k in range(n_steps):
         t0 = time.perf_counter()
