@@ -1,4 +1,4 @@
-"""Command line: ``coulombfmu build | info | validate | docs | demo``."""
+"""Command line: ``coulombfmu build | info | validate | docs | analyze | demo``."""
 
 from __future__ import annotations
 
@@ -60,6 +60,73 @@ def cmd_docs(args) -> int:
     return 1 if (args.check and changed) else 0
 
 
+def cmd_analyze_equilibrium(args) -> int:
+    import json
+    import math
+    from .analysis.static_formations import formation_positions, solve_equilibrium
+    P = formation_positions(args.formation, args.separation)
+    eq = solve_equilibrium(P, args.mass, args.mean_motion, equal_magnitude=args.equal_magnitude)
+    if not eq.exists:
+        print(f"{args.formation}: {eq.message}", file=sys.stderr)
+        return 1
+    out = {"formation": args.formation, "mass_kg": args.mass, "separation_m": args.separation,
+           "radius_m": args.radius, "mean_motion_rad_s": args.mean_motion,
+           "solution": "equal magnitude" if args.equal_magnitude else "minimum norm (sum of squared charges)",
+           "charges": eq.charges().tolist(), "reduced_charges": eq.reduced_charges.tolist(),
+           "potentials": eq.potentials(args.radius).tolist(),
+           "normalized_voltages": eq.normalized_voltages(args.mass, args.separation).tolist(),
+           "family_dimension": eq.family_dimension}
+    if args.json:
+        print(json.dumps(out, indent=1))
+        return 0
+    print(f"Static Coulomb formation {args.formation} (seed 001 Eq. 6), {out['solution']}; m = {args.mass:g} kg, "
+          f"L = {args.separation:g} m, r = {args.radius:g} m, n = {args.mean_motion:.6g} rad/s")
+    print(f"{'craft':>6} {'charge [C]':>14} {'k_c q [kV m]':>14} {'potential [kV]':>15} {'normalized':>11}")
+    for i, (q, Q, V, Vn) in enumerate(zip(out["charges"], out["reduced_charges"], out["potentials"],
+                                          out["normalized_voltages"])):
+        label = "0 (combiner)" if i == 0 else str(i)
+        print(f"{label:>6} {q:>14.6e} {Q / 1e3:>14.4f} {V / 1e3:>15.4f} {Vn:>11.3f}")
+    if eq.family_dimension:
+        print(f"(the solutions form a {eq.family_dimension}-parameter family; this is its minimum-norm member)"
+              if not args.equal_magnitude else "")
+    return 0
+
+
+def cmd_analyze_periodic(args) -> int:
+    import json
+    from .analysis.periodic_orbits import InadmissibleOrbit, full_state_orbit, in_plane_orbit
+    try:
+        if args.Az is not None:
+            if args.Bz is None:
+                raise InadmissibleOrbit("--Az needs --Bz (an even integer) for a full-state orbit")
+            orbit = full_state_orbit(args.case, args.Ax, args.Az, args.Bz)
+        else:
+            if args.period is None:
+                raise InadmissibleOrbit("give --period S for an in-plane orbit, or --Az M --Bz N for a full-state one")
+            orbit = in_plane_orbit(args.case, args.Ax, args.period)
+    except InadmissibleOrbit as exc:
+        print(f"inadmissible periodic orbit: {exc}", file=sys.stderr)
+        return 1
+    fl = orbit.floquet()
+    t, phi = orbit.potential_history()
+    out = {"case": args.case, "Ax_m": args.Ax, "theta": orbit.theta, "period_s": orbit.period_s,
+           "Ay_over_Ax": orbit.Ay / orbit.Ax, "potential_history": {"time_s": t.tolist(), "potential_V": phi.tolist()},
+           "floquet_max": fl["max_modulus"], "multipliers": [[float(z.real), float(z.imag)] for z in fl["multipliers"]]}
+    if args.Az is not None:
+        out.update({"Az_m": args.Az, "Bz": args.Bz})
+    if args.json:
+        print(json.dumps(out, indent=1))
+        return 0
+    print(f"Periodic Coulomb formation (seed 004), case {args.case}, A_x = {args.Ax:g} m"
+          + (f", A_z = {args.Az:g} m, B_z = {args.Bz:g}" if args.Az is not None else ""))
+    print(f"  theta = {orbit.theta:.9g}, period = {orbit.period_s:.6g} s ({orbit.period_s / 3600:.5g} h), "
+          f"A_y/A_x = {orbit.Ay / orbit.Ax:.6g}")
+    print(f"  craft-1 potential over one period: {phi.min() / 1e3:.4g} to {phi.max() / 1e3:.4g} kV")
+    print(f"  Floquet |sigma|_max = {fl['max_modulus']:.6g}; multipliers: "
+          + ", ".join(f"{z.real:.4g}{z.imag:+.4g}j" for z in fl["multipliers"]))
+    return 0
+
+
 def cmd_demo(args) -> int:
     from .demo import run_demo
     run_demo(out_dir=Path(args.out))
@@ -82,6 +149,25 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("docs", help="regenerate the README tables from the variable tables")
     p.add_argument("--check", action="store_true", help="only report stale READMEs (exit 1 if any)")
     p.set_defaults(func=cmd_docs)
+    an = sub.add_parser("analyze", help="formation analyses (static equilibria, periodic orbits)")
+    asub = an.add_subparsers(dest="analysis", required=True)
+    p = asub.add_parser("equilibrium", help="static Coulomb formation charges (seed 001 §3)")
+    p.add_argument("--formation", required=True, choices=["3x", "3y", "3z", "5", "7"])
+    p.add_argument("--mass", type=float, default=150.0, help="craft mass [kg] (default 150)")
+    p.add_argument("--separation", type=float, default=10.0, help="combiner-collector distance L [m] (default 10)")
+    p.add_argument("--radius", type=float, default=1.0, help="craft radius for the potentials [m] (default 1)")
+    p.add_argument("--mean-motion", type=float, default=7.2915e-5, help="[rad/s] (default GEO, seed 001)")
+    p.add_argument("--equal-magnitude", action="store_true", help="the equal-|q| solution instead of minimum norm")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_analyze_equilibrium)
+    p = asub.add_parser("periodic", help="periodic two-craft Coulomb formation and its Floquet stability (seed 004)")
+    p.add_argument("--case", required=True, choices=["A", "B"])
+    p.add_argument("--Ax", type=float, required=True, help="amplitude A_x [m]")
+    p.add_argument("--Az", type=float, help="full-state amplitude A_z [m] (with --Bz)")
+    p.add_argument("--Bz", type=float, help="full-state B_z (even integer)")
+    p.add_argument("--period", type=float, help="in-plane relative-orbit period [s]")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_analyze_periodic)
     p = sub.add_parser("demo", help="run the default simulation and write out/demo.png")
     p.add_argument("--out", default="out")
     p.set_defaults(func=cmd_demo)
