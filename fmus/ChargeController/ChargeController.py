@@ -107,7 +107,6 @@ class ChargeController(Fmi2Slave):
                                        tuple(self.vec("eg_ki", 3)), tuple(self.vec("eg_kd", 3)),
                                        p["eg_integral_limit"], p["eg_Q_max"], p["eg_q_max"], p["eg_deadband"])
         self.time = 0.0
-        self.evaluate()
 
     def _eglider_errors(self):
         tgt = np.asarray(self.eg.target)

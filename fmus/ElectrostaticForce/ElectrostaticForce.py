@@ -95,7 +95,6 @@ class ElectrostaticForce(Fmi2Slave):
             self.model = AfmModel(models, p["afm_order"])
         self.shielding = bool(p["debye_shielding"]) and kind != 3
         self.bodies = models
-        self.evaluate()
 
     def _dcms(self) -> list:
         dcms = []

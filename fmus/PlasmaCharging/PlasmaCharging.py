@@ -7,7 +7,7 @@ Equations, sources and limits: README.md beside this file. The physics lives in
 import math
 
 from coulombfmu.constants import ELECTRON_MASS, PROTON_MASS
-from coulombfmu.fmi import Fmi2Slave, Variable, vector
+from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, vector
 from coulombfmu.physics import charging, plasma
 from coulombfmu.physics.plasma import COLLECTION_MODELS
 
@@ -80,8 +80,13 @@ class PlasmaCharging(Fmi2Slave):
         self.emitter = charging.Emitter(p["I_max"], p["P_max"], p["ion_mass"], p["response_time"])
         self.mode = p["mode"]
         self.state = [p["V0"]]
-        env = self._environment()
-        self._publish(self._step_result(env, 0.0))
+        try:
+            self._publish(self._step_result(self._environment(), 0.0))
+        except FmuError as exc:
+            # Masters differ in what inputs hold at initialization (libcosim passes the environment's
+            # not-yet-initialized zeros): report it, start from V0 with no current, check again at doStep.
+            self.warn(f"environment inputs not valid at initialization ({exc}); currents are zero until they are")
+            self._publish(charging.ChargingStep(p["V0"], 0.0, 0.0, False))
 
     def _environment(self) -> plasma.Environment:
         p = self.values

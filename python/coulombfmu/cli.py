@@ -1,4 +1,4 @@
-"""Command line: ``coulombfmu build | info | validate | docs | analyze | demo``."""
+"""Command line: ``coulombfmu build | run | plot | recover | info | validate | docs | analyze | demo``."""
 
 from __future__ import annotations
 
@@ -8,9 +8,43 @@ from pathlib import Path
 
 
 def cmd_build(args) -> int:
-    from .fmi.build import build_all
+    from .fmi.build import build_all, build_systems
     print("Building FMUs:")
     build_all(force=args.force, only=args.only or None)
+    if not args.only:
+        print("Packing SSP systems:")
+        build_systems()
+    return 0
+
+
+def cmd_run(args) -> int:
+    from .cosim.master import SimulationError, run_system
+    from .cosim.ssd import SspError
+    out = Path(args.out) if args.out else None
+    try:
+        res = run_system(Path(args.system), args.stop, args.step, args.algorithm, args.set or [], out,
+                         args.interval)
+    except (SspError, SimulationError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        if out is not None and out.exists():
+            print(f"the results up to the failure are in {out}", file=sys.stderr)
+        return 1
+    print(f"{res.system}: {res.steps} steps in {res.wall_time:.2f} s wall" + (f", results in {out}" if out else ""))
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from .cosim.results import plot
+    png = plot(Path(args.results), args.vars or None, Path(args.out) if args.out else None)
+    print(f"wrote {png}")
+    return 0
+
+
+def cmd_recover(args) -> int:
+    from .cosim.results import recover
+    data = recover(Path(args.results))
+    print(f"{args.results}: recovered {len(data['time'])} samples of {len(data) - 1} variables"
+          + (f", t = {data['time'][0]:.6g} to {data['time'][-1]:.6g} s" if len(data["time"]) else ""))
     return 0
 
 
@@ -42,10 +76,29 @@ def cmd_validate(args) -> int:
     if not path.exists():
         print(f"{path}: no such file", file=sys.stderr)
         return 2
+    if path.suffix in (".ssp", ".ssd"):
+        return _validate_system(path)
     if path.suffix != ".fmu":
-        print(f"{path}: only .fmu files can be validated so far", file=sys.stderr)
+        print(f"{path}: expected an .fmu, .ssp or .ssd file", file=sys.stderr)
         return 2
     problems = validate_fmu(str(path))
+    for p in problems:
+        print(f"{path}: {p}")
+    print(f"{path}: {'valid' if not problems else f'{len(problems)} problem(s)'}")
+    return 0 if not problems else 1
+
+
+def _validate_system(path: Path) -> int:
+    import tempfile
+    from .cosim.master import Master
+    from .cosim.ssd import SspError, open_system, validate_schema
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            system = open_system(path, Path(tmp))
+            problems = validate_schema(system.base_dir / "SystemStructure.ssd")
+            Master(system).close()      # FMUs present, connectors and types match the FMUs
+        except SspError as exc:
+            problems = [str(exc)]
     for p in problems:
         print(f"{path}: {p}")
     print(f"{path}: {'valid' if not problems else f'{len(problems)} problem(s)'}")
@@ -140,10 +193,27 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--force", action="store_true", help="rebuild even if the sources are unchanged")
     p.add_argument("only", nargs="*", help="FMU names to build (default: all)")
     p.set_defaults(func=cmd_build)
+    p = sub.add_parser("run", help="run an SSP system with the FMPy master and record it to MCAP")
+    p.add_argument("system", help="an .ssp file (or an .ssd beside its FMUs)")
+    p.add_argument("--stop", type=float, help="stop time [s] (default: the system's DefaultExperiment)")
+    p.add_argument("--step", type=float, help="communication step [s] (default: the system's annotation)")
+    p.add_argument("--algorithm", default="gauss-seidel", choices=["gauss-seidel", "jacobi"])
+    p.add_argument("--set", action="append", metavar="COMP.VAR=VALUE", help="override a parameter or start value")
+    p.add_argument("--out", help="MCAP file to write (default: none)")
+    p.add_argument("--interval", type=int, default=1, help="record every N-th step (default 1)")
+    p.set_defaults(func=cmd_run)
+    p = sub.add_parser("plot", help="PNG plots of a recorded MCAP file")
+    p.add_argument("results")
+    p.add_argument("--vars", nargs="*", help="component.variable names (default: the first 24)")
+    p.add_argument("--out", help="PNG path (default: beside the MCAP)")
+    p.set_defaults(func=cmd_plot)
+    p = sub.add_parser("recover", help="salvage the complete chunks of an MCAP file whose run was killed")
+    p.add_argument("results")
+    p.set_defaults(func=cmd_recover)
     p = sub.add_parser("info", help="print the variable table of a built FMU")
     p.add_argument("fmu")
     p.set_defaults(func=cmd_info)
-    p = sub.add_parser("validate", help="validate an FMU with fmpy.validation")
+    p = sub.add_parser("validate", help="validate an FMU (fmpy.validation) or an SSP system (schema, FMUs, types)")
     p.add_argument("path")
     p.set_defaults(func=cmd_validate)
     p = sub.add_parser("docs", help="regenerate the README tables from the variable tables")

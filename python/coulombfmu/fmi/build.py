@@ -184,3 +184,22 @@ def build_all(root: Path | None = None, force: bool = False, only: list[str] | N
             continue
         built.append(build_fmu(src, out_dir, force=force, log=log))
     return built
+
+
+def build_systems(root: Path | None = None, log=print) -> list[Path]:
+    """Pack every ssp/<System> with the FMUs it uses into build/ssp/<System>.ssp (when inputs changed)."""
+    from ..cosim.ssd import pack_ssp
+    root = root or project_root()
+    out = []
+    for folder in sorted((root / "ssp").iterdir()) if (root / "ssp").is_dir() else []:
+        if not (folder / "SystemStructure.ssd").is_file():
+            continue
+        target = root / "build" / "ssp" / f"{folder.name}.ssp"
+        inputs = [f for f in folder.rglob("*") if f.is_file()] + list((root / "build" / "fmus").glob("*.fmu"))
+        if target.exists() and all(f.stat().st_mtime <= target.stat().st_mtime for f in inputs):
+            log(f"  {folder.name}.ssp: up to date")
+        else:
+            pack_ssp(folder, root / "build" / "fmus", target)
+            log(f"  {folder.name}.ssp: packed {target}")
+        out.append(target)
+    return out

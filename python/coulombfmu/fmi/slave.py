@@ -15,6 +15,16 @@ exception to fmi2Fatal with only the exception's repr, and a falsy
   ``fmi2Fatal`` and a log line such as
   ``OrbitalPropagator 'craft1': mass = -1.0 kg is invalid: valid range is (0, inf)``.
   The instance cannot be used further; the host process is unaffected.
+- **Outputs in initialization mode**: a getReal after parameters (or inputs)
+  were set in initialization mode computes provisional outputs from them
+  (FMI 2.0 allows reading calculated outputs there), so masters that propagate
+  initial values iteratively (libcosim) see the real initial state; problems
+  are not reported then but at fmi2ExitInitializationMode.
+- **Inputs at initialization** (direct-feedthrough slaves): masters differ in
+  what the inputs hold at fmi2ExitInitializationMode (libcosim, for one, copies
+  not-yet-initialized outputs into them), so input-dependent problems there are
+  logged as warnings and the outputs stay zero until the inputs are valid; only
+  parameters can fail initialization.
 - **Step** (``fmi2DoStep``): a NaN/infinite input, an integrator failure or a
   non-finite result logs the message at fmi2Error level through the FMI
   logger and returns ``fmi2Discard``. The state and outputs stay at their
@@ -80,6 +90,9 @@ class Fmi2Slave(_PythonFmuSlave):
         self.start_time = 0.0
         self._initialized = False
         self._inputs_changed = False
+        self._in_init = False
+        self._provisional = False
+        self._init_dirty = True
 
     # -- registration ---------------------------------------------------------
     def _register(self, var: Variable) -> None:
@@ -142,11 +155,13 @@ class Fmi2Slave(_PythonFmuSlave):
         raise FmuError(f"{self.label}: {message}")
 
     def warn(self, message: str) -> None:
-        self.log(f"{self.label}: {message}", Fmi2Status.warning)
+        if not self._provisional:
+            self.log(f"{self.label}: {message}", Fmi2Status.warning)
 
     # -- to be implemented by subclasses ------------------------------------------
     def initialize(self) -> None:
-        """Set up the state from validated parameters and compute the initial outputs."""
+        """Set up the state from validated parameters and compute the initial outputs
+        (direct-feedthrough slaves: only set up; the base then calls :meth:`evaluate`)."""
         raise NotImplementedError
 
     def evaluate(self) -> None:
@@ -174,21 +189,72 @@ class Fmi2Slave(_PythonFmuSlave):
         except Exception as exc:  # a bug or an unforeseen numerical failure: say where
             raise FmuError(f"{self.label}: initialization failed: {type(exc).__name__}: {exc}\n"
                            f"{traceback.format_exc(limit=4)}") from exc
-        self._check_outputs("initialization")
         self._initialized = True
-        self._inputs_changed = False
+        self._in_init = False
+        if self.direct_feedthrough:
+            self._refresh_outputs(Fmi2Status.warning, "at initialization")
+        else:
+            self._check_outputs("initialization")
+            self._inputs_changed = False
+
+    def enter_initialization_mode(self):
+        self._in_init = True
+        self._init_dirty = True
+
+    def _changed(self):
+        self._inputs_changed = True
+        if self._in_init:
+            self._init_dirty = True
 
     def set_real(self, vrs, values):
         super().set_real(vrs, values)
-        self._inputs_changed = True
+        self._changed()
+
+    def set_integer(self, vrs, values):
+        super().set_integer(vrs, values)
+        self._changed()
+
+    def set_boolean(self, vrs, values):
+        super().set_boolean(vrs, values)
+        self._changed()
+
+    def set_string(self, vrs, values):
+        super().set_string(vrs, values)
+        self._changed()
+
+    def _provisional_outputs(self) -> None:
+        """Initialization mode: outputs from the parameters and inputs set so far (errors come at exit)."""
+        if not self._init_dirty:
+            return
+        self._init_dirty = False
+        saved_values, saved_state = dict(self.values), self.state
+        self._provisional = True
+        try:
+            if any(v.check(self.values[v.name]) for v in self._parameters):
+                return
+            self.initialize()
+            if self.direct_feedthrough:
+                self.evaluate()
+            bad = [v for v in type(self).variables if v.causality == "output" and v.type == "Real"
+                   and not math.isfinite(self.values[v.name])]
+            if bad:
+                raise FmuError("non-finite")
+        except Exception:
+            outputs = {v.name for v in type(self).variables if v.causality == "output"}
+            self.values = {k: (saved_values[k] if k in outputs else v) for k, v in self.values.items()}
+            self.state = saved_state
+        finally:
+            self._provisional = False
 
     def get_real(self, vrs):
-        if self.direct_feedthrough and self._initialized and self._inputs_changed:
+        if self._in_init and not self._initialized:
+            self._provisional_outputs()
+        elif self.direct_feedthrough and self._initialized and self._inputs_changed:
             self._refresh_outputs()
         return super().get_real(vrs)
 
-    def _refresh_outputs(self) -> bool:
-        """Recompute algebraic outputs; on failure log it and keep the last valid outputs."""
+    def _refresh_outputs(self, level=Fmi2Status.error, when: str = "") -> bool:
+        """Recompute algebraic outputs; on failure log it (at ``level``) and keep the last valid outputs."""
         bad = [f"{n} = {self.values[n]!r}" for n in self._real_inputs if not math.isfinite(self.values[n])]
         saved = dict(self.values)
         try:
@@ -199,8 +265,8 @@ class Fmi2Slave(_PythonFmuSlave):
         except Exception as exc:
             self.values = saved
             detail = str(exc) if isinstance(exc, FmuError) else f"{type(exc).__name__}: {exc}"
-            self.log(f"{self.label}: outputs not updated: {detail}; the last valid outputs are kept",
-                     Fmi2Status.error)
+            self.log(f"{self.label}: outputs not updated{(' ' + when) if when else ''}: {detail}; "
+                     "the last valid outputs are kept", level)
             return False
         self._inputs_changed = False
         return True

@@ -100,10 +100,40 @@ def charging_rhs(V: float, env: Environment, col: Collector, C: float, em: Emitt
     return (Ip + Ib) / C, Ib, sat
 
 
+#: points of the exponential path checked against the emitter limits before taking it
+EXPONENTIAL_PATH_SAMPLES = 24
+
+
+def _exponential_step(V0: float, h: float, env, col, C, em, V_cmd, sunlit, debye) -> float | None:
+    """Exact step of the unsaturated potential loop, or None if the emitter would saturate on the way.
+
+    Unsaturated, ``I_beam = -I_plasma + C (V_cmd - V)/tau`` makes ``dV/dt = (V_cmd - V)/tau``:
+    ``V(h) = V_cmd + (V0 - V_cmd) exp(-h/tau)``. The path runs monotonically from V0 toward
+    V_cmd; the wanted beam is checked against the limits at EXPONENTIAL_PATH_SAMPLES points of it.
+    """
+    decay = math.exp(-h / em.response_time)
+    V_end = V_cmd + (V0 - V_cmd) * decay
+    for s in np.linspace(0.0, 1.0, EXPONENTIAL_PATH_SAMPLES):
+        V = V0 + s * (V_end - V0)
+        wanted = -plasma_current(V, env, col, sunlit, debye) + C * (V_cmd - V) / em.response_time
+        if abs(wanted) > beam_limit(V, em) * (1.0 - 1e-9):
+            return None
+    return V_end
+
+
 def propagate_potential(V0: float, h: float, env: Environment, col: Collector, C: float, em: Emitter,
                         mode: int, command: float, sunlit: bool, debye: float,
                         rtol: float = 1e-10, atol: float = 1e-7) -> ChargingStep:
-    """Potential after h [s] from V0 with constant environment and command (implicit Radau)."""
+    """Potential after h [s] from V0 with constant environment and command.
+
+    The potential-command loop within the emitter limits is integrated exactly
+    (exponential); everything else with the implicit, error-controlled Radau method.
+    """
+    if mode == 2:
+        V = _exponential_step(V0, h, env, col, C, em, command, sunlit, debye)
+        if V is not None:
+            _, Ib, sat = charging_rhs(V, env, col, C, em, mode, command, sunlit, debye)
+            return ChargingStep(V, plasma_current(V, env, col, sunlit, debye), Ib, sat)
     fun = lambda t, y: [charging_rhs(y[0], env, col, C, em, mode, command, sunlit, debye)[0]]
     sol = solve_ivp(fun, (0.0, h), [V0], method="Radau", rtol=rtol, atol=atol)
     if not sol.success:

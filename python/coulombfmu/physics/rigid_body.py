@@ -23,7 +23,11 @@ from .rotations import quaternion_rate
 
 def angular_acceleration(J: np.ndarray, J_inv: np.ndarray, omega: np.ndarray, torque: np.ndarray) -> np.ndarray:
     """w' [rad/s^2] from Euler's equation (seed 002 Eq. 4.22)."""
-    return J_inv @ (torque - np.cross(omega, J @ omega))
+    h = J @ omega
+    w = omega
+    # w x (J w), written out: numpy.cross costs ~50x more on 3-vectors and this runs in the RHS
+    gyro = np.array([w[1] * h[2] - w[2] * h[1], w[2] * h[0] - w[0] * h[2], w[0] * h[1] - w[1] * h[0]])
+    return J_inv @ (torque - gyro)
 
 
 def attitude_rhs(q: np.ndarray, omega: np.ndarray, J: np.ndarray, J_inv: np.ndarray,

@@ -1,0 +1,110 @@
+"""Reading recorded MCAP files back: :func:`load`, :func:`recover` and :func:`plot`."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+
+def _decode_stream(records):
+    """Collect component messages from MCAP records; returns {comp: (names, [(t_ns, values)])}."""
+    from mcap.records import Channel, Message, Schema
+    from .recorder import message_class
+    schemas, channels, classes, data = {}, {}, {}, {}
+    for rec in records:
+        if isinstance(rec, Schema):
+            schemas[rec.id] = rec
+        elif isinstance(rec, Channel):
+            channels[rec.id] = rec
+        elif isinstance(rec, Message):
+            ch = channels.get(rec.channel_id)
+            if ch is None or "variables" not in ch.metadata:
+                continue           # e.g. /tf
+            comp = ch.topic.lstrip("/")
+            if comp not in classes:
+                sch = schemas[ch.schema_id]
+                classes[comp] = (message_class(sch.data, sch.name), json.loads(ch.metadata["variables"]))
+            cls, names = classes[comp]
+            msg = cls.FromString(rec.data)
+            fields = [f.name for f in cls.DESCRIPTOR.fields][1:]
+            data.setdefault(comp, (names, []))[1].append((rec.log_time, [getattr(msg, f) for f in fields]))
+    return data
+
+
+def _to_arrays(data) -> dict[str, np.ndarray]:
+    out: dict[str, np.ndarray] = {}
+    times = None
+    for comp, (names, rows) in data.items():
+        rows.sort(key=lambda r: r[0])
+        t = np.array([r[0] for r in rows], dtype=np.int64)
+        vals = np.array([r[1] for r in rows], dtype=float).reshape(len(rows), len(names))
+        if times is None or len(t) < len(times):
+            times = t
+        for i, n in enumerate(names):
+            out[f"{comp}.{n}"] = vals[:, i]
+    n = len(times) if times is not None else 0
+    out = {k: v[:n] for k, v in out.items()}            # a truncated file may end mid-step
+    out["time"] = (times.astype(float) / 1e9) if times is not None else np.zeros(0)
+    return out
+
+
+def load(path) -> dict[str, np.ndarray]:
+    """``{"<component>.<variable>": array, "time": array}`` from a recorded MCAP file.
+
+    A file without a footer (a run that was killed) is read by :func:`recover` instead.
+    """
+    from mcap.reader import make_reader
+    path = Path(path)
+    try:
+        with open(path, "rb") as f:
+            reader = make_reader(f)
+            records = []
+            for schema, channel, message in reader.iter_messages():
+                records += [schema, channel, message]
+            return _to_arrays(_decode_stream(records))
+    except Exception:
+        return recover(path)
+
+
+def recover(path) -> dict[str, np.ndarray]:
+    """Salvage every complete record (and chunk) of an MCAP file that was not finished."""
+    from mcap.stream_reader import StreamReader
+    collected = []
+    with open(path, "rb") as f:
+        try:
+            for rec in StreamReader(f).records:
+                collected.append(rec)
+        except Exception:
+            pass                       # the truncated tail: keep what was complete
+    return _to_arrays(_decode_stream(collected))
+
+
+def plot(path, variables: list[str] | None = None, out: Path | None = None) -> Path:
+    """PNG of the recorded variables (all outputs of up to 4 components when none are given)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    data = load(path)
+    t = data["time"]
+    names = variables or [k for k in data if k != "time"][:24]
+    missing = [n for n in names if n not in data]
+    if missing:
+        raise KeyError(f"{path} has no recorded variable(s) {missing}")
+    groups: dict[str, list[str]] = {}
+    for n in names:
+        groups.setdefault(n.split(".", 1)[0], []).append(n)
+    fig, axes = plt.subplots(len(groups), 1, figsize=(10, 2.6 * len(groups)), sharex=True, squeeze=False)
+    for ax, (comp, vs) in zip(axes[:, 0], groups.items()):
+        for v in vs:
+            ax.plot(t / 3600.0, data[v], label=v.split(".", 1)[1])
+        ax.set_title(comp)
+        ax.legend(fontsize=7, ncol=3)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("time [h]")
+    fig.tight_layout()
+    out = Path(out) if out else Path(path).with_suffix(".png")
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+    return out

@@ -1,0 +1,295 @@
+"""SSP 1.0 system structure: the in-memory model, the reader, the writer and the packer.
+
+Only the part of SSP 1.0 these systems use is supported, and anything else is
+rejected with the file, the element and the reason: one ``ssd:System`` of
+``ssd:Component`` elements (FMUs, ``application/x-fmu-sharedlibrary``) with
+typed ``ssd:Connector`` lists, ``ssd:ParameterBindings`` to ``.ssv`` files or
+inline ``ssd:ParameterValues``, ``ssd:Connections`` (no transformations), and
+a ``ssd:DefaultExperiment`` whose step size comes from the OSP annotation
+``osp:FixedStepAlgorithm baseStepSize`` (also what libcosim requires).
+
+Files are written with the literal ``ssd:``, ``ssc:``, ``ssv:`` prefixes,
+``.ssv`` files under ``resources/`` and a typed connector on every used port,
+which libcosim needs; they validate against the SSP 1.0 schema shipped with FMPy.
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from lxml import etree
+
+NS = {
+    "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+    "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+    "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+    "osp": "https://opensimulationplatform.com/SSP/OSPAnnotations",
+}
+TYPES = ("Real", "Integer", "Boolean", "String")
+
+
+class SspError(ValueError):
+    """A malformed or unsupported system structure: the message names file, element and problem."""
+
+
+@dataclass
+class Component:
+    name: str
+    source: str                                   # path relative to the .ssd, e.g. resources/X.fmu
+    connectors: dict[str, tuple[str, str]] = field(default_factory=dict)   # name -> (kind, type)
+    parameters: dict[str, tuple[str, object]] = field(default_factory=dict)  # name -> (type, value)
+
+    @property
+    def fmu_name(self) -> str:
+        return Path(self.source).stem
+
+
+@dataclass(frozen=True)
+class Connection:
+    start_element: str
+    start_connector: str
+    end_element: str
+    end_connector: str
+
+
+@dataclass
+class System:
+    name: str
+    components: dict[str, Component]
+    connections: list[Connection]
+    start_time: float = 0.0
+    stop_time: float = 1.0
+    step_size: float = 1.0
+    description: str = ""
+    base_dir: Path | None = None                 # where relative sources resolve
+
+    def fmu_path(self, comp: Component) -> Path:
+        return (self.base_dir or Path(".")) / comp.source
+
+
+# -- reading -----------------------------------------------------------------------------------
+
+def _value(type_: str, text: str, where: str):
+    try:
+        if type_ == "Real":
+            return float(text)
+        if type_ == "Integer":
+            return int(text)
+        if type_ == "Boolean":
+            if text.lower() not in ("true", "false", "1", "0"):
+                raise ValueError(text)
+            return text.lower() in ("true", "1")
+        return text
+    except ValueError:
+        raise SspError(f"{where}: value {text!r} is not a valid {type_}") from None
+
+
+def _parameter_set(node, where: str) -> dict[str, tuple[str, object]]:
+    params = {}
+    ps = node.find("ssv:Parameters", NS)
+    if ps is None:
+        raise SspError(f"{where}: ssv:ParameterSet has no ssv:Parameters element")
+    for p in ps.findall("ssv:Parameter", NS):
+        name = p.get("name")
+        typed = [c for c in p if etree.QName(c).localname in TYPES]
+        if not name or len(typed) != 1:
+            raise SspError(f"{where}: ssv:Parameter {name!r} needs a name and exactly one of {TYPES}")
+        t = etree.QName(typed[0]).localname
+        params[name] = (t, _value(t, typed[0].get("value", ""), f"{where}: parameter {name!r}"))
+    return params
+
+
+def read_ssd(path: Path) -> System:
+    path = Path(path)
+    try:
+        root = etree.parse(str(path)).getroot()
+    except (OSError, etree.XMLSyntaxError) as exc:
+        raise SspError(f"{path}: cannot read the system structure: {exc}") from None
+    where = str(path)
+    if etree.QName(root).localname != "SystemStructureDescription":
+        raise SspError(f"{where}: root element is {root.tag!r}, expected ssd:SystemStructureDescription")
+    systems = root.findall("ssd:System", NS)
+    if len(systems) != 1:
+        raise SspError(f"{where}: expected one ssd:System, found {len(systems)}")
+    sysel = systems[0]
+    comps: dict[str, Component] = {}
+    elements = sysel.find("ssd:Elements", NS)
+    for el in (list(elements) if elements is not None else []):
+        tag = etree.QName(el).localname
+        if tag != "Component":
+            raise SspError(f"{where}: element ssd:{tag} {el.get('name')!r} is not supported (only FMU components)")
+        name, source = el.get("name"), el.get("source")
+        if not name or not source:
+            raise SspError(f"{where}: ssd:Component needs name and source attributes")
+        if el.get("type", "application/x-fmu-sharedlibrary") != "application/x-fmu-sharedlibrary":
+            raise SspError(f"{where}: component {name!r} has type {el.get('type')!r}: only FMUs are supported")
+        comp = Component(name, source)
+        cons = el.find("ssd:Connectors", NS)
+        for c in (cons.findall("ssd:Connector", NS) if cons is not None else []):
+            typed = [t for t in c if etree.QName(t).localname in TYPES]
+            if len(typed) != 1:
+                raise SspError(f"{where}: connector {name}.{c.get('name')} needs exactly one ssc type element "
+                               f"({', '.join('ssc:' + t for t in TYPES)})")
+            comp.connectors[c.get("name")] = (c.get("kind"), etree.QName(typed[0]).localname)
+        pb = el.find("ssd:ParameterBindings", NS)
+        for binding in (pb.findall("ssd:ParameterBinding", NS) if pb is not None else []):
+            src = binding.get("source")
+            if src:
+                ssv = path.parent / src
+                try:
+                    ssv_root = etree.parse(str(ssv)).getroot()
+                except (OSError, etree.XMLSyntaxError) as exc:
+                    raise SspError(f"{where}: component {name!r} parameter binding {src!r}: {exc}") from None
+                comp.parameters.update(_parameter_set(ssv_root, str(ssv)))
+            else:
+                pv = binding.find("ssd:ParameterValues/ssv:ParameterSet", NS)
+                if pv is None:
+                    raise SspError(f"{where}: component {name!r}: ssd:ParameterBinding without source or values")
+                comp.parameters.update(_parameter_set(pv, f"{where}: component {name!r}"))
+        if name in comps:
+            raise SspError(f"{where}: two components are named {name!r}")
+        comps[name] = comp
+    conns = []
+    cel = sysel.find("ssd:Connections", NS)
+    for c in (cel.findall("ssd:Connection", NS) if cel is not None else []):
+        if len(c):
+            raise SspError(f"{where}: connection {c.get('startElement')}.{c.get('startConnector')} -> "
+                           f"{c.get('endElement')}.{c.get('endConnector')}: transformations are not supported")
+        conn = Connection(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
+        for elem, con, role in ((conn.start_element, conn.start_connector, "start"),
+                                (conn.end_element, conn.end_connector, "end")):
+            if elem not in comps:
+                raise SspError(f"{where}: connection {role} element {elem!r} is not a component of the system")
+            if con not in comps[elem].connectors:
+                raise SspError(f"{where}: connection {role} connector {elem}.{con} is not declared in ssd:Connectors")
+        ks, ts = comps[conn.start_element].connectors[conn.start_connector]
+        ke, te = comps[conn.end_element].connectors[conn.end_connector]
+        if ts != te:
+            raise SspError(f"{where}: connection {conn.start_element}.{conn.start_connector} ({ts}) -> "
+                           f"{conn.end_element}.{conn.end_connector} ({te}): type mismatch")
+        if ks not in ("output",) or ke not in ("input",):
+            raise SspError(f"{where}: connection {conn.start_element}.{conn.start_connector} -> "
+                           f"{conn.end_element}.{conn.end_connector} must go from an output to an input "
+                           f"(kinds {ks!r} -> {ke!r})")
+        conns.append(conn)
+    start, stop, step = 0.0, 1.0, None
+    de = root.find("ssd:DefaultExperiment", NS)
+    if de is not None:
+        start = float(de.get("startTime", 0.0))
+        stop = float(de.get("stopTime", 1.0))
+        fsa = de.find("ssd:Annotations/ssc:Annotation/osp:Algorithm/osp:FixedStepAlgorithm", NS)
+        if fsa is not None and fsa.get("baseStepSize"):
+            step = float(fsa.get("baseStepSize"))
+    if step is None:
+        raise SspError(f"{where}: ssd:DefaultExperiment needs an osp:FixedStepAlgorithm baseStepSize annotation "
+                       "(the communication step)")
+    return System(sysel.get("name") or root.get("name"), comps, conns, start, stop, step,
+                  sysel.get("description", ""), path.parent)
+
+
+def open_system(path: Path, workdir: Path | None = None) -> System:
+    """An .ssp archive (extracted into ``workdir`` or a temporary folder) or an .ssd beside its resources."""
+    path = Path(path)
+    if not path.exists():
+        raise SspError(f"{path}: no such file")
+    if path.suffix == ".ssp":
+        target = Path(workdir or tempfile.mkdtemp(prefix="coulombfmu_ssp_"))
+        try:
+            with zipfile.ZipFile(path) as z:
+                z.extractall(target)
+        except zipfile.BadZipFile as exc:
+            raise SspError(f"{path}: not an SSP archive ({exc})") from None
+        ssd = target / "SystemStructure.ssd"
+        if not ssd.exists():
+            raise SspError(f"{path}: the archive has no SystemStructure.ssd at its root")
+        return read_ssd(ssd)
+    return read_ssd(path)
+
+
+def validate_schema(path: Path) -> list[str]:
+    """Problems found by the SSP 1.0 schema that FMPy ships (empty when valid)."""
+    import fmpy
+    schema_dir = Path(fmpy.__file__).parent / "ssp" / "schema"
+    schema = etree.XMLSchema(etree.parse(str(schema_dir / "SystemStructureDescription.xsd")))
+    doc = etree.parse(str(path))
+    return [] if schema.validate(doc) else [str(e) for e in schema.error_log]
+
+
+# -- writing -----------------------------------------------------------------------------------
+
+def _q(prefix: str, tag: str) -> str:
+    return f"{{{NS[prefix]}}}{tag}"
+
+
+def _fmt(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    return repr(v) if isinstance(v, float) else str(v)
+
+
+def write_ssd(system: System, folder: Path) -> list[Path]:
+    """Write SystemStructure.ssd and resources/<component>.ssv into ``folder``; returns the files."""
+    folder = Path(folder)
+    (folder / "resources").mkdir(parents=True, exist_ok=True)
+    nsmap = {k: NS[k] for k in ("ssd", "ssc", "ssv", "osp")}
+    root = etree.Element(_q("ssd", "SystemStructureDescription"), nsmap=nsmap, version="1.0", name=system.name)
+    sysel = etree.SubElement(root, _q("ssd", "System"), name=system.name)
+    if system.description:
+        sysel.set("description", system.description)
+    elements = etree.SubElement(sysel, _q("ssd", "Elements"))
+    files = [folder / "SystemStructure.ssd"]
+    for comp in system.components.values():
+        el = etree.SubElement(elements, _q("ssd", "Component"), name=comp.name, source=comp.source,
+                              type="application/x-fmu-sharedlibrary")
+        cons = etree.SubElement(el, _q("ssd", "Connectors"))
+        for cname, (kind, t) in comp.connectors.items():
+            c = etree.SubElement(cons, _q("ssd", "Connector"), name=cname, kind=kind)
+            etree.SubElement(c, _q("ssc", t))
+        if comp.parameters:
+            pb = etree.SubElement(el, _q("ssd", "ParameterBindings"))
+            ssv_name = f"resources/{comp.name}.ssv"
+            etree.SubElement(pb, _q("ssd", "ParameterBinding"), source=ssv_name)
+            ps = etree.Element(_q("ssv", "ParameterSet"), nsmap={"ssv": NS["ssv"]}, version="1.0",
+                               name=f"{comp.name} parameters")
+            params = etree.SubElement(ps, _q("ssv", "Parameters"))
+            for pname, (t, v) in comp.parameters.items():
+                p = etree.SubElement(params, _q("ssv", "Parameter"), name=pname)
+                etree.SubElement(p, _q("ssv", t), value=_fmt(v))
+            ssv_path = folder / ssv_name
+            ssv_path.write_bytes(etree.tostring(ps, pretty_print=True, xml_declaration=True, encoding="UTF-8"))
+            files.append(ssv_path)
+    if system.connections:
+        cel = etree.SubElement(sysel, _q("ssd", "Connections"))
+        for c in system.connections:
+            etree.SubElement(cel, _q("ssd", "Connection"), startElement=c.start_element,
+                             startConnector=c.start_connector, endElement=c.end_element, endConnector=c.end_connector)
+    de = etree.SubElement(root, _q("ssd", "DefaultExperiment"), startTime=_fmt(float(system.start_time)),
+                          stopTime=_fmt(float(system.stop_time)))
+    ann = etree.SubElement(etree.SubElement(de, _q("ssd", "Annotations")), _q("ssc", "Annotation"),
+                           type="com.opensimulationplatform")
+    etree.SubElement(etree.SubElement(ann, _q("osp", "Algorithm")), _q("osp", "FixedStepAlgorithm"),
+                     baseStepSize=_fmt(float(system.step_size)))
+    files[0].write_bytes(etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="UTF-8"))
+    return files
+
+
+def pack_ssp(system_dir: Path, fmu_dir: Path, out: Path) -> Path:
+    """Zip an ssp/<System> folder and the FMUs its components use into ``out`` (SSP 1.0 layout)."""
+    system = read_ssd(Path(system_dir) / "SystemStructure.ssd")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_suffix(".ssp.part")
+    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+        for f in sorted(Path(system_dir).rglob("*")):
+            if f.is_file() and f.suffix in (".ssd", ".ssv", ".md"):
+                z.write(f, f.relative_to(system_dir))
+        for source in sorted({c.source for c in system.components.values()}):
+            fmu = Path(fmu_dir) / Path(source).name
+            if not fmu.exists():
+                raise SspError(f"{system_dir}: component source {source!r} needs {fmu}, which was not built")
+            z.write(fmu, source)
+    tmp.replace(out)
+    return out
