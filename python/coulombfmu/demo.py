@@ -1,84 +1,70 @@
-"""``./run demo`` (for now): a one-day CW relative orbit of one craft.
+"""``./run demo``: the TwoCraftTether system for one day.
 
-Loads the built OrbitalPropagator FMU through FMPy as any importer would,
-flies the bounded 2:1 relative ellipse (y0' = -2 n x0) for one day at a 60 s
-communication step, compares every sample with the closed-form CW solution,
-prints a summary and writes a PNG plot.
+Runs ``build/ssp/TwoCraftTether.ssp`` with the FMPy master (Gauss-Seidel,
+10 s steps) and records everything to ``out/demo.mcap`` (open it in Foxglove:
+one topic per component, the formation on ``/tf``), then plots the separation,
+the potentials and the beam power to ``out/demo.png`` and prints the final
+separation error and the beam power.
 """
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
 
-from .constants import MU_EARTH, R_GEO
+from .cosim.master import run_system
+from .cosim.results import load
 from .fmi.build import project_root
-from .fmutools import LoadedFmu
-from .physics import cw
-
-R_NAMES = [f"r[{i}]" for i in (1, 2, 3)]
-V_NAMES = [f"v[{i}]" for i in (1, 2, 3)]
 
 
-def run_demo(out_dir: Path, fmu_path: Path | None = None, x0: float = 25.0, z0: float = 5.0,
-             step: float = 60.0, duration: float = 86400.0) -> dict:
-    fmu_path = fmu_path or project_root() / "build" / "fmus" / "OrbitalPropagator.fmu"
-    n = math.sqrt(MU_EARTH / R_GEO**3)
-    X0 = cw.bounded_ellipse_state(x0, n)
-    X0[2] = z0
-    fmu = LoadedFmu(fmu_path, "craft1")
-    start = {"model": 1, "mass": 150.0, "mean_motion": n}
-    start.update({f"r0[{i + 1}]": X0[i] for i in range(3)})
-    start.update({f"v0[{i + 1}]": X0[3 + i] for i in range(3)})
-    fmu.initialize(start)
-    steps = int(round(duration / step))
-    t = np.arange(steps + 1) * step
-    X = np.empty((steps + 1, 6))
-    X[0] = fmu.get(R_NAMES + V_NAMES)
-    for k in range(steps):
-        fmu.step(k * step, step)
-        X[k + 1] = fmu.get(R_NAMES + V_NAMES)
-    fmu.close()
-    exact = np.array([cw.propagate(X0, n, tk) for tk in t])
-    pos_err = float(np.max(np.linalg.norm(X[:, :3] - exact[:, :3], axis=1)))
-    summary = {
-        "period_h": 2 * math.pi / n / 3600,
-        "max_radial_m": float(np.max(np.abs(X[:, 0]))),
-        "max_along_track_m": float(np.max(np.abs(X[:, 1]))),
-        "max_error_vs_closed_form_m": pos_err,
-    }
-    print(f"One-day CW relative orbit of one craft at GEO (OrbitalPropagator model 1, {step:g} s steps)")
-    print(f"  initial state   r0 = {X0[:3].round(6).tolist()} m, v0 = {X0[3:].round(9).tolist()} m/s")
-    print(f"  final state     r  = {X[-1, :3].round(6).tolist()} m")
-    print(f"  orbit period    {summary['period_h']:.4f} h (sidereal day)")
-    print(f"  ellipse         radial +/-{summary['max_radial_m']:.3f} m, "
-          f"along-track +/-{summary['max_along_track_m']:.3f} m (2:1)")
-    print(f"  max |r - r_CW closed form| over the day = {pos_err:.3e} m")
+def run_demo(out_dir: Path, ssp: Path | None = None, stop: float | None = None, step: float | None = None) -> dict:
+    ssp = ssp or project_root() / "build" / "ssp" / "TwoCraftTether.ssp"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    mcap_path = out_dir / "demo.mcap"
+    res = run_system(ssp, stop=stop, step=step, out=mcap_path)
+    d = load(mcap_path)
+    t = d["time"]
+    r1 = np.column_stack([d[f"craft1.r[{i}]"] for i in (1, 2, 3)])
+    r2 = np.column_stack([d[f"craft2.r[{i}]"] for i in (1, 2, 3)])
+    sep = np.linalg.norm(r2 - r1, axis=1)
+    err = sep - 25.0
+    P = d["chg1.P_beam"] + d["chg2.P_beam"]
+    settled = t >= t[-1] / 4
+    summary = {"final_separation_error_m": float(err[-1]), "max_error_after_first_quarter_m": float(np.max(np.abs(err[settled]))),
+               "beam_power_W": float(P[-1]), "V1_kV": float(d["chg1.V"][-1] / 1e3), "V2_kV": float(d["chg2.V"][-1] / 1e3),
+               "wall_s": res.wall_time, "steps": res.steps}
+    print(f"TwoCraftTether: 25 m radial Coulomb tether at GEO, {res.steps} steps of {t[1] - t[0]:g} s "
+          f"({t[-1] / 3600:.4g} h) in {res.wall_time:.1f} s")
+    print(f"  initial separation error   {err[0] * 100:+.3f} cm")
+    print(f"  final separation error     {err[-1] * 1000:+.4f} mm "
+          f"(max |error| over the last three quarters {summary['max_error_after_first_quarter_m'] * 1000:.3f} mm)")
+    print(f"  craft potentials           {summary['V1_kV']:+.3f} kV, {summary['V2_kV']:+.3f} kV (limit 50 kV)")
+    print(f"  beam power (both craft)    {summary['beam_power_W']:.3f} W")
+    print(f"  results                    {mcap_path} (Foxglove: topics per component, poses on /tf)")
 
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    out_dir.mkdir(parents=True, exist_ok=True)
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.5))
-    ax1.plot(X[:, 1], X[:, 0], label="FMU (model 1)")
-    ax1.plot(exact[::30, 1], exact[::30, 0], "k.", ms=3, label="closed-form CW")
-    ax1.set_xlabel("along-track y [m]")
-    ax1.set_ylabel("radial x [m]")
-    ax1.set_aspect("equal")
-    ax1.legend(loc="center")
-    ax1.set_title("Relative orbit in the Hill frame")
-    for i, lab in enumerate(("x radial", "y along-track", "z normal")):
-        ax2.plot(t / 3600, X[:, i], label=lab)
-    ax2.set_xlabel("time [h]")
-    ax2.set_ylabel("position in H [m]")
-    ax2.legend()
-    ax2.set_title("Components versus time")
-    fig.suptitle("coulombfmu demo: bounded CW ellipse at GEO, one day")
+    fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
+    h = t / 3600
+    axes[0].plot(h, err * 100)
+    axes[0].axhline(1.0, color="gray", ls=":")
+    axes[0].axhline(-1.0, color="gray", ls=":")
+    axes[0].set_ylabel("separation - 25 m [cm]")
+    axes[0].set_title("TwoCraftTether: separation feedback (ChargeController law 3) from a 10 cm offset")
+    axes[1].plot(h, d["chg1.V"] / 1e3, label="craft 1")
+    axes[1].plot(h, d["chg2.V"] / 1e3, label="craft 2")
+    axes[1].set_ylabel("potential [kV]")
+    axes[1].legend()
+    axes[2].plot(h, P)
+    axes[2].set_ylabel("beam power, both craft [W]")
+    axes[2].set_xlabel("time [h]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
     fig.tight_layout()
     png = out_dir / "demo.png"
     fig.savefig(png, dpi=110)
     plt.close(fig)
-    print(f"  plot            {png}")
+    print(f"  plot                       {png}")
     return summary

@@ -6,6 +6,7 @@ drive the FMUs the same way (``fmpy.fmi2.FMU2Slave``, batched get/set).
 
 from __future__ import annotations
 
+import re
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -47,7 +48,10 @@ class LoadedFmu:
         self.slave.instantiate(loggingOn=True, callbacks=self._callbacks)
 
     def messages(self, min_status: int = 0) -> str:
-        return "\n".join(f"[{STATUS_NAMES.get(s, s)}] {m}" for s, m in self.log if s >= min_status)
+        """The FMU's log, without pythonfmu's wrapper preamble ("Fatal py exception encountered: ...")."""
+        def clean(m: str) -> str:
+            return re.sub(r"^Fatal py exception encountered: \[\w+\] PyObject_CallMethod\n", "", m)
+        return "\n".join(f"[{STATUS_NAMES.get(s, s)}] {clean(m)}" for s, m in self.log if s >= min_status)
 
     fatal: bool = False
 
