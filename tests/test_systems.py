@@ -16,7 +16,7 @@ from scipy.integrate import solve_ivp
 
 from coulombfmu.analysis import charge_control as cc
 from coulombfmu.analysis.static_formations import OMEGA_GEO_SEED001, formation_positions, solve_equilibrium
-from coulombfmu.cosim import load
+from coulombfmu.cosim import load, references
 from coulombfmu.cosim.master import Master, SimulationError, run_system
 from coulombfmu.cosim.results import recover
 from coulombfmu.cosim.ssd import SspError, open_system, read_ssd, validate_schema
@@ -66,31 +66,9 @@ def test_libcosim_gives_the_same_trajectories(ssp_paths, name):
     assert out["compared"] > 100 and out["worst"] <= 1e-9, out
 
 
-def tether_reference(t_end, L0=25.1):
-    """TwoCraftTether as one ODE (rtol 1e-12) from the same physics: CW for both craft, the law-3 charge
-    product split into +/-V (PlasmaCharging tracks V_cmd with a 1 ms time constant: taken as exact),
-    q = R V / k_c, shielded point-charge force with the average-GEO Debye length."""
-    lam = plasma.debye_length(plasma.load_environment("geo_average"))
-    A, B = cw.system_matrices(N_GEO)
-    g = cc.TetherGains(25.0)
-
-    def rhs(t, y):
-        r1, v1, r2, v2 = y[0:3], y[3:6], y[6:9], y[9:12]
-        V1, V2, _, _ = cc.tether_potentials(r1, v1, r2, v2, 150.0, 150.0, 1.0, 1.0, N_GEO, lam, g, 50e3)
-        F = es.point_charge_forces(np.array([r1, r2]), es.sphere_charge(np.array([V1, V2]), 1.0), lam)
-        d1 = A @ y[0:6] + B @ (F[0] / 150.0)
-        d2 = A @ y[6:12] + B @ (F[1] / 150.0)
-        return np.concatenate((d1, d2))
-
-    y0 = np.zeros(12)
-    y0[0], y0[6] = -12.5, L0 - 12.5
-    sol = solve_ivp(rhs, (0, t_end), y0, method="DOP853", rtol=1e-12, atol=1e-12)
-    return sol.y[:, -1]
-
-
 def test_tether_converges_to_the_monolithic_reference_at_first_order(ssp_paths, tmp_path):
     t_end = 7200.0
-    ref = tether_reference(t_end)
+    ref = references.two_craft_tether(t_end)
     errors = []
     for h in (40.0, 20.0, 10.0):
         res = run_system(ssp_paths["TwoCraftTether"], stop=t_end, step=h, progress=False)
@@ -288,3 +266,12 @@ def test_cli_run_exit_code_and_message(ssp_paths, tmp_path):
     res = subprocess.run([str(exe), "run", str(ssp_paths["ChargingTransient"]), "--set", "chg.radius=0"],
                          capture_output=True, text=True)
     assert res.returncode == 1 and "radius = 0.0 m is invalid" in res.stderr
+
+
+def test_cli_plot_writes_a_png(ssp_paths, tmp_path):
+    out = tmp_path / "c.mcap"
+    run_system(ssp_paths["ChargingTransient"], out=out, progress=False)
+    exe = Path(sys.executable).parent / "coulombfmu"
+    res = subprocess.run([str(exe), "plot", str(out), "--vars", "chg.V", "chg.P_beam"], capture_output=True, text=True)
+    png = out.with_suffix(".png")
+    assert res.returncode == 0 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

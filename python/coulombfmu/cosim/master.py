@@ -90,6 +90,7 @@ class Master:
         self.system = system
         self.algorithm = algorithm
         self.initial_exchange = initial_exchange
+        self.fmu_time = 0.0        # wall time spent inside FMU calls while stepping [s]
         self.components: dict[str, ComponentRuntime] = {}
         self.overrides = [parse_override(o) for o in overrides]
         try:
@@ -189,12 +190,17 @@ class Master:
         for t, items in rt.inputs.items():
             vrs = [vr for vr, _, _ in items]
             vals = [self.components[src].values[svr] for _, src, svr in items]
+            t0 = time.perf_counter()
             getattr(rt.fmu.slave, f"set{t}")(vrs, vals)
+            self.fmu_time += time.perf_counter() - t0
 
     def _get_outputs(self, rt: ComponentRuntime) -> None:
         for t, vrs in rt.outputs.items():
             if vrs:
-                rt.values.update(zip(vrs, getattr(rt.fmu.slave, f"get{t}")(vrs)))
+                t0 = time.perf_counter()
+                got = getattr(rt.fmu.slave, f"get{t}")(vrs)
+                self.fmu_time += time.perf_counter() - t0
+                rt.values.update(zip(vrs, got))
 
     def _exchange(self, initial: bool = False) -> None:
         """Jacobi exchange (all outputs, then all inputs) or, initially, one pass in stepping order."""
@@ -233,10 +239,13 @@ class Master:
         self.time_index = k + 1
 
     def _do_step(self, rt: ComponentRuntime, t: float, h: float) -> None:
+        t0 = time.perf_counter()
         try:
             rt.fmu.step(t, h)
         except FMICallException as exc:
+            self.fmu_time += time.perf_counter() - t0
             raise SimulationError(self._failure(rt.name, t, f"doStep({t:.9g}, {h:.9g})", exc)) from None
+        self.fmu_time += time.perf_counter() - t0
 
     def _failure(self, name: str, t: float, call: str, exc: FMICallException) -> str:
         msgs = self.components[name].fmu.messages(min_status=2) or "(the FMU logged no message)"
@@ -286,8 +295,8 @@ def default_poses(master: Master) -> list[Pose]:
 class RunResult:
     system: str
     steps: int
-    wall_time: float
-    fmu_time: float
+    wall_time: float      # stepping loop, including recording [s]
+    fmu_time: float       # of which inside FMU calls (setReal, doStep, getReal) [s]
     out: Path | None
     final: dict[str, dict[str, float]]
 
@@ -329,7 +338,7 @@ def run_system(path: Path, stop: float | None = None, step: float | None = None,
         if show and n:
             print(file=sys.stderr)
         wall = time.perf_counter() - t0
-        return RunResult(system.name, n, wall, 0.0, Path(out) if out else None, master.snapshot())
+        return RunResult(system.name, n, wall, master.fmu_time, Path(out) if out else None, master.snapshot())
     finally:
         if recorder is not None:
             recorder.close()
