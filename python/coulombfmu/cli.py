@@ -180,6 +180,17 @@ def cmd_analyze_periodic(args) -> int:
     return 0
 
 
+def cmd_reproduce(args) -> int:
+    from .analysis.reproduce import reproduce
+    results = reproduce(Path(args.out), args.only or None, args.quick)
+    counts = {}
+    for r in results:
+        counts[r.status] = counts.get(r.status, 0) + 1
+    print(f"{len(results)} results: " + ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
+          + f"; report in {Path(args.out) / 'report.md'}")
+    return 0
+
+
 def cmd_demo(args) -> int:
     from .demo import run_demo
     run_demo(out_dir=Path(args.out))
@@ -238,6 +249,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--period", type=float, help="in-plane relative-orbit period [s]")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_analyze_periodic)
+    p = sub.add_parser("reproduce", help="regenerate the seeds' published results beside ours (report.md, results.json)")
+    p.add_argument("--out", default="report")
+    p.add_argument("--only", nargs="*", help="result ids or id prefixes (e.g. 001.table4 004)")
+    p.add_argument("--quick", action="store_true", help="cheaper settings (about a minute)")
+    p.set_defaults(func=cmd_reproduce)
     p = sub.add_parser("demo", help="run the default simulation and write out/demo.png")
     p.add_argument("--out", default="out")
     p.set_defaults(func=cmd_demo)
