@@ -37,6 +37,7 @@ class Config:
     separation: float = 10.0     # seed 001 §3.4 L [m]
     out: Path = Path("report")
     figures: list = field(default_factory=list)
+    tables: dict = field(default_factory=dict)      # seed -> extra markdown blocks for the report
 
 
 @dataclass
@@ -105,6 +106,10 @@ def seed000(cfg: Config) -> list[Result]:
     box = load_body_model("box_panel_smsm")
     shells = np.geomspace(15, 200, 5 if cfg.quick else 10)
     table = acc.afm_error_table(box, box, shells, points_per_shell=8 if cfg.quick else 20, seed=0)
+    cfg.tables.setdefault("000", []).append(
+        "Mean percent error per shell of AFM against SMSM (seed 000 Eq. 60, Fig. 4 procedure; "
+        f"{8 if cfg.quick else 20} golden-spiral points per shell, random attitudes, box-and-panel craft):\n\n"
+        + acc.format_table(table))
     fig, path = _figure(cfg, "000_fig4_afm_error", "")
     ax1 = fig.add_subplot(121)
     ax2 = fig.add_subplot(122)
@@ -113,7 +118,11 @@ def seed000(cfg: Config) -> list[Result]:
         ax1.loglog(r, [s.force_mean[k] for s in table], c + "-o", ms=3, label=f"order {k}")
     for k, c in zip((1, 2), ("g", "b")):
         ax2.loglog(r, [s.torque_mean[k] for s in table], c + "-o", ms=3, label=f"order {k}")
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
     for ax, what, pub in ((ax1, "force", 25.0), (ax2, "torque", 48.0)):
+        ax.set_xticks([15, 20, 30, 50, 100, 200])
+        ax.xaxis.set_major_formatter(ScalarFormatter())
+        ax.xaxis.set_minor_formatter(NullFormatter())
         ax.axhline(5.0, color="gray", ls=":")
         ax.plot([pub], [5.0], "k*", ms=10, label=f"seed: 5 % at {pub:g} m")
         ax.set_xlabel("shell radius [m]")
@@ -336,11 +345,13 @@ def seed002(cfg: Config) -> list[Result]:
     ax1.plot(res["t"] / 60, res["err"][:, 1], label="R error [m]")
     ax1.plot(res["t"] / 60, np.degrees(res["err"][:, 2]), label="theta error [deg]")
     ax1.set_xlabel("time [min]")
+    ax1.set_ylabel("state error [m] / [deg]")
     ax1.legend(fontsize=7)
     ax2.plot(res["t"] / 60, res["Q"] * 1e6, label="Q [uC]")
     ax2.plot(res["t"] / 60, res["q1"] * 1e6, label="q1 [uC]")
     ax2.plot(res["t"] / 60, res["q2"] * 1e6, label="q2 [uC]")
     ax2.set_xlabel("time [min]")
+    ax2.set_ylabel("commanded charge [uC]")
     ax2.legend(fontsize=7)
     _save(fig, path)
     e0 = np.linalg.norm(res["initial_error"][:2])
@@ -426,6 +437,13 @@ def seed004(cfg: Config) -> list[Result]:
     sB = po.full_state_orbit("B", 10, 45, 2).floquet()
     out.append(make("004.sec5_4.sigma_min_B", "004", "§5.4", "smallest case B |sigma|_max (B_z 2, A_x 10, A_z 45)",
                     1.8, sB["max_modulus"], "1", 0.1))
+    a12, b12 = (po.in_plane_orbit(c, 20, 12 * 3600).floquet()["max_modulus"] for c in "AB")
+    out.append(make("004.sec5_2.A_more_unstable", "004", "§5.2", "case A |sigma|_max exceeds case B (1 = yes; "
+                    "A_x 20 m, 12 h)", 1.0, float(a12 > b12), "1", 0.0, f"|sigma|_max A {a12:.4g}, B {b12:.4g}"))
+    sig_bz = [po.full_state_orbit("B", 10, 45, bz).floquet()["max_modulus"] for bz in (2, 4, 6)]
+    out.append(make("004.sec5_4.grows_with_Bz", "004", "§5.4", "|sigma|_max grows with B_z (1 = yes; case B, 10, 45)",
+                    1.0, float(sig_bz[0] < sig_bz[1] < sig_bz[2]), "1", 0.0,
+                    "B_z 2, 4, 6: " + ", ".join(f"{x:.4g}" for x in sig_bz)))
     sA = po.full_state_orbit("A", 50, 80, 2).floquet()
     out.append(make("004.sec5_4.sigma_min_A", "004", "§5.4", "smallest case A |sigma|_max (B_z 2, A_x 50, A_z 80)",
                     3511.0, sA["max_modulus"], "1", None, "order of magnitude"))
@@ -515,6 +533,41 @@ def perturbed_runs(cfg: Config) -> list[Result]:
                         "adds a deviation of first order in the step (about 20 m per 2.4 h period at 60 s without "
                         "any perturbation), which dominates the seed's monolithic values for the stable case B; our "
                         "Debye model is of the seed's form but not its data", f"coulombfmu reproduce --only {rid}"))
+    if not cfg.quick:
+        for case, Ax, Az, Bz, Kp, revs, tf, pub in [("A", 20, 10, 2, 0, 2.5, 43.9, 1.59e3), ("B", 20, 10, 2, 0, 2, 98.7, 3.66e2),
+                                                    ("B", 10, 45, 4, 0, 1, 97.0, 5.43e1), ("B", 10, 45, 2, 0, 2, 98.7, 4.91e-1),
+                                                    ("B", 10, 45, 2, 4, 2, 98.7, 1.85e1), ("B", 10, 45, 2, 8, 2, 98.7, 5.64)]:
+            o = po.full_state_orbit(case, float(Ax), float(Az), Bz)
+            X = o.state(0.0)
+            r0, v0 = X[:3], w * X[3:]
+            sets = [f"control.pp_case={1 if case == 'A' else 2}", f"control.pp_Ax={Ax}", f"control.pp_Az={Az}",
+                    f"control.pp_Bz={Bz}", f"env.Kp={Kp}"]
+            for k, sgn in ((1, 1), (2, -1)):
+                sets += [f"craft{k}.r0[{i + 1}]={sgn * r0[i]}" for i in range(3)]
+                sets += [f"craft{k}.v0[{i + 1}]={sgn * v0[i]}" for i in range(3)]
+            t_end = revs * o.period_s
+            res = run_system(ssp, stop=t_end, step=step, overrides=sets, progress=False)
+            r1 = np.array([res.final["craft1"][f"r[{i}]"] for i in (1, 2, 3)])
+            r2 = np.array([res.final["craft2"][f"r[{i}]"] for i in (1, 2, 3)])
+            err = float(np.linalg.norm((r1 - r2) / 2 - o.state(w * t_end)[:3]))
+            names.append(("5", case, err, pub))
+            rid = f"004.table5.{case}_{Ax}_{Az}_{Bz}_Kp{Kp}"
+            out.append(make(rid, "004", "Table 5", f"X_err after {revs} revs ({tf} h), case {case} ({Ax}, {Az}, B_z {Bz}), "
+                            f"Kp {Kp}", pub, err, "m", None, "as Tables 3-4: co-simulation coupling error at "
+                            f"{step:g} s and our Debye model", f"coulombfmu reproduce --only {rid}"))
+    fig, path = _figure(cfg, "004_tables3_5_deviations", "Seed 004 Tables 3-5: final position deviation X_err of "
+                        "craft 1 from the nominal periodic orbit, published (monolithic integration) beside ours "
+                        "(PeriodicInPlane SSP system through the master, 60 s steps, SRP and Debye variation).")
+    ax = fig.add_subplot(111)
+    labels = [f"T{t} {c}" for t, c, _, _ in names]
+    x = np.arange(len(names))
+    ax.semilogy(x - 0.1, [n[3] for n in names], "k*", ms=9, label="published")
+    ax.semilogy(x + 0.1, [n[2] for n in names], "bo", label="ours (co-simulation)")
+    ax.set_xticks(x)
+    ax.set_xticklabels(labels, rotation=45, fontsize=7)
+    ax.set_ylabel("X_err [m]")
+    ax.legend(fontsize=7)
+    _save(fig, path)
     for table in sorted({n[0] for n in names}):
         rows_t = [n for n in names if n[0] == table]
         A = [n for n in rows_t if n[1] == "A"]
@@ -580,6 +633,8 @@ def write_report(cfg: Config, results: list[Result]) -> Path:
             rel = "—" if r.rel_diff is None else f"{100 * r.rel_diff:+.3g} %"
             lines.append(f"| {seed} | {r.where} | {r.quantity} | {_num(r.published)} | {_num(r.ours)} | {r.unit} | "
                          f"{rel} | {tol} | **{r.status}** | {r.note} | `{r.command}` |")
+        for block in cfg.tables.get(seed, []):
+            lines += ["", block]
         figs = [(p, c) for p, c in cfg.figures if p.name.startswith(seed)]
         for p, c in figs:
             lines += ["", f"![{p.stem}](figures/{p.name})", "", f"*{c}*"]
