@@ -496,9 +496,28 @@ def seed004(cfg: Config) -> list[Result]:
     return out
 
 
+def _deviation_run(ssp, stop, step, sets, orbit, w) -> tuple[float, str]:
+    """Run the PeriodicInPlane system; X_err of craft 1 (relative to the pair's CM) at the end, or at the last
+    recorded step if the formation collapsed (bodies overlap), with a note saying so."""
+    import tempfile
+    from ..cosim.master import SimulationError, run_system
+    from ..cosim.results import load
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "run.mcap"
+        note = ""
+        try:
+            run_system(ssp, stop=stop, step=step, overrides=sets, out=out, interval=10, progress=False)
+        except SimulationError as exc:
+            note = f" The co-simulated formation collapsed ({str(exc).split(': ', 1)[0]}); X_err is taken at the last recorded step."
+        d = load(out)
+    t = d["time"][-1]
+    r1 = np.array([d[f"craft1.r[{i}]"][-1] for i in (1, 2, 3)])
+    r2 = np.array([d[f"craft2.r[{i}]"][-1] for i in (1, 2, 3)])
+    return float(np.linalg.norm((r1 - r2) / 2 - orbit.state(w * t)[:3])), note
+
+
 def perturbed_runs(cfg: Config) -> list[Result]:
     """Seed 004 Tables 3-4 re-run through the PeriodicInPlane SSP system (SRP and Debye variation)."""
-    from ..cosim.master import run_system
     from ..fmi.build import project_root
     from . import periodic_orbits as po
     ssp = project_root() / "build" / "ssp" / "PeriodicInPlane.ssp"
@@ -521,10 +540,7 @@ def perturbed_runs(cfg: Config) -> list[Result]:
             sets += [f"craft{k}.v0[{i + 1}]={sgn * v0[i]}" for i in range(3)]
         if not debye:
             sets += ["env.debye_model=0"]
-        res = run_system(ssp, stop=tf * 3600, step=step, overrides=sets, progress=False)
-        r1 = np.array([res.final["craft1"][f"r[{i}]"] for i in (1, 2, 3)])
-        r2 = np.array([res.final["craft2"][f"r[{i}]"] for i in (1, 2, 3)])
-        err = float(np.linalg.norm((r1 - r2) / 2 - o.state(w * tf * 3600)[:3]))
+        err, collapsed = _deviation_run(ssp, tf * 3600, step, sets, o, w)
         rid = f"004.table{table}.{case}_{Ax}_{tp:g}h"
         names.append((table, case, err, pub))
         out.append(make(rid, "004", f"Table {table}", f"X_err after {tf} h, case {case}, A_x {Ax} m, t_p {tp:g} h"
@@ -532,7 +548,7 @@ def perturbed_runs(cfg: Config) -> list[Result]:
                         f"co-simulation at {step:g} s steps: the zero-order hold of the fast-varying Coulomb force "
                         "adds a deviation of first order in the step (about 20 m per 2.4 h period at 60 s without "
                         "any perturbation), which dominates the seed's monolithic values for the stable case B; our "
-                        "Debye model is of the seed's form but not its data", f"coulombfmu reproduce --only {rid}"))
+                        "Debye model is of the seed's form but not its data." + collapsed, f"coulombfmu reproduce --only {rid}"))
     if not cfg.quick:
         for case, Ax, Az, Bz, Kp, revs, tf, pub in [("A", 20, 10, 2, 0, 2.5, 43.9, 1.59e3), ("B", 20, 10, 2, 0, 2, 98.7, 3.66e2),
                                                     ("B", 10, 45, 4, 0, 1, 97.0, 5.43e1), ("B", 10, 45, 2, 0, 2, 98.7, 4.91e-1),
@@ -546,15 +562,12 @@ def perturbed_runs(cfg: Config) -> list[Result]:
                 sets += [f"craft{k}.r0[{i + 1}]={sgn * r0[i]}" for i in range(3)]
                 sets += [f"craft{k}.v0[{i + 1}]={sgn * v0[i]}" for i in range(3)]
             t_end = revs * o.period_s
-            res = run_system(ssp, stop=t_end, step=step, overrides=sets, progress=False)
-            r1 = np.array([res.final["craft1"][f"r[{i}]"] for i in (1, 2, 3)])
-            r2 = np.array([res.final["craft2"][f"r[{i}]"] for i in (1, 2, 3)])
-            err = float(np.linalg.norm((r1 - r2) / 2 - o.state(w * t_end)[:3]))
+            err, collapsed = _deviation_run(ssp, t_end, step, sets, o, w)
             names.append(("5", case, err, pub))
             rid = f"004.table5.{case}_{Ax}_{Az}_{Bz}_Kp{Kp}"
             out.append(make(rid, "004", "Table 5", f"X_err after {revs} revs ({tf} h), case {case} ({Ax}, {Az}, B_z {Bz}), "
                             f"Kp {Kp}", pub, err, "m", None, "as Tables 3-4: co-simulation coupling error at "
-                            f"{step:g} s and our Debye model", f"coulombfmu reproduce --only {rid}"))
+                            f"{step:g} s and our Debye model." + collapsed, f"coulombfmu reproduce --only {rid}"))
     fig, path = _figure(cfg, "004_tables3_5_deviations", "Seed 004 Tables 3-5: final position deviation X_err of "
                         "craft 1 from the nominal periodic orbit, published (monolithic integration) beside ours "
                         "(PeriodicInPlane SSP system through the master, 60 s steps, SRP and Debye variation).")

@@ -29,12 +29,12 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 from scipy.optimize import brentq
 
+from .. import library
 from ..constants import K_COULOMB
 from .msm import elastance_matrix
 
@@ -205,12 +205,8 @@ def sphere_capacitance(radius: float) -> float:
 
 # -- the library ---------------------------------------------------------------------------------
 
-def library_dir() -> Path:
-    return Path(str(resources.files(__package__.rsplit(".", 1)[0]).joinpath("data", "bodies")))
-
-
 def library_names() -> list[str]:
-    return sorted(p.stem for p in library_dir().glob("*.json"))
+    return library.names("bodies")
 
 
 def body_model_from_dict(data: dict, source: str = "") -> BodyModel:
@@ -228,16 +224,8 @@ def body_model_from_dict(data: dict, source: str = "") -> BodyModel:
 
 def load_body_model(name_or_path: str) -> BodyModel:
     """A library body model by name, or a body-model JSON file by path."""
-    lib = library_dir() / f"{name_or_path}.json"
-    path = lib if lib.is_file() else Path(name_or_path)
-    if not path.is_file():
-        raise ValueError(f"geometry = {name_or_path!r} is neither a library body model "
-                         f"({', '.join(library_names())}) nor a readable file")
-    try:
-        data = json.loads(path.read_text())
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"body model file {path}: invalid JSON ({exc})") from None
-    return body_model_from_dict(data, str(path))
+    data, source = library.read_json("bodies", name_or_path, "body model", "geometry")
+    return body_model_from_dict(data, source)
 
 
 def reference_capacitance(surface, h: float) -> float:

@@ -43,11 +43,11 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
+from .. import library
 from ..constants import ELECTRON_MASS, ELEMENTARY_CHARGE, EPSILON_0, PROTON_MASS
 
 E = ELEMENTARY_CHARGE
@@ -186,12 +186,8 @@ def sphere_capacitance_sheath(radius: float, debye: float) -> float:
 
 # -- environments as data ------------------------------------------------------------------------
 
-def _library_dir() -> Path:
-    return Path(str(resources.files(__package__.rsplit(".", 1)[0]).joinpath("data", "environments")))
-
-
 def environment_names() -> list[str]:
-    return sorted([p.stem for p in _library_dir().glob("*.json")] + ["solar_wind"])
+    return sorted(library.names("environments") + ["solar_wind"])
 
 
 def environment_from_dict(data: dict, source: str = "") -> Environment:
@@ -219,15 +215,8 @@ def solar_wind(distance_au: float) -> Environment:
 
 
 def load_environment(name_or_path: str, distance_au: float = 1.0) -> Environment:
+    """A library environment by name (``solar_wind`` at ``distance_au``), or an environment JSON file by path."""
     if name_or_path == "solar_wind":
         return solar_wind(distance_au)
-    lib = _library_dir() / f"{name_or_path}.json"
-    path = lib if lib.is_file() else Path(name_or_path)
-    if not path.is_file():
-        raise ValueError(f"environment = {name_or_path!r} is neither a library environment "
-                         f"({', '.join(environment_names())}) nor a readable file")
-    try:
-        data = json.loads(path.read_text())
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"environment file {path}: invalid JSON ({exc})") from None
-    return environment_from_dict(data, str(path))
+    data, source = library.read_json("environments", name_or_path, "environment", "environment", ["solar_wind"])
+    return environment_from_dict(data, source)
