@@ -41,7 +41,7 @@ from fmpy.fmi1 import FMICallException
 
 from ..fmutools import LoadedFmu
 from .recorder import McapRecorder, Pose
-from .ssd import SspError, System, open_system
+from .ssd import SspError, System, cast_value, open_system
 
 
 class SimulationError(RuntimeError):
@@ -65,19 +65,6 @@ def parse_override(text: str) -> tuple[str, str, str]:
     lhs, value = text.split("=", 1)
     comp, var = lhs.split(".", 1)
     return comp, var, value
-
-
-def _cast(type_: str, value, where: str):
-    try:
-        if type_ == "Real":
-            return float(value)
-        if type_ == "Integer":
-            return int(value)
-        if type_ == "Boolean":
-            return value if isinstance(value, bool) else str(value).lower() in ("1", "true")
-        return str(value)
-    except ValueError:
-        raise SspError(f"{where}: value {value!r} is not a valid {type_}") from None
 
 
 class Master:
@@ -163,7 +150,7 @@ class Master:
                 raise SspError(f"--set {comp}.{var}: {comp} has no variable {var!r}")
             if v.causality not in ("parameter", "input"):
                 raise SspError(f"--set {comp}.{var}: a {v.causality} cannot be set")
-            values[comp][var] = _cast(v.type, value, f"--set {comp}.{var}")
+            values[comp][var] = cast_value(v.type, value, f"--set {comp}.{var}")
         return values
 
     def initialize(self) -> None:
@@ -171,7 +158,7 @@ class Master:
         for name in self.order:
             rt = self.components[name]
             try:
-                rt.fmu.initialize({var: _cast(rt.fmu.vars[var].type, val, f"{name}.{var}")
+                rt.fmu.initialize({var: cast_value(rt.fmu.vars[var].type, val, f"{name}.{var}")
                                    for var, val in params[name].items() if self._known(rt, name, var)},
                                   start_time=self.system.start_time)
             except FMICallException as exc:

@@ -73,19 +73,22 @@ class System:
 
 # -- reading -----------------------------------------------------------------------------------
 
-def _value(type_: str, text: str, where: str):
+def cast_value(type_: str, value, where: str):
+    """A value (text from a file or the command line, or already typed) as the FMI type, or an SspError."""
     try:
         if type_ == "Real":
-            return float(text)
+            return float(value)
         if type_ == "Integer":
-            return int(text)
+            return int(value)
         if type_ == "Boolean":
-            if text.lower() not in ("true", "false", "1", "0"):
-                raise ValueError(text)
-            return text.lower() in ("true", "1")
-        return text
+            if isinstance(value, bool):
+                return value
+            if str(value).lower() not in ("true", "false", "1", "0"):
+                raise ValueError(value)
+            return str(value).lower() in ("true", "1")
+        return str(value)
     except ValueError:
-        raise SspError(f"{where}: value {text!r} is not a valid {type_}") from None
+        raise SspError(f"{where}: value {value!r} is not a valid {type_}") from None
 
 
 def _parameter_set(node, where: str) -> dict[str, tuple[str, object]]:
@@ -99,7 +102,7 @@ def _parameter_set(node, where: str) -> dict[str, tuple[str, object]]:
         if not name or len(typed) != 1:
             raise SspError(f"{where}: ssv:Parameter {name!r} needs a name and exactly one of {TYPES}")
         t = etree.QName(typed[0]).localname
-        params[name] = (t, _value(t, typed[0].get("value", ""), f"{where}: parameter {name!r}"))
+        params[name] = (t, cast_value(t, typed[0].get("value", ""), f"{where}: parameter {name!r}"))
     return params
 
 

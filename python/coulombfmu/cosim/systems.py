@@ -16,7 +16,7 @@ import numpy as np
 from ..analysis.periodic_orbits import TABLE2, in_plane_orbit
 from ..analysis.static_formations import OMEGA_GEO_SEED001, formation_positions, solve_equilibrium
 from ..constants import MU_EARTH, R_GEO
-from .ssd import Component, Connection, System, SspError
+from .ssd import Component, Connection, SspError, System, cast_value
 
 N_GEO = math.sqrt(MU_EARTH / R_GEO**3)
 XYZ = (1, 2, 3)
@@ -41,18 +41,8 @@ class SystemBuilder:
             causality, t = self._var(fmu, var)
             if causality not in ("parameter", "input"):
                 raise SspError(f"system {self.system.name}: {name}.{var} is an {causality}, not settable")
-            cast = {"Real": float, "Integer": int, "Boolean": bool, "String": str}[t]
-            comp.parameters[var] = (t, cast(value))
+            comp.parameters[var] = (t, cast_value(t, value, f"system {self.system.name}: {name}.{var}"))
         self.system.components[name] = comp
-        return self
-
-    def set(self, name: str, values: dict) -> "SystemBuilder":
-        comp = self.system.components[name]
-        fmu = comp.fmu_name
-        for var, value in values.items():
-            causality, t = self._var(fmu, var)
-            cast = {"Real": float, "Integer": int, "Boolean": bool, "String": str}[t]
-            comp.parameters[var] = (t, cast(value))
         return self
 
     def connect(self, a: str, a_var: str, b: str, b_var: str) -> "SystemBuilder":
