@@ -14,7 +14,9 @@ exception to fmi2Fatal with only the exception's repr, and a falsy
   raise :class:`FmuError`, whose repr is the plain message, so the host sees
   ``fmi2Fatal`` and a log line such as
   ``OrbitalPropagator 'craft1': mass = -1.0 kg is invalid: valid range is (0, inf)``.
-  The instance cannot be used further; the host process is unaffected.
+  The instance cannot be used further; the host process is unaffected
+  (see :mod:`.exit_guard` for the wrapper bug that otherwise made such hosts
+  crash at exit).
 - **Outputs in initialization mode**: a getReal after parameters (or inputs)
   were set in initialization mode computes provisional outputs from them
   (FMI 2.0 allows reading calculated outputs there), so masters that propagate
@@ -49,6 +51,7 @@ from pythonfmu import Fmi2Slave as _PythonFmuSlave
 from pythonfmu.default_experiment import DefaultExperiment
 from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
+from .exit_guard import guard_library
 from .variables import Variable
 
 _PY_TYPES = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
@@ -76,6 +79,7 @@ class Fmi2Slave(_PythonFmuSlave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
+        guard_library(self.resources)
         cls = type(self)
         self.modelName = cls.model_name or cls.__name__
         self.description = cls.summary
