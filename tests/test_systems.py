@@ -193,6 +193,23 @@ def test_mcap_layout_time_and_poses(ssp_paths, tmp_path):
     assert "craft1.r[1]" in d and d["time"][-1] == 100.0 and d["craft1.r[1]"][0] == -12.5
 
 
+def test_recorded_selection_and_interval(ssp_paths, tmp_path):
+    """--record keeps exactly the matching outputs (brackets literal), --interval thins the time base,
+    and the values are those of the full recording at the same steps."""
+    full, part = tmp_path / "full.mcap", tmp_path / "part.mcap"
+    run_system(ssp_paths["TwoCraftTether"], stop=200.0, out=full, progress=False)
+    run_system(ssp_paths["TwoCraftTether"], stop=200.0, out=part, progress=False, interval=4,
+               record=["craft?.r[*]", "coulomb.body[1].F[1]"])
+    a, b = load(full), load(part)
+    assert set(b) == {"time", "coulomb.body[1].F[1]"} | {f"craft{c}.r[{i}]" for c in (1, 2) for i in (1, 2, 3)}
+    assert np.array_equal(b["time"], a["time"][::4]) and b["time"][-1] == 200.0
+    for key in set(b) - {"time"}:
+        assert np.array_equal(b[key], a[key][::4]), key
+    with pytest.raises(SspError, match=r"--record 'craft1.r1' matches no output"):
+        run_system(ssp_paths["TwoCraftTether"], stop=10.0, out=tmp_path / "x.mcap", progress=False,
+                   record=["craft1.r1"])
+
+
 def test_a_killed_run_leaves_a_recoverable_mcap(ssp_paths, tmp_path):
     out = tmp_path / "killed.mcap"
     code = ("import sys; from pathlib import Path; from coulombfmu.cosim.master import run_system; "

@@ -23,7 +23,7 @@ def cmd_run(args) -> int:
     out = Path(args.out) if args.out else None
     try:
         res = run_system(Path(args.system), args.stop, args.step, args.algorithm, args.set or [], out,
-                         args.interval)
+                         args.interval, record=args.record)
     except (SspError, SimulationError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         if out is not None and out.exists():
@@ -212,6 +212,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--set", action="append", metavar="COMP.VAR=VALUE", help="override a parameter or start value")
     p.add_argument("--out", help="MCAP file to write (default: none)")
     p.add_argument("--interval", type=int, default=1, help="record every N-th step (default 1)")
+    p.add_argument("--record", action="append", metavar="COMP.VAR",
+                   help="record only these outputs (repeatable; * and ? are wildcards, e.g. 'craft*.r[*]'); "
+                        "default: every output")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("plot", help="PNG plots of a recorded MCAP file")
     p.add_argument("results")

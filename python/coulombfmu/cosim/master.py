@@ -29,6 +29,7 @@ observer (:class:`recorder.McapRecorder`).
 
 from __future__ import annotations
 
+import re
 import shutil
 import sys
 import tempfile
@@ -288,10 +289,46 @@ class RunResult:
     final: dict[str, dict[str, float]]
 
 
+def select_outputs(outputs: dict[str, list[str]], patterns: list[str] | None) -> dict[str, list[str]]:
+    """The recorded subset of ``outputs`` ({component: [variable]}): every output if ``patterns`` is empty.
+
+    A pattern is a full name ``component.variable``; ``*`` and ``?`` are wildcards and
+    brackets are literal, so ``craft1.r[1]`` names one element and ``craft*.r[*]`` all
+    positions. Every pattern must match at least one output.
+    """
+    if not patterns:
+        return outputs
+    def regex(pattern: str) -> re.Pattern:
+        return re.compile("".join(".*" if c == "*" else "." if c == "?" else re.escape(c) for c in pattern) + r"\Z")
+    compiled = [(p, regex(p)) for p in patterns]
+    used = set()
+    selected = {}
+    for comp, names in outputs.items():
+        keep = []
+        for name in names:
+            hits = [p for p, rx in compiled if rx.match(f"{comp}.{name}")]
+            if hits:
+                keep.append(name)
+                used.update(hits)
+        if keep:
+            selected[comp] = keep
+    unused = [p for p in patterns if p not in used]
+    if unused:
+        example = next((f"{c}.{names[0]}" for c, names in outputs.items() if names), "component.variable")
+        raise SspError(f"--record {unused[0]!r} matches no output: outputs are named component.variable "
+                       f"(e.g. {example}); the components are {', '.join(outputs)}")
+    return selected
+
+
 def run_system(path: Path, stop: float | None = None, step: float | None = None, algorithm: str = "gauss-seidel",
                overrides: list[str] = (), out: Path | None = None, interval: int = 1,
-               progress: bool | None = None, flush_seconds: float = 2.0) -> RunResult:
-    """Run an .ssp (or an .ssd beside its FMUs) and record every output to MCAP (if ``out``)."""
+               progress: bool | None = None, flush_seconds: float = 2.0,
+               record: list[str] | None = None) -> RunResult:
+    """Run an .ssp (or an .ssd beside its FMUs) and record its outputs to MCAP (if ``out``).
+
+    ``record`` selects the recorded outputs (:func:`select_outputs`; default all), ``interval``
+    records every N-th communication step. Craft poses (``/tf``) are recorded either way.
+    """
     workdir = Path(tempfile.mkdtemp(prefix="coulombfmu_run_"))
     recorder = None
     master = None
@@ -305,7 +342,8 @@ def run_system(path: Path, stop: float | None = None, step: float | None = None,
         master = Master(system, algorithm, overrides)
         master.initialize()
         if out is not None:
-            variables = {name: rt.output_names["Real"] for name, rt in master.components.items()}
+            variables = select_outputs({name: rt.output_names["Real"] for name, rt in master.components.items()},
+                                       record)
             recorder = McapRecorder(out, variables, default_poses(master), system.start_time, h, interval,
                                     flush_seconds, {"system": system.name, "algorithm": algorithm, "step": h})
             recorder.record(0, master.snapshot())
@@ -314,7 +352,7 @@ def run_system(path: Path, stop: float | None = None, step: float | None = None,
         last = t0
         for k in range(n):
             master.step(h)
-            if recorder is not None:
+            if recorder is not None and (k + 1) % recorder.interval == 0:
                 recorder.record(k + 1, master.snapshot())
             if show and time.perf_counter() - last > 0.5:
                 last = time.perf_counter()
