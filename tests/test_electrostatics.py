@@ -177,6 +177,31 @@ def test_total_torque_about_a_common_point_is_zero(n, label, make):
     assert np.linalg.norm(total) < 1e-12 * scale
 
 
+@pytest.mark.parametrize("order", [0, 1, 2])
+def test_afm_two_body_hot_path_equals_the_general_formulation(order):
+    # AfmModel evaluates N = 2 on floats with the charge tensors kept in body frames; it must
+    # equal the N-body composition of the public functions (effective potentials by the
+    # matrix formula, measures rotated to W, Eq. 17 and 24 per pair) to round-off.
+    models, positions, dcms, V = random_scene(2, [BOX, CYL], spacing=20.0, seed=11)
+    res = AfmModel(models, order).evaluate(positions, dcms, V)
+    sus = [afm.susceptibilities(m.positions, m.radii) for m in models]
+    V_eff = afm.effective_potentials(V, np.array([s.C_S for s in sus]), positions)
+    local = [s.measures(v) for s, v in zip(sus, V_eff)]
+    world = [m.rotated(C.T) for m, C in zip(local, dcms)]
+    Rc = positions[1] - positions[0]
+    F2 = afm.two_body_force(world[0], world[1], Rc, order)
+    L1 = dcms[0] @ afm.two_body_torque(world[1], world[0], -Rc, order)
+    L2 = dcms[1] @ afm.two_body_torque(world[0], world[1], Rc, order)
+    assert np.allclose(res.F_W, [-F2, F2], rtol=1e-12, atol=1e-12 * np.abs(F2).max())
+    if order:
+        scale = max(np.abs(L1).max(), np.abs(L2).max())
+        assert np.allclose(res.L_B, [L1, L2], rtol=1e-12, atol=1e-12 * scale)
+    else:
+        assert not res.L_B.any()
+    assert np.allclose(res.Q, [m.Q for m in local], rtol=1e-14)
+    assert np.allclose(res.dipole_B, [m.q for m in local], rtol=1e-13, atol=1e-16)
+
+
 def test_msm_one_sphere_per_body_equals_point_charges_with_mutual_capacitance():
     models, positions, dcms, V = random_scene(3, [SPHERE, TUG])
     a = MsmModel(models, shielding=False).evaluate(positions, dcms, V, np.inf)

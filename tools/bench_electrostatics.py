@@ -47,6 +47,7 @@ def main() -> None:
     print("Two SMSM spheres (R = 1 m) 10 m apart; time per force + torque evaluation")
     print(f"{'spheres':>8} {'MSM direct':>12} {'MSM block':>12} {'AFM 2':>10} {'AFM speedup':>12} "
           f"{'AFM force err':>14} {'AFM torque err':>15} {'block err':>10}")
+    target = None
     for per_body in (1, 5, 25, 100, 200, 350, 500):
         body = bm.smsm_model(f"sphere_{per_body}", bm.fibonacci_sphere(per_body, 1.0), bm.sphere_capacitance(1.0)) \
             if per_body > 1 else bm.BodyModel("sphere", [[0, 0, 0]], [1.0])
@@ -64,6 +65,9 @@ def main() -> None:
         b_err = np.linalg.norm(block.F_W - truth.F_W) / np.linalg.norm(truth.F_W)
         print(f"{2 * per_body:>8d} {t_direct * 1e3:>10.3f}ms {t_block * 1e3:>10.3f}ms {t_afm * 1e6:>8.1f}us "
               f"{t_direct / t_afm:>11.0f}x {100 * f_err:>13.3f}% {100 * l_err:>14.2f}% {b_err:>10.1e}")
+        if per_body == 200:
+            target = t_direct / t_afm
+    print(f"AFM 2 over exact MSM at 200 spheres per body: {target:.0f}x (issue 3 asks for at least 100x)")
 
 
 if __name__ == "__main__":

@@ -77,56 +77,65 @@ def measures(positions: np.ndarray, charges: np.ndarray) -> Measures:
     return Measures(float(c.sum()), c @ r, QT)
 
 
-def two_body_force(m1: Measures, m2: Measures, Rc: np.ndarray, order: int = 2) -> np.ndarray:
-    """Force [N] on body 2 (seed 000 Eq. 17 / Table 1), truncated at ``order`` (0, 1, 2).
+def force_terms(R: list, Q1: float, q1: list, T1R: list, tr1: float, Q2: float, q2: list, T2R: list,
+                tr2: float, order: int = 2) -> list:
+    """Force [N] on body 2 (seed 000 Eq. 17 / Table 1) on plain floats, all in one frame.
 
-    Every term of Table 1 is a scalar times one of R_c, q_1, q_2, [Q_1]R_c, [Q_2]R_c,
-    so the sum is written as those five coefficients.
+    ``R`` from CM 1 to CM 2, ``T1R = [Q_1] R`` and ``tr1 = tr [Q_1]`` (likewise for body 2):
+    the charge tensors enter Table 1 only through these, so a caller holding them in body
+    frames rotates three vectors instead of two tensors. Every term of Table 1 is a scalar
+    times one of R, q_1, q_2, [Q_1]R, [Q_2]R, so the sum is written as those five coefficients.
     """
-    R = [float(x) for x in Rc]
     R2 = _dot(R, R)
-    Q1, Q2 = m1.Q, m2.Q
-    q1, q2 = m1.q.tolist(), m2.q.tolist()
     c_R, c_q1, c_q2, c_T1, c_T2 = Q1 * Q2, 0.0, 0.0, 0.0, 0.0
-    T1R = T2R = (0.0, 0.0, 0.0)
     if order >= 1:
         Rq1, Rq2 = _dot(R, q1), _dot(R, q2)
         c_R += 3.0 * (Q2 * Rq1 - Q1 * Rq2) / R2
         c_q1, c_q2 = -Q2, Q1
     if order >= 2:
-        T1, T2 = m1.QT.tolist(), m2.QT.tolist()
-        T1R, T2R = _matvec(T1, R), _matvec(T2, R)
-        c_R += (1.5 * (Q2 * (T1[0][0] + T1[1][1] + T1[2][2]) + Q1 * (T2[0][0] + T2[1][1] + T2[2][2])) / R2
+        c_R += (1.5 * (Q2 * tr1 + Q1 * tr2) / R2
                 - 7.5 * (Q2 * _dot(R, T1R) + Q1 * _dot(R, T2R)) / R2**2
                 + 3.0 * _dot(q1, q2) / R2 - 15.0 * Rq1 * Rq2 / R2**2)
         c_q1 += 3.0 * Rq2 / R2
         c_q2 += 3.0 * Rq1 / R2
         c_T1, c_T2 = 3.0 * Q2 / R2, 3.0 * Q1 / R2
     k = K_COULOMB / R2**1.5
-    return np.array([k * (c_R * R[i] + c_q1 * q1[i] + c_q2 * q2[i] + c_T1 * T1R[i] + c_T2 * T2R[i])
-                     for i in range(3)])
+    return [k * (c_R * R[i] + c_q1 * q1[i] + c_q2 * q2[i] + c_T1 * T1R[i] + c_T2 * T2R[i]) for i in range(3)]
 
 
-def two_body_torque(m1: Measures, m2: Measures, Rc: np.ndarray, order: int = 2) -> np.ndarray:
-    """Torque [N m] on body 2 about its CM (seed 000 Eq. 24 / Table 2); order 0 has no torque.
+def torque_terms(R: list, Q1: float, q1: list, q2: list, T2R: list, order: int = 2) -> list:
+    """Torque [N m] on body 2 about its CM (seed 000 Eq. 24 / Table 2) on plain floats.
 
     ``L = (Q_1 + 3 (R.q_1)/R^2) q_2 x R + q_1 x q_2 - 3 Q_1/R^2 R x [Q_2]R``, the
-    second-order parts (``3 (R.q_1)/R^2``, ``q_1 x q_2``, the charge tensor) kept for order 2.
+    second-order parts (``3 (R.q_1)/R^2``, ``q_1 x q_2``, the charge tensor) kept for
+    order 2; order 0 has no torque. ``T2R = [Q_2] R``.
     """
     if order < 1:
-        return np.zeros(3)
-    R = [float(x) for x in Rc]
+        return [0.0, 0.0, 0.0]
     R2 = _dot(R, R)
-    q1, q2 = m1.q.tolist(), m2.q.tolist()
     k = K_COULOMB / R2**1.5
     a = _cross(q2, R)
     if order == 1:
-        return np.array([k * m1.Q * x for x in a])
-    c_a = m1.Q + 3.0 * _dot(R, q1) / R2
+        return [k * Q1 * x for x in a]
+    c_a = Q1 + 3.0 * _dot(R, q1) / R2
     b = _cross(q1, q2)
-    c = _cross(R, _matvec(m2.QT.tolist(), R))
-    c_c = -3.0 * m1.Q / R2
-    return np.array([k * (c_a * a[i] + b[i] + c_c * c[i]) for i in range(3)])
+    c = _cross(R, T2R)
+    c_c = -3.0 * Q1 / R2
+    return [k * (c_a * a[i] + b[i] + c_c * c[i]) for i in range(3)]
+
+
+def two_body_force(m1: Measures, m2: Measures, Rc: np.ndarray, order: int = 2) -> np.ndarray:
+    """Force [N] on body 2 (seed 000 Eq. 17 / Table 1), truncated at ``order`` (0, 1, 2)."""
+    R = [float(x) for x in Rc]
+    T1, T2 = m1.QT.tolist(), m2.QT.tolist()
+    return np.array(force_terms(R, m1.Q, m1.q.tolist(), _matvec(T1, R), T1[0][0] + T1[1][1] + T1[2][2],
+                                m2.Q, m2.q.tolist(), _matvec(T2, R), T2[0][0] + T2[1][1] + T2[2][2], order))
+
+
+def two_body_torque(m1: Measures, m2: Measures, Rc: np.ndarray, order: int = 2) -> np.ndarray:
+    """Torque [N m] on body 2 about its CM (seed 000 Eq. 24 / Table 2); see :func:`torque_terms`."""
+    R = [float(x) for x in Rc]
+    return np.array(torque_terms(R, m1.Q, m1.q.tolist(), m2.q.tolist(), _matvec(m2.QT.tolist(), R), order))
 
 
 def radial_field(Q1: float, m2: Measures, Rc: np.ndarray, order: int = 2) -> tuple[np.ndarray, np.ndarray]:

@@ -118,10 +118,14 @@ class AfmModel:
         self.order = order
         self.sus = [afm.susceptibilities(m.positions, m.radii) for m in models]
         self.C_S = np.array([s.C_S for s in self.sus])
+        # the same susceptibilities as floats, for the two-body hot path
+        self._float_sus = [(s.C_S, s.chi_S.tolist(), s.psi_S.tolist(), float(np.trace(s.psi_S))) for s in self.sus]
 
     def evaluate(self, positions, dcms_BW, V, debye_length=np.inf) -> Interaction:
         n = len(self.models)
-        V_eff = afm.effective_potentials(V, self.C_S, positions) if n > 2 else self._two_body_potentials(positions, V)
+        if n == 2:
+            return self._evaluate_two(positions, dcms_BW, V)
+        V_eff = afm.effective_potentials(V, self.C_S, positions)
         local = [self.sus[b].measures(V_eff[b]) for b in range(n)]
         world = [local[b].rotated(dcms_BW[b].T) for b in range(n)]
         F = np.zeros((n, 3))
@@ -137,8 +141,35 @@ class AfmModel:
         L_B = np.einsum("bij,bj->bi", np.asarray(dcms_BW), L_W)
         return Interaction(F, L_B, np.array([m.Q for m in local]), np.array([m.q for m in local]))
 
-    def _two_body_potentials(self, positions, V):
-        """:func:`afm.effective_potentials` for two bodies without the matrix set-up (hot path)."""
-        dx, dy, dz = (positions[1] - positions[0]).tolist()
-        d = math.sqrt(dx * dx + dy * dy + dz * dz)
-        return np.array([V[0] - K_COULOMB * self.C_S[1] * V[1] / d, V[1] - K_COULOMB * self.C_S[0] * V[0] / d])
+    def _evaluate_two(self, positions, dcms_BW, V) -> Interaction:
+        """The N = 2 case of :meth:`evaluate` on plain floats (the hot path of two-craft systems).
+
+        The same equations: effective potentials as :func:`afm.effective_potentials` (Eq. 41, 46,
+        51), measures from the self susceptibilities, force and torques from
+        :func:`afm.force_terms` / :func:`afm.torque_terms`. The charge tensors stay in their body
+        frames: Tables 1 and 2 need only ``[Q] R`` and ``tr [Q]``, so ``R`` is rotated into each
+        body frame and ``[Q]_B R_B`` back, instead of rotating the tensors.
+        """
+        p1, p2 = positions[0].tolist(), positions[1].tolist()
+        R = [p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]]
+        d = math.sqrt(afm._dot(R, R))
+        V1, V2 = float(V[0]), float(V[1])
+        (C1, chi1, psi1, tr1), (C2, chi2, psi2, tr2) = self._float_sus
+        V1e, V2e = V1 - K_COULOMB * C2 * V2 / d, V2 - K_COULOMB * C1 * V1 / d
+        A1, A2 = dcms_BW[0].tolist(), dcms_BW[1].tolist()     # [B W]: W components -> body components
+
+        def to_world(A, v_B):    # [W B] v_B = [B W]^T v_B
+            return [A[0][i] * v_B[0] + A[1][i] * v_B[1] + A[2][i] * v_B[2] for i in range(3)]
+
+        q1_B, q2_B = [V1e * x for x in chi1], [V2e * x for x in chi2]
+        q1, q2 = to_world(A1, q1_B), to_world(A2, q2_B)
+        T1R = to_world(A1, [V1e * x for x in afm._matvec(psi1, afm._matvec(A1, R))])
+        T2R = to_world(A2, [V2e * x for x in afm._matvec(psi2, afm._matvec(A2, R))])
+        Q1, Q2 = C1 * V1e, C2 * V2e
+        f = afm.force_terms(R, Q1, q1, T1R, tr1 * V1e, Q2, q2, T2R, tr2 * V2e, self.order)   # on body 2
+        L2 = afm.torque_terms(R, Q1, q1, q2, T2R, self.order)
+        mR = [-R[0], -R[1], -R[2]]
+        L1 = afm.torque_terms(mR, Q2, q2, q1, [-x for x in T1R], self.order)   # [Q_1](-R) = -[Q_1]R
+        return Interaction(np.array([[-f[0], -f[1], -f[2]], f]),
+                           np.array([afm._matvec(A1, L1), afm._matvec(A2, L2)]),
+                           np.array([Q1, Q2]), np.array([q1_B, q2_B]))
