@@ -159,20 +159,66 @@ def test_despin_torque_slows_the_spin(ssp_paths, tmp_path):
     assert w[0] == pytest.approx(3e-4) and w[-1] < 0.8 * w[0] and np.all(np.diff(w) <= 1e-15)
 
 
-def test_periodic_in_plane_error_shrinks_with_the_step(ssp_paths):
-    # One 2.4 h period without perturbations (constant Debye length, no SRP): the deviation from the
-    # nominal orbit is the coupling error of the zero-order hold, first order in the step.
-    from coulombfmu.analysis.periodic_orbits import TABLE2, in_plane_orbit
-    quiet = ["env.debye_model=0", "craft1.srp_area=0", "craft2.srp_area=0"]
-    orbit = in_plane_orbit("B", 20.0, 2.4 * 3600)
-    nominal = orbit.state(TABLE2["omega"] * 8640.0)[:3]
-    errs = []
-    for h in (60.0, 30.0, 15.0):
-        res = run_system(ssp_paths["PeriodicInPlane"], stop=8640.0, step=h, overrides=quiet, progress=False)
-        r1 = np.array([res.final["craft1"][f"r[{i}]"] for i in (1, 2, 3)])
-        r2 = np.array([res.final["craft2"][f"r[{i}]"] for i in (1, 2, 3)])
-        errs.append(np.linalg.norm((r1 - r2) / 2 - nominal))
-    assert errs[0] > errs[1] > errs[2] and 1.5 < errs[0] / errs[1] < 3.5 and 1.5 < errs[1] / errs[2] < 3.5
+def final_positions(res, comps):
+    return np.array([[res.final[c][f"r[{i}]"] for i in (1, 2, 3)] for c in comps])
+
+
+def convergence(run, reference, steps):
+    """Max-norm errors against the monolithic reference at each step, and their successive ratios."""
+    errors = [np.abs(run(h) - reference).max() for h in steps]
+    return errors, [a / b for a, b in zip(errors, errors[1:])]
+
+
+# Halving the step must divide the coupling error by 2 for the zero-order hold (first order) and by 4
+# for the midpoint extrapolation (second order); the bands allow for the pre-asymptotic part.
+FIRST, SECOND = (1.7, 2.3), (3.5, 4.6)
+
+
+@pytest.mark.parametrize("algorithm, coupling, band", [("gauss-seidel", "zoh", FIRST),
+                                                       ("gauss-seidel", "extrapolate", SECOND),
+                                                       ("jacobi", "extrapolate", SECOND)])
+def test_three_craft_static_converges_to_the_monolithic_reference(ssp_paths, algorithm, coupling, band):
+    ref = references.three_craft_static(7200.0, dx1=1e-3)
+    errors, ratios = convergence(lambda h: final_positions(run_system(
+        ssp_paths["ThreeCraftStatic"], stop=7200.0, step=h, overrides=["craft1.r0[1]=10.001"], progress=False,
+        algorithm=algorithm, coupling=coupling), ["craft0", "craft1", "craft2"]), ref, (40.0, 20.0, 10.0))
+    assert all(band[0] < r < band[1] for r in ratios), (errors, ratios)
+
+
+@pytest.mark.parametrize("coupling, band", [("zoh", FIRST), ("extrapolate", SECOND)])
+def test_periodic_in_plane_converges_to_the_monolithic_reference(ssp_paths, coupling, band):
+    # One 2.4 h period with SRP and the varying Debye length. The zero-order hold of a Coulomb force
+    # that turns over on the orbit's time scale costs ~20 m per period at 60 s (the cause of the
+    # Table 3-4 differences in the verification report); the midpoint extrapolation ~0.15 m.
+    ref = references.periodic_in_plane(8640.0)
+    errors, ratios = convergence(lambda h: final_positions(run_system(
+        ssp_paths["PeriodicInPlane"], stop=8640.0, step=h, progress=False, coupling=coupling),
+        ["craft1", "craft2"]), ref, (60.0, 30.0, 15.0))
+    assert all(band[0] < r < band[1] for r in ratios), (errors, ratios)
+    assert errors[0] < (30.0 if coupling == "zoh" else 0.3)
+
+
+@pytest.mark.parametrize("coupling, band", [("zoh", FIRST), ("extrapolate", SECOND)])
+def test_despin_converges_to_the_monolithic_reference(ssp_paths, coupling, band):
+    ref = references.electrostatic_despin(4000.0)
+
+    def attitude(h):
+        att = run_system(ssp_paths["ElectrostaticDespin"], stop=4000.0, step=h, progress=False,
+                         coupling=coupling).final["att"]
+        return np.array([att[f"q[{i}]"] for i in (1, 2, 3, 4)])
+    errors, ratios = convergence(attitude, ref[:4], (40.0, 20.0, 10.0))
+    assert all(band[0] < r < band[1] for r in ratios), (errors, ratios)
+
+
+def test_charging_transient_equals_the_monolithic_reference_at_every_step(ssp_paths, tmp_path):
+    # The environment is constant, so there is no coupling error at all: the co-simulation must match
+    # the one-ODE solution (Radau, rtol 1e-10) at every step, to 1e-8 of the 6 kV command.
+    times = np.array([0.005, 0.01, 0.02, 0.03])
+    ref = references.charging_transient(times)
+    for h in (1e-3, 5e-4, 2.5e-4):
+        run_system(ssp_paths["ChargingTransient"], step=h, out=tmp_path / "c.mcap", progress=False)
+        d = load(tmp_path / "c.mcap")
+        assert np.abs(np.interp(times, d["time"], d["chg.V"]) - ref).max() < 6e3 * 1e-8, h
 
 
 def test_mcap_layout_time_and_poses(ssp_paths, tmp_path):

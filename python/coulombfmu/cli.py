@@ -23,7 +23,7 @@ def cmd_run(args) -> int:
     out = Path(args.out) if args.out else None
     try:
         res = run_system(Path(args.system), args.stop, args.step, args.algorithm, args.set or [], out,
-                         args.interval, record=args.record)
+                         args.interval, record=args.record, coupling=args.coupling)
     except (SspError, SimulationError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         if out is not None and out.exists():
@@ -209,6 +209,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--stop", type=float, help="stop time [s] (default: the system's DefaultExperiment)")
     p.add_argument("--step", type=float, help="communication step [s] (default: the system's annotation)")
     p.add_argument("--algorithm", default="gauss-seidel", choices=["gauss-seidel", "jacobi"])
+    p.add_argument("--coupling", default="zoh", choices=["zoh", "extrapolate"],
+                   help="inputs of stateful components: held over the step (zoh, default) or taken at the "
+                        "step's midpoint by linear extrapolation (second order)")
     p.add_argument("--set", action="append", metavar="COMP.VAR=VALUE", help="override a parameter or start value")
     p.add_argument("--out", help="MCAP file to write (default: none)")
     p.add_argument("--interval", type=int, default=1, help="record every N-th step (default 1)")

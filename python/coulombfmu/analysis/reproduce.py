@@ -496,6 +496,11 @@ def seed004(cfg: Config) -> list[Result]:
     return out
 
 
+#: coupling of the Tables 3-5 co-simulations (``cosim.master``): the midpoint extrapolation is second
+#: order in the step, so at 60 s the coupling error stays well below the perturbations being measured
+COUPLING = "extrapolate"
+
+
 def _deviation_run(ssp, stop, step, sets, orbit, w) -> tuple[float, str]:
     """Run the PeriodicInPlane system; X_err of craft 1 (relative to the pair's CM) at the end, or at the last
     recorded step if the formation collapsed (bodies overlap), with a note saying so."""
@@ -506,7 +511,8 @@ def _deviation_run(ssp, stop, step, sets, orbit, w) -> tuple[float, str]:
         out = Path(tmp) / "run.mcap"
         note = ""
         try:
-            run_system(ssp, stop=stop, step=step, overrides=sets, out=out, interval=10, progress=False)
+            run_system(ssp, stop=stop, step=step, overrides=sets, out=out, interval=10, progress=False,
+                       coupling=COUPLING)
         except SimulationError as exc:
             note = f" The co-simulated formation collapsed ({str(exc).split(': ', 1)[0]}); X_err is taken at the last recorded step."
         d = load(out)
@@ -534,21 +540,26 @@ def perturbed_runs(cfg: Config) -> list[Result]:
         X = o.state(0.0)
         r0, v0 = X[:3], w * X[3:]
         sets = [f"control.pp_case={1 if case == 'A' else 2}", f"control.pp_Ax={Ax}", f"control.pp_period={tp * 3600}",
-                f"env.debye_model={1 if debye else 0}", "env.environment=geo_average"]
+                "env.debye_model=1", "env.environment=geo_average"]
         for k, sgn in ((1, 1), (2, -1)):
             sets += [f"craft{k}.r0[{i + 1}]={sgn * r0[i]}" for i in range(3)]
             sets += [f"craft{k}.v0[{i + 1}]={sgn * v0[i]}" for i in range(3)]
         if not debye:
-            sets += ["env.debye_model=0"]
+            # the seed's constant lambda_D = 180 m (Table 2): the local-time model with no variation
+            # (the GEO environment's own Debye length, 179.45 m, would shift the orbit)
+            sets += ["env.Kp=0"] + [f"env.lambda_{f}[{k}]=0" for f in ("cos", "sin") for k in (1, 2, 3)]
         err, collapsed = _deviation_run(ssp, tf * 3600, step, sets, o, w)
         rid = f"004.table{table}.{case}_{Ax}_{tp:g}h"
         names.append((table, case, err, pub))
         out.append(make(rid, "004", f"Table {table}", f"X_err after {tf} h, case {case}, A_x {Ax} m, t_p {tp:g} h"
                         + (" (SRP, Debye variation)" if debye else " (SRP only)"), pub, err, "m", None,
-                        f"co-simulation at {step:g} s steps: the zero-order hold of the fast-varying Coulomb force "
-                        "adds a deviation of first order in the step (about 20 m per 2.4 h period at 60 s without "
-                        "any perturbation), which dominates the seed's monolithic values for the stable case B; our "
-                        "Debye model is of the seed's form but not its data." + collapsed, f"coulombfmu reproduce --only {rid}"))
+                        f"co-simulation at {step:g} s steps with midpoint extrapolation (second order; a zero-order "
+                        "hold would add about 20 m per 2.4 h period here). The coupling error is no longer what "
+                        "separates us from the seed: for Table 4 case B, 60, 30 and 20 s steps give 2.1, 2.8 and "
+                        "2.9 m. The stable case-B values are small differences of large motions and follow the "
+                        "model details (our Debye model is of the seed's form but not its data; the feed-forward "
+                        "runs on the time schedule); case A and the A/B ranking agree." + collapsed,
+                        f"coulombfmu reproduce --only {rid}"))
     if not cfg.quick:
         for case, Ax, Az, Bz, Kp, revs, tf, pub in [("A", 20, 10, 2, 0, 2.5, 43.9, 1.59e3), ("B", 20, 10, 2, 0, 2, 98.7, 3.66e2),
                                                     ("B", 10, 45, 4, 0, 1, 97.0, 5.43e1), ("B", 10, 45, 2, 0, 2, 98.7, 4.91e-1),
@@ -566,11 +577,12 @@ def perturbed_runs(cfg: Config) -> list[Result]:
             names.append(("5", case, err, pub))
             rid = f"004.table5.{case}_{Ax}_{Az}_{Bz}_Kp{Kp}"
             out.append(make(rid, "004", "Table 5", f"X_err after {revs} revs ({tf} h), case {case} ({Ax}, {Az}, B_z {Bz}), "
-                            f"Kp {Kp}", pub, err, "m", None, "as Tables 3-4: co-simulation coupling error at "
-                            f"{step:g} s and our Debye model." + collapsed, f"coulombfmu reproduce --only {rid}"))
+                            f"Kp {Kp}", pub, err, "m", None, "as Tables 3-4: co-simulation at "
+                            f"{step:g} s with midpoint extrapolation, and our Debye model." + collapsed, f"coulombfmu reproduce --only {rid}"))
     fig, path = _figure(cfg, "004_tables3_5_deviations", "Seed 004 Tables 3-5: final position deviation X_err of "
                         "craft 1 from the nominal periodic orbit, published (monolithic integration) beside ours "
-                        "(PeriodicInPlane SSP system through the master, 60 s steps, SRP and Debye variation).")
+                        "(PeriodicInPlane SSP system through the master, 60 s steps with midpoint extrapolation, SRP "
+                        "and Debye variation).")
     ax = fig.add_subplot(111)
     labels = [f"T{t} {c}" for t, c, _, _ in names]
     x = np.arange(len(names))

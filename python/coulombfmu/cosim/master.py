@@ -20,6 +20,18 @@ observer (:class:`recorder.McapRecorder`).
   into components without direct feedthrough (their ModelStructure outputs
   depend on no input) do not constrain the order; a cycle among
   direct-feedthrough components is an algebraic loop and is reported.
+- Coupling of Real inputs into components with state (no direct feedthrough):
+  ``coupling="zoh"`` (default, what libcosim and most masters do) holds the
+  source's latest output over the step, a first-order error in h;
+  ``coupling="extrapolate"`` gives them the source's signal at the step's
+  midpoint t_k + h/2, linearly extrapolated (or, for a source Gauss-Seidel has
+  already stepped, interpolated) from its last two communication points, which
+  makes the integral of the input over the step, and the global error, second
+  order. Every output carries the time index it belongs to (a stateful
+  component's last step end; a feedthrough component's oldest input), so the
+  estimate is right for either algorithm. Direct-feedthrough components always
+  get the plain latest values (their outputs must be consistent with their
+  inputs). The first step, with one point of history, is a zero-order hold.
 - Per component and step: one batched setReal for its inputs and one batched
   getReal for its outputs (Integer/Boolean signals likewise, when connected).
 - Any FMU failure stops the run with the component, the simulation time and the
@@ -49,6 +61,9 @@ class SimulationError(RuntimeError):
     """A failure during a run, naming the component, the time and the FMU's message."""
 
 
+COUPLINGS = ("zoh", "extrapolate")
+
+
 @dataclass
 class ComponentRuntime:
     name: str
@@ -58,6 +73,9 @@ class ComponentRuntime:
     outputs: dict[str, list[int]] = field(default_factory=dict)                   # type -> output vrs to read
     output_names: dict[str, list[str]] = field(default_factory=dict)
     values: dict[int, float] = field(default_factory=dict)                        # latest output values by vr
+    tag: int = 0                 # time index k of ``values`` (t_k = t0 + k h)
+    next_tag: int = 0            # time index of the outputs the next read returns
+    history: dict[int, dict[int, float]] = field(default_factory=dict)           # tag -> Real outputs then
 
 
 def parse_override(text: str) -> tuple[str, str, str]:
@@ -70,9 +88,12 @@ def parse_override(text: str) -> tuple[str, str, str]:
 
 class Master:
     def __init__(self, system: System, algorithm: str = "gauss-seidel", overrides: list[str] = (),
-                 initial_exchange: str = "ordered"):
+                 initial_exchange: str = "ordered", coupling: str = "zoh"):
         if algorithm not in ("gauss-seidel", "jacobi"):
             raise SspError(f"algorithm {algorithm!r} is invalid: valid values are gauss-seidel, jacobi")
+        if coupling not in COUPLINGS:
+            raise SspError(f"coupling {coupling!r} is invalid: valid values are {', '.join(COUPLINGS)}")
+        self.coupling = coupling
         if initial_exchange not in ("ordered", "simultaneous"):
             raise SspError(f"initial_exchange {initial_exchange!r} is invalid: valid values are ordered, simultaneous")
         self.system = system
@@ -174,13 +195,36 @@ class Master:
         return True
 
     # -- stepping ---------------------------------------------------------------------------------
-    def _set_inputs(self, rt: ComponentRuntime) -> None:
+    def _set_inputs(self, rt: ComponentRuntime, stepping: bool = True) -> None:
+        sources = [self.components[src].tag for items in rt.inputs.values() for _, src, _ in items]
+        extrapolate = stepping and self.coupling == "extrapolate"
+        if not extrapolate:
+            when = None
+        elif rt.feedthrough:
+            when = max(sources, default=self.time_index)    # every input brought to the newest source's time
+        else:
+            when = self.time_index + 0.5                     # the step's midpoint
         for t, items in rt.inputs.items():
             vrs = [vr for vr, _, _ in items]
-            vals = [self.components[src].values[svr] for _, src, svr in items]
+            if when is not None and t == "Real":
+                vals = [self._at(self.components[src], svr, when) for _, src, svr in items]
+            else:
+                vals = [self.components[src].values[svr] for _, src, svr in items]
             t0 = time.perf_counter()
             getattr(rt.fmu.slave, f"set{t}")(vrs, vals)
             self.fmu_time += time.perf_counter() - t0
+        if rt.feedthrough and rt.inputs:
+            # the time of the outputs read next (Jacobi reads them after stepping everything, so the
+            # tag changes with that read, not now): as old as the inputs
+            rt.next_tag = when if when is not None else min(sources)
+
+    @staticmethod
+    def _at(src: ComponentRuntime, vr: int, when: float) -> float:
+        """Source output ``vr`` at time index ``when``, linear through its last two points."""
+        now, before = src.history.get(src.tag), src.history.get(src.tag - 1)
+        if now is None or before is None:
+            return src.values[vr]
+        return now[vr] + (when - src.tag) * (now[vr] - before[vr])
 
     def _get_outputs(self, rt: ComponentRuntime) -> None:
         for t, vrs in rt.outputs.items():
@@ -189,6 +233,10 @@ class Master:
                 got = getattr(rt.fmu.slave, f"get{t}")(vrs)
                 self.fmu_time += time.perf_counter() - t0
                 rt.values.update(zip(vrs, got))
+        rt.tag = rt.next_tag
+        if self.coupling == "extrapolate":
+            rt.history[rt.tag] = dict(rt.values)
+            rt.history.pop(rt.tag - 2, None)
 
     def _exchange(self, initial: bool = False) -> None:
         """Jacobi exchange (all outputs, then all inputs) or, initially, one pass in stepping order."""
@@ -197,12 +245,12 @@ class Master:
                 self._get_outputs(self.components[name])
             if self.initial_exchange == "simultaneous":
                 for rt in self.components.values():
-                    self._set_inputs(rt)
+                    self._set_inputs(rt, stepping=False)
                 return
             # in dependency order: each component's inputs from outputs already made consistent
             for name in self.order:
                 rt = self.components[name]
-                self._set_inputs(rt)
+                self._set_inputs(rt, stepping=False)
                 self._get_outputs(rt)
             return
         for rt in self.components.values():
@@ -234,6 +282,8 @@ class Master:
             self.fmu_time += time.perf_counter() - t0
             raise SimulationError(self._failure(rt.name, t, f"doStep({t:.9g}, {h:.9g})", exc)) from None
         self.fmu_time += time.perf_counter() - t0
+        if not rt.feedthrough or not rt.inputs:
+            rt.next_tag = self.time_index + 1
 
     def _failure(self, name: str, t: float, call: str, exc: FMICallException) -> str:
         msgs = self.components[name].fmu.messages(min_status=2) or "(the FMU logged no message)"
@@ -323,7 +373,7 @@ def select_outputs(outputs: dict[str, list[str]], patterns: list[str] | None) ->
 def run_system(path: Path, stop: float | None = None, step: float | None = None, algorithm: str = "gauss-seidel",
                overrides: list[str] = (), out: Path | None = None, interval: int = 1,
                progress: bool | None = None, flush_seconds: float = 2.0,
-               record: list[str] | None = None) -> RunResult:
+               record: list[str] | None = None, coupling: str = "zoh") -> RunResult:
     """Run an .ssp (or an .ssd beside its FMUs) and record its outputs to MCAP (if ``out``).
 
     ``record`` selects the recorded outputs (:func:`select_outputs`; default all), ``interval``
@@ -339,13 +389,14 @@ def run_system(path: Path, stop: float | None = None, step: float | None = None,
         if not (h > 0):
             raise SspError(f"step = {h!r} s is invalid: valid range is (0, inf)")
         n = int(round((t_stop - system.start_time) / h))
-        master = Master(system, algorithm, overrides)
+        master = Master(system, algorithm, overrides, coupling=coupling)
         master.initialize()
         if out is not None:
             variables = select_outputs({name: rt.output_names["Real"] for name, rt in master.components.items()},
                                        record)
             recorder = McapRecorder(out, variables, default_poses(master), system.start_time, h, interval,
-                                    flush_seconds, {"system": system.name, "algorithm": algorithm, "step": h})
+                                    flush_seconds, {"system": system.name, "algorithm": algorithm, "step": h,
+                                                      "coupling": coupling})
             recorder.record(0, master.snapshot())
         show = sys.stderr.isatty() if progress is None else progress
         t0 = time.perf_counter()
