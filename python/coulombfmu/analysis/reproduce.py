@@ -532,7 +532,7 @@ def perturbed_runs(cfg: Config) -> list[Result]:
             ("4", "B", 20, 2.4, 48, 1.76e-1, True)]
     if cfg.quick:
         rows = [r for r in rows if r[0] == "4"]
-    step = 60.0
+    step = 30.0   # with the midpoint extrapolation, 30 s is converged for these orbits (60 s is not for case B)
     out, names = [], []
     w = po.TABLE2["omega"]
     for table, case, Ax, tp, tf, pub, debye in rows:
@@ -554,9 +554,9 @@ def perturbed_runs(cfg: Config) -> list[Result]:
         out.append(make(rid, "004", f"Table {table}", f"X_err after {tf} h, case {case}, A_x {Ax} m, t_p {tp:g} h"
                         + (" (SRP, Debye variation)" if debye else " (SRP only)"), pub, err, "m", None,
                         f"co-simulation at {step:g} s steps with midpoint extrapolation (second order; a zero-order "
-                        "hold would add about 20 m per 2.4 h period here). The coupling error is no longer what "
-                        "separates us from the seed: for Table 4 case B, 60, 30 and 20 s steps give 2.1, 2.8 and "
-                        "2.9 m. The stable case-B values are small differences of large motions and follow the "
+                        "hold would add about 20 m per 2.4 h period here). 30 s is converged: for Table 3 case B "
+                        "(2.4 h) 60, 30 and 15 s steps give 0.46, 0.026 and 0.039 m, for Table 4 case B 2.1, 2.8 "
+                        "and 2.9 m (60, 30, 20 s). The stable case-B values are small differences of large motions and follow the "
                         "model details (our Debye model is of the seed's form but not its data; the feed-forward "
                         "runs on the time schedule); case A and the A/B ranking agree." + collapsed,
                         f"coulombfmu reproduce --only {rid}"))
@@ -581,7 +581,7 @@ def perturbed_runs(cfg: Config) -> list[Result]:
                             f"{step:g} s with midpoint extrapolation, and our Debye model." + collapsed, f"coulombfmu reproduce --only {rid}"))
     fig, path = _figure(cfg, "004_tables3_5_deviations", "Seed 004 Tables 3-5: final position deviation X_err of "
                         "craft 1 from the nominal periodic orbit, published (monolithic integration) beside ours "
-                        "(PeriodicInPlane SSP system through the master, 60 s steps with midpoint extrapolation, SRP "
+                        "(PeriodicInPlane SSP system through the master, 30 s steps with midpoint extrapolation, SRP "
                         "and Debye variation).")
     ax = fig.add_subplot(111)
     labels = [f"T{t} {c}" for t, c, _, _ in names]
