@@ -10,7 +10,7 @@ from fmpy.fmi1 import FMICallException
 from coulombfmu.analysis import charge_control as cc
 from coulombfmu.analysis import periodic_orbits as po
 from coulombfmu.analysis.static_formations import formation_positions, solve_equilibrium
-from coulombfmu.constants import MU_EARTH, R_GEO
+from coulombfmu.constants import K_COULOMB, MU_EARTH, R_GEO
 
 N = math.sqrt(MU_EARTH / R_GEO**3)
 V_NAMES = [f"V_cmd[{b}]" for b in range(1, 9)]
@@ -48,7 +48,10 @@ def test_law_2_feed_forward(load, schedule):
         fmu.step(t - 1440.0, 1440.0)
         V1, V2, Qt, _ = cc.feed_forward_potentials(orbit, r1, r2, t, "separation" if schedule == 1 else "time", 1e6)
         assert fmu.get(["V_cmd[1]", "V_cmd[2]"]) == pytest.approx([V1, V2], rel=1e-10)
-        assert math.isclose(abs(V1), orbit.system.potential(Qt), rel_tol=1e-12)     # Eq. 14
+        # Eq. 14 gives the potential in the seed's units (k_c = 8.99e9); the command is for craft that
+        # feel the physical constant, so that K_COULOMB q1 q2 equals the design's k_c Q12
+        assert math.isclose(abs(V1), orbit.system.potential(Qt) * math.sqrt(K_COULOMB / orbit.system.k_c),
+                            rel_tol=1e-12)
 
 
 def test_law_2_saturates_at_the_potential_limit(load):

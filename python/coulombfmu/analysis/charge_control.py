@@ -54,7 +54,10 @@ def feed_forward_potentials(orbit: PeriodicOrbit, r1: np.ndarray, r2: np.ndarray
     else:
         Qt = orbit.Q_of_r(sysm.M * float(np.linalg.norm(np.asarray(r1) - np.asarray(r2))))
     Q12 = Qt * sysm.omega**2 / sysm.k_c              # Eq. 11 inverted
-    V1, V2, sat = split_charge_product(Q12, sysm.R_sc, sysm.R_sc, V_max, sysm.k_c)
+    # The orbit was designed with the seed's k_c (8.99e9); the craft feel the physical constant
+    # (ElectrostaticForce: q = R V / K_COULOMB, F = K_COULOMB q1 q2 / d^2 ...). The design force
+    # k_c Q12 / d^2 needs the physical product K_COULOMB q1 q2 = k_c Q12.
+    V1, V2, sat = split_charge_product(Q12 * sysm.k_c / K_COULOMB, sysm.R_sc, sysm.R_sc, V_max)
     return V1, V2, Qt, sat
 
 

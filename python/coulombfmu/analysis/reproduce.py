@@ -532,7 +532,11 @@ def perturbed_runs(cfg: Config) -> list[Result]:
             ("4", "B", 20, 2.4, 48, 1.76e-1, True)]
     if cfg.quick:
         rows = [r for r in rows if r[0] == "4"]
-    step = 30.0   # with the midpoint extrapolation, 30 s is converged for these orbits (60 s is not for case B)
+    # With the midpoint extrapolation the stable case-B deviations (mm to dm) still carry coupling error
+    # at 30 s (Table 3 case B 2.4 h: 0.077, 0.0125, 0.0046 m at 30, 15, 10 s), so the full report runs
+    # Tables 3-4 at 10 s; Table 5's deviations (m to km) are run at 30 s.
+    step = 30.0 if cfg.quick else 10.0
+    step5 = 30.0
     out, names = [], []
     w = po.TABLE2["omega"]
     for table, case, Ax, tp, tf, pub, debye in rows:
@@ -554,9 +558,9 @@ def perturbed_runs(cfg: Config) -> list[Result]:
         out.append(make(rid, "004", f"Table {table}", f"X_err after {tf} h, case {case}, A_x {Ax} m, t_p {tp:g} h"
                         + (" (SRP, Debye variation)" if debye else " (SRP only)"), pub, err, "m", None,
                         f"co-simulation at {step:g} s steps with midpoint extrapolation (second order; a zero-order "
-                        "hold would add about 20 m per 2.4 h period here). 30 s is converged: for Table 3 case B "
-                        "(2.4 h) 60, 30 and 15 s steps give 0.46, 0.026 and 0.039 m, for Table 4 case B 2.1, 2.8 "
-                        "and 2.9 m (60, 30, 20 s). The stable case-B values are small differences of large motions and follow the "
+                        "hold would add about 20 m per 2.4 h period here). The small case-B values still depend on the "
+                        "step: Table 3 case B 2.4 h gives 0.077, 0.0125 and 0.0046 m at 30, 15 and 10 s, case B 12 h "
+                        "0.30, 0.10 and 0.067 m. The stable case-B values are small differences of large motions and follow the "
                         "model details (our Debye model is of the seed's form but not its data; the feed-forward "
                         "runs on the time schedule); case A and the A/B ranking agree." + collapsed,
                         f"coulombfmu reproduce --only {rid}"))
@@ -573,16 +577,16 @@ def perturbed_runs(cfg: Config) -> list[Result]:
                 sets += [f"craft{k}.r0[{i + 1}]={sgn * r0[i]}" for i in range(3)]
                 sets += [f"craft{k}.v0[{i + 1}]={sgn * v0[i]}" for i in range(3)]
             t_end = revs * o.period_s
-            err, collapsed = _deviation_run(ssp, t_end, step, sets, o, w)
+            err, collapsed = _deviation_run(ssp, t_end, step5, sets, o, w)
             names.append(("5", case, err, pub))
             rid = f"004.table5.{case}_{Ax}_{Az}_{Bz}_Kp{Kp}"
             out.append(make(rid, "004", "Table 5", f"X_err after {revs} revs ({tf} h), case {case} ({Ax}, {Az}, B_z {Bz}), "
                             f"Kp {Kp}", pub, err, "m", None, "as Tables 3-4: co-simulation at "
-                            f"{step:g} s with midpoint extrapolation, and our Debye model." + collapsed, f"coulombfmu reproduce --only {rid}"))
+                            f"{step5:g} s with midpoint extrapolation, and our Debye model." + collapsed, f"coulombfmu reproduce --only {rid}"))
     fig, path = _figure(cfg, "004_tables3_5_deviations", "Seed 004 Tables 3-5: final position deviation X_err of "
                         "craft 1 from the nominal periodic orbit, published (monolithic integration) beside ours "
-                        "(PeriodicInPlane SSP system through the master, 30 s steps with midpoint extrapolation, SRP "
-                        "and Debye variation).")
+                        f"(PeriodicInPlane SSP system through the master with midpoint extrapolation, Tables 3-4 at "
+                        f"{step:g} s and Table 5 at {step5:g} s steps, SRP and Debye variation).")
     ax = fig.add_subplot(111)
     labels = [f"T{t} {c}" for t, c, _, _ in names]
     x = np.arange(len(names))
