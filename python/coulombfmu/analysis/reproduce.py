@@ -562,7 +562,9 @@ def perturbed_runs(cfg: Config) -> list[Result]:
                         "step: Table 3 case B 2.4 h gives 0.077, 0.0125 and 0.0046 m at 30, 15 and 10 s, case B 12 h "
                         "0.30, 0.10 and 0.067 m. The stable case-B values are small differences of large motions and follow the "
                         "model details (our Debye model is of the seed's form but not its data; the feed-forward "
-                        "runs on the time schedule); case A and the A/B ranking agree." + collapsed,
+                        "runs on the time schedule). Case A is unstable (Floquet multipliers in the thousands): "
+                        "its deviation amplifies every small difference, the step included (Table 4 case A: 1.5 km "
+                        "at 30 s, 19 m at 10 s)." + collapsed,
                         f"coulombfmu reproduce --only {rid}"))
     if not cfg.quick:
         for case, Ax, Az, Bz, Kp, revs, tf, pub in [("A", 20, 10, 2, 0, 2.5, 43.9, 1.59e3), ("B", 20, 10, 2, 0, 2, 98.7, 3.66e2),
