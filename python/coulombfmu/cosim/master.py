@@ -29,9 +29,10 @@ observer (:class:`recorder.McapRecorder`).
   makes the integral of the input over the step, and the global error, second
   order. Every output carries the time index it belongs to (a stateful
   component's last step end; a feedthrough component's oldest input), so the
-  estimate is right for either algorithm. Direct-feedthrough components always
-  get the plain latest values (their outputs must be consistent with their
-  inputs). The first step, with one point of history, is a zero-order hold.
+  estimate is right for either algorithm. Direct-feedthrough components get
+  every input brought to the time of their newest source, so that their
+  outputs belong to one time (Jacobi hands them sources one step apart). The
+  first step, with one point of history, is a zero-order hold.
 - Per component and step: one batched setReal for its inputs and one batched
   getReal for its outputs (Integer/Boolean signals likewise, when connected).
 - Any FMU failure stops the run with the component, the simulation time and the
