@@ -1,8 +1,6 @@
 """SSP systems through the master: schema, portability (libcosim), references, recording, bad input."""
 
 import math
-import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -12,19 +10,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
-from coulombfmu.analysis import charge_control as cc
 from coulombfmu.analysis.static_formations import OMEGA_GEO_SEED001, formation_positions, solve_equilibrium
 from coulombfmu.cosim import load, references
-from coulombfmu.cosim.master import Master, SimulationError, run_system
+from coulombfmu.cosim.master import SimulationError, run_system
 from coulombfmu.cosim.results import recover
-from coulombfmu.cosim.ssd import SspError, open_system, read_ssd, validate_schema
-from coulombfmu.cosim.systems import N_GEO, SYSTEMS
+from coulombfmu.cosim.ssd import SspError, read_ssd, validate_schema
+from coulombfmu.cosim.systems import SYSTEMS
 from coulombfmu.fmi.build import build_systems
 from coulombfmu.physics import cw
 from coulombfmu.physics import electrostatics as es
-from coulombfmu.physics import plasma
 
 ROOT = Path(__file__).resolve().parents[1]
 SSP = ROOT / "build" / "ssp"
@@ -113,7 +108,7 @@ def static_jacobian(V):
 
 
 def test_three_craft_static_holds_and_departs_along_the_unstable_mode(ssp_paths, tmp_path):
-    res = run_system(ssp_paths["ThreeCraftStatic"], stop=3600.0, out=tmp_path / "hold.mcap", progress=False)
+    run_system(ssp_paths["ThreeCraftStatic"], stop=3600.0, out=tmp_path / "hold.mcap", progress=False)
     d = load(tmp_path / "hold.mcap")
     P = formation_positions("3x", 10.0)
     dev = max(np.max(np.linalg.norm(positions(d, f"craft{k}") - P[k], axis=1)) for k in range(3))

@@ -17,7 +17,7 @@ from __future__ import annotations
 import json
 import math
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -313,7 +313,6 @@ def seed001(cfg: Config) -> list[Result]:
 
 def seed002(cfg: Config) -> list[Result]:
     from ..physics import kepler
-    from . import charge_control as cc
     from . import charging_figures as cf
     out = []
     m = cf.mars_blimp()

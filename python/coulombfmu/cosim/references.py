@@ -81,7 +81,7 @@ def periodic_in_plane(t_end: float, rtol: float = 1e-12) -> np.ndarray:
     w = TABLE2["omega"]
     m = TABLE2["m"]
     orbit = in_plane_orbit("B", 20.0, 2.4 * 3600, TwoCraft(m, m, TABLE2["lambda_d"], w, R_sc=1.0))
-    radius = (MU_EARTH / w**2) ** (1.0 / 3.0)
+    radius = rm.ChiefOrbit(MU_EARTH, w).semi_major_axis
     debye = LocalTimeDebye(TABLE2["lambda_d"])
     a_srp = srp_force(math.pi, 1.3, SUN_DIRECTION_SEED004, SOLAR_FLUX_1AU) / m
     charges = PointChargeModel([load_body_model("sphere_r1m")] * 2)
