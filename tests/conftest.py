@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from coulombfmu.fmi.build import build_all
-from coulombfmu.fmutools import LoadedFmu
+from coulombfmu.packaging.fmus import build_all
+from coulombfmu.cosim.fmu import LoadedFmu
 
 ROOT = Path(__file__).resolve().parents[1]
 FMU_DIR = ROOT / "build" / "fmus"

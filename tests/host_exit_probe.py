@@ -17,7 +17,7 @@ from pathlib import Path
 
 from elftools.elf.elffile import ELFFile
 
-from coulombfmu.fmutools import LoadedFmu
+from coulombfmu.cosim.fmu import LoadedFmu
 
 PYSTATE_SYMBOL = "_ZN12_GLOBAL__N_17pyStateE"
 

@@ -14,17 +14,25 @@ from fmpy.validation import validate_fmu
 from lxml import etree
 
 from coulombfmu.fmi import Variable
-from coulombfmu.fmi.build import PACKAGE_DIR, build_fmu, discover, fingerprint
-from coulombfmu.fmi.docs_update import update_docs
-from coulombfmu.fmi.model_description import interface_guid
+from coulombfmu.packaging.fmus import PACKAGE_DIR, build_fmu, discover, fingerprint
+from coulombfmu.packaging.docs_update import update_docs
+from coulombfmu.packaging.model_description import interface_guid
 from coulombfmu.fmi.units import UNITS
 
 ROOT = Path(__file__).resolve().parents[1]
 FMU_NAMES = [s.name for s in discover(ROOT)]
 
 
-def test_every_fmu_folder_was_built(fmu_paths):
-    assert sorted(fmu_paths) == sorted(FMU_NAMES) and {"OrbitalPropagator", "Attitude"} <= set(FMU_NAMES)
+#: the README's FMU catalogue: what `coulombfmu build` must produce
+CATALOGUE = {"Attitude", "ChargeController", "EGliderController", "ElectrostaticForce", "OrbitalPropagator",
+             "PlasmaCharging", "PlasmaEnvironment"}
+
+
+def test_every_fmu_of_the_catalogue_is_built_and_listed(fmu_paths):
+    assert set(fmu_paths) == CATALOGUE
+    assert all((ROOT / "build" / "fmus" / f"{n}.fmu").is_file() for n in CATALOGUE)
+    readme = (ROOT / "README.md").read_text()
+    assert all(f"[{n}](fmus/{n}/README.md)" in readme for n in CATALOGUE)
 
 
 @pytest.mark.parametrize("name", FMU_NAMES)
@@ -79,7 +87,7 @@ def test_guid_changes_only_with_the_interface():
 
 @pytest.mark.parametrize("name", FMU_NAMES)
 def test_built_guid_is_reproducible(fmu_paths, name):
-    from coulombfmu.fmi.build import load_slave_class
+    from coulombfmu.packaging.fmus import load_slave_class
     src = next(s for s in discover(ROOT) if s.name == name)
     cls = load_slave_class(src)
     assert read_model_description(str(fmu_paths[name])).guid == interface_guid(name, cls.variables)
@@ -166,7 +174,7 @@ def test_fmus_built_from_different_versions_work_side_by_side(fmu_paths, tmp_pat
     src = next(s for s in discover(ROOT) if s.name == "OrbitalPropagator")
     assert fingerprint(src, variant_pkg) != fingerprint(src)
     variant = build_fmu(src, tmp_path / "fmus", package_dir=variant_pkg, log=lambda *_: None)
-    from coulombfmu.fmutools import LoadedFmu
+    from coulombfmu.cosim.fmu import LoadedFmu
     a = load("OrbitalPropagator", "regular")
     b = LoadedFmu(variant, "variant")
     try:

@@ -1,4 +1,4 @@
-"""ChargeController through FMPy: each law reproduces its analysis function; the tether law holds
+"""ChargeController through FMPy: each law reproduces its control function; the tether law holds
 25 m in a closed-loop CW co-simulation (two OrbitalPropagator FMUs, ElectrostaticForce, controller)."""
 
 import math
@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from coulombfmu.analysis import charge_control as cc
-from coulombfmu.analysis import periodic_orbits as po
+from coulombfmu.control import charge_control as cc
+from coulombfmu.physics import periodic_orbits as po
 from coulombfmu.analysis.static_formations import formation_positions, solve_equilibrium
 from coulombfmu.constants import K_COULOMB, MU_EARTH, R_GEO
 
@@ -46,12 +46,30 @@ def test_law_2_feed_forward(load, schedule):
         r2 = -r1                                                   # equal masses: CM at the origin
         fmu.set(states(r1, X[3:], r2, -X[3:]))
         fmu.step(t - 1440.0, 1440.0)
-        V1, V2, Qt, _ = cc.feed_forward_potentials(orbit, r1, r2, t, "separation" if schedule == 1 else "time", 1e6)
+        V1, V2, Q12, _ = cc.feed_forward_potentials(orbit, r1, r2, t, "separation" if schedule == 1 else "time", 1e6)
         assert fmu.get(["V_cmd[1]", "V_cmd[2]"]) == pytest.approx([V1, V2], rel=1e-10)
+        assert fmu.get(["Q12"])[0] == pytest.approx(Q12, rel=1e-10)
+        # Q~ of seed 004 Eq. 26 on the chosen schedule, independently of the control function
+        w = po.TABLE2["omega"]
+        Qt = orbit.Q_schedule(w * t) if schedule == 2 else orbit.Q_of_r(orbit.system.M * np.linalg.norm(r1 - r2))
         # Eq. 14 gives the potential in the seed's units (k_c = 8.99e9); the command is for craft that
         # feel the physical constant, so that K_COULOMB q1 q2 equals the design's k_c Q12
         assert math.isclose(abs(V1), orbit.system.potential(Qt) * math.sqrt(K_COULOMB / orbit.system.k_c),
-                            rel_tol=1e-12)
+                            rel_tol=1e-9)
+        # and the reported product is the physical one of the commanded charges q_b = R_b V_b / K_COULOMB
+        assert math.isclose(Q12, V1 * V2 / K_COULOMB**2, rel_tol=1e-12)
+
+
+def test_law_2_commands_each_craft_by_its_own_radius(load):
+    """Equal-magnitude charges (seed 004 Eq. 14) on craft of radii 1 m and 2 m: V_b = K q / R_b, so
+    the second craft's potential is half the first's (law 2 used to take radius 1 for both)."""
+    fmu = load("ChargeController")
+    fmu.initialize({"law": 2, "pp_case": 2, "pp_Ax": 20.0, "pp_period": 2.4 * 3600, "V_max": 1e6,
+                    "body[2].radius": 2.0, **states([20.0, 0, 0], [0, 0, 0], [-20.0, 0, 0], [0, 0, 0])})
+    fmu.step(0.0, 10.0)
+    V1, V2 = fmu.get(["V_cmd[1]", "V_cmd[2]"])
+    assert abs(V2) == pytest.approx(abs(V1) / 2.0, rel=1e-14)
+    assert fmu.get(["Q12"])[0] == pytest.approx(V1 * 1.0 * V2 * 2.0 / K_COULOMB**2, rel=1e-12)
 
 
 def test_law_2_saturates_at_the_potential_limit(load):
@@ -69,34 +87,6 @@ def test_law_2_inadmissible_orbit_fails_with_the_reason(load):
     with pytest.raises(FMICallException):
         fmu.initialize({"law": 2, "pp_Az": 10.0, "pp_Bz": 0.25})
     assert "no real theta" in fmu.messages()
-
-
-def test_law_4_eglider_reproduces_the_analysis_function(load):
-    fmu = load("ChargeController")
-    fmu.initialize({"law": 4, "eg_target[1]": 100.0, "eg_target[2]": 20.0})
-    inputs = {"s[1]": 103.0, "s[2]": 18.0, "s_dot[1]": -0.01, "s_dot[2]": 0.02, "theta": 0.3, "theta_dot": 0.001,
-              "E[1]": 2.0, "E[2]": 0.5, "G[1,1]": -0.02, "G[1,2]": 0.01, "G[2,1]": 0.01, "G[2,2]": 0.01}
-    fmu.set(inputs)
-    fmu.step(0.0, 5.0)
-    p = cc.EGliderParams(target=(100.0, 20.0, 0.0))
-    integral = (103.0 - 100.0) * 5.0
-    acc = cc.eglider_accelerations(np.array([3.0, -2.0, 0.3]), np.array([-0.01, 0.02, 0.001]),
-                                   np.array([integral, 0.0, 0.0]), p)
-    Q, q1, q2, _ = cc.eglider_charges(acc, np.array([103.0, 18.0]), 0.3, np.array([2.0, 0.5]),
-                                      np.array([[-0.02, 0.01], [0.01, 0.01]]), p)
-    assert fmu.get(["charge_cmd[1]", "charge_cmd[2]", "charge_cmd[3]"]) == pytest.approx([Q, q1, q2], rel=1e-12)
-
-
-def test_eglider_charges_produce_the_wanted_accelerations():
-    # Outside the dead band and below saturation, the charges of Eq. 3.7 reproduce the wanted
-    # accelerations through the forward model of Eq. 3.5 with the dipole of Eq. 3.6.
-    p = cc.EGliderParams(Q_max=1.0, q_max=1.0)
-    E, G = np.array([2.0, 0.5]), np.array([[-0.02, 0.01], [0.01, 0.01]])
-    acc = np.array([1e-6, -2e-6, 3e-5])
-    Q, q1, q2, sat = cc.eglider_charges(acc, np.array([100.0, 20.0]), 0.4, E, G, p)
-    S = cc.eglider_dipole(q1, q2, 0.4, p.arm)
-    forward = np.concatenate(((Q * E + G @ S) / p.mass, [(S[1] * E[0] - S[0] * E[1]) / p.inertia]))
-    assert not sat and np.allclose(forward, acc, rtol=1e-12)
 
 
 def test_law_3_holds_a_25_m_tether_in_closed_loop(load):

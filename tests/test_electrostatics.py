@@ -348,7 +348,7 @@ def test_method_of_moments_reference_and_smsm_sizing():
     # The extrapolated method-of-moments capacitance of a sphere is exact to
     # 0.05 %; the library SMSM models reproduce their reference capacitance.
     C = bm.reference_capacitance(lambda h: bm.surface_sphere(1.0, h), 0.2)
-    assert abs(C / bm.sphere_capacitance(1.0) - 1) < 5e-4
+    assert abs(C / es.sphere_capacitance(1.0) - 1) < 5e-4
     cyl_ref = bm.reference_capacitance(lambda h: bm.surface_cylinder(3.0, 0.5, h, axis=1), 0.2)
     assert abs(afm.susceptibilities(CYL.positions, CYL.radii).C_S / cyl_ref - 1) < 5e-3
 

@@ -18,6 +18,8 @@ FATAL, DISCARD, ERROR = 4, 2, 3
     ("Attitude", {f"J[{i},{j}]": 0.0 for i in (1, 2, 3) for j in (1, 2, 3)}, "the inertia tensor is zero"),
     ("Attitude", {"J[1,2]": 5.0}, "the inertia tensor is not symmetric"),
     ("Attitude", {"q0[1]": 0.0}, "q0 = [0, 0, 0, 0] is invalid"),
+    ("EGliderController", {"inertia": 0.0}, "inertia = 0.0 kg.m2 is invalid: valid range is (0, inf)"),
+    ("ChargeController", {"body[2].radius": -1.0}, "body[2].radius = -1.0 m is invalid: valid range is (0, inf)"),
 ])
 def test_bad_parameters_fail_initialization_with_a_clear_message(load, name, params, expected):
     fmu = load(name, "bad")
@@ -35,12 +37,13 @@ def test_bad_parameters_fail_initialization_with_a_clear_message(load, name, par
 @pytest.mark.parametrize("name, inputs", [
     ("OrbitalPropagator", {"F[2]": math.nan}),
     ("Attitude", {"L[3]": math.inf}),
+    ("EGliderController", {"s[2]": math.nan}),
 ])
 def test_non_finite_input_discards_the_step_and_keeps_the_state(load, name, inputs):
     fmu = load(name, "nan")
     fmu.initialize()
     fmu.step(0.0, 10.0)
-    outputs = [v.name for v in fmu.md.modelVariables if v.causality == "output"]
+    outputs = [v.name for v in fmu.md.modelVariables if v.causality == "output" and v.type == "Real"]
     before = fmu.get(outputs)
     fmu.set(inputs)
     with pytest.raises(FMICallException) as info:

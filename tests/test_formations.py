@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from coulombfmu.analysis import periodic_orbits as po
+from coulombfmu.physics import periodic_orbits as po
 from coulombfmu.analysis import static_formations as sf
 from coulombfmu.constants import K_COULOMB
 

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from coulombfmu.fmi.build import build_systems
+from coulombfmu.packaging.systems import build_systems
 
 HERE = Path(__file__).parent
 ROOT = HERE.parent

@@ -20,7 +20,7 @@ from pathlib import Path
 import pytest
 from fmpy import extract, read_model_description
 
-from coulombfmu.fmutools import LoadedFmu
+from coulombfmu.cosim.fmu import LoadedFmu
 
 HERE = Path(__file__).parent
 CC = shutil.which("cc") or shutil.which("gcc")
@@ -38,6 +38,8 @@ CASES = {
     "PlasmaEnvironment": ({"Kp": 4.0}, 60.0, 5),
     "PlasmaCharging": ({"V_cmd": 1e4}, 1.0, 5),
     "ChargeController": ({"law": 1, "V_const[1]": 1e4, "V_const[2]": -5e3, "body[2].r[1]": 12.0}, 10.0, 3),
+    "EGliderController": ({"target[1]": 100.0, "s[1]": 103.0, "s[2]": 18.0, "E[1]": 2.0, "E[2]": 0.5,
+                           "G[1,1]": -0.02, "G[2,2]": 0.01}, 5.0, 3),
 }
 
 

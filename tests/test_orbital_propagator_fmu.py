@@ -168,11 +168,14 @@ def test_srp_pushes_the_craft_away_from_the_sun(load):
     _, Ra = fly(a, 600.0, 3600.0, names=names)
     _, Rb = fly(b, 600.0, 3600.0, names=names)
     d = Ra[-1] - Rb[-1]
+    # Eq. 36 with the seed's own numbers (its text below Eq. 35): C_R = 1.3, Theta = 1372.5398 W/m2,
+    # the sun direction at 23.4 deg in the i-k plane, R_sc = 1 m (Table 2); c is exact (SI)
     sun = np.array([math.cos(math.radians(23.4)), 0, math.sin(math.radians(23.4))])
-    accel = 1.3 * math.pi * 1372.5398 / 299792458.0 / MASS
-    assert math.isclose(1.3 * math.pi * 1372.5398 / 299792458.0, 18.7e-6, rel_tol=0.01)
+    force = 1.3 * math.pi * 1.0**2 * 1372.5398 / 299792458.0
     assert -d @ sun / np.linalg.norm(d) > 0.99
-    assert math.isclose(np.linalg.norm(d), 0.5 * accel * 3600.0**2, rel_tol=0.01)
+    # a constant force displaces by a t^2 / 2 to first order; gravity's differential terms change that
+    # by a fraction of order (n t)^2 / 12 = 0.6 % after one hour at GEO
+    assert math.isclose(np.linalg.norm(d), 0.5 * force / MASS * 3600.0**2, rel_tol=0.01)
 
 
 def test_two_instances_do_not_share_state(load):

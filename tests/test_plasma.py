@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from coulombfmu.analysis import charging_figures as cf
-from coulombfmu.constants import ELECTRON_MASS, ELEMENTARY_CHARGE, EPSILON_0, PROTON_MASS
+from coulombfmu.constants import ELECTRON_MASS, ELEMENTARY_CHARGE, EPSILON_0, K_COULOMB, PROTON_MASS
 from coulombfmu.physics import charging, plasma
 
 AVG = plasma.load_environment("geo_average")
@@ -80,7 +80,15 @@ def test_sheath_capacitance_eq_2_14():
 def test_king_transient_fig_12():
     # Seed 001 §4.1: 1 m diameter sphere, average GEO, 0 -> 6 kV with 200 mW "within 8 ms".
     k = cf.king_transient()
-    assert 4e-3 < k["constant_power_s"] < 16e-3            # measured 8.53 ms
+    # Bracket by closed forms of C V dV/dt = P - I_p V: lossless (I_p = 0) gives C V^2 / (2 P); holding the
+    # electron current at its 6 kV value I_6 (OML attraction grows with V) gives the slowest charging,
+    # (C / I_6^2) (-P ln(1 - I_6 V / P) - I_6 V). The ions, repelled, only shorten it; the 1 mA limit
+    # binds below P / 1 mA = 200 V, for C 200 V / 1 mA = 11 us.
+    C, P, Vf = 0.5 / K_COULOMB, 0.2, 6000.0
+    I6 = sum(4 * math.pi * 0.25 * plasma.thermal_current_density(p) * (1 + Vf / p.temperature) for p in AVG.electrons)
+    lossless = C * Vf**2 / (2 * P)
+    slowest = C / I6**2 * (-P * math.log(1 - I6 * Vf / P) - I6 * Vf) + C * 200 / 1e-3
+    assert lossless < k["constant_power_s"] < slowest
     # The literal Eq. 22 with I_e = P / V_final: the OML electron current is affine in V for
     # V > 0, so dV/dt = (a - b V)/C has the closed-form time (C/b) ln(a / (a - b V_f)).
     A = 4 * math.pi * 0.25
@@ -134,7 +142,7 @@ def test_mars_blimp_sizing_seed_002():
 
 def test_potential_command_never_overshoots():
     em = charging.Emitter(I_max=1e-3, P_max=0.2)
-    C = plasma.sphere_capacitance_vacuum(0.5)
+    C = plasma.sphere_capacitance(0.5)
     V, history = 0.0, []
     for _ in range(400):
         V = charging.propagate_potential(V, 1e-4, AVG, SPHERE, C, em, 2, 6000.0, False, plasma.debye_length(AVG)).V

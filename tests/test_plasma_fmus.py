@@ -56,8 +56,11 @@ def test_charging_fmu_fig_12_transient_at_1_ms_steps(load):
         v, p = fmu.get(["V", "P_beam"])
         V.append(v)
         P.append(p)
-    reached = next(i + 1 for i, v in enumerate(V) if v >= 0.999 * 6000.0) * 1e-3
-    assert 4e-3 <= reached <= 16e-3                      # measured 12 ms (99.9 % of 6 kV)
+    # the same circuit as one ODE (Radau, rtol 1e-10) from the same physics functions, at every step:
+    # a constant environment leaves no coupling error, so the FMU's step must match it to 1e-8 of 6 kV
+    from coulombfmu.cosim.systems import charging_transient
+    ref = charging_transient.reference(np.arange(1, 31) * 1e-3, charging_transient.Spec(P_max=0.2, V_cmd=6000.0))
+    assert np.max(np.abs(np.array(V) - ref)) < 6000.0 * 1e-8
     assert max(V) <= 6000.0 * (1 + 1e-9) and max(P) <= 0.2 * (1 + 1e-9)
 
 
@@ -75,7 +78,7 @@ def test_charging_fmu_is_step_independent_once_settled(load):
     assert abs(coarse[1] / fine[1] - 1) < 1e-6
     env = plasma.load_environment("geo_average")
     col, em = plasma.Collector(radius=0.5), charging.Emitter(1e-3, 1.0)
-    C = plasma.sphere_capacitance_vacuum(0.5)
+    C = plasma.sphere_capacitance(0.5)
     fmu = load("PlasmaCharging", "transient")
     fmu.initialize(charging_start(V_cmd=-8000.0, P_max=1.0))
     for k in range(20):

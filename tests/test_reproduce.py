@@ -9,14 +9,14 @@ from pathlib import Path
 
 import pytest
 
-from coulombfmu.analysis import reproduce as rp
+from coulombfmu.reports import reproduce as rp
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
 def report(fmu_paths, tmp_path_factory):
-    from coulombfmu.fmi.build import build_systems
+    from coulombfmu.packaging.systems import build_systems
     build_systems(ROOT, log=lambda *_: None)
     out = tmp_path_factory.mktemp("report")
     exe = Path(sys.executable).parent / "coulombfmu"
@@ -26,16 +26,44 @@ def report(fmu_paths, tmp_path_factory):
     return out
 
 
+def independent_status(r: dict) -> str:
+    """The report's rule, written out again from its text (report.md, first paragraph)."""
+    pub, ours = r["published"], r["ours"]
+    if r["kind"] == "upper":
+        return "agrees" if ours <= pub else "differs"
+    if r["tolerance"] is None:                                  # 'order': within a factor 10, same sign
+        return "agrees" if pub * ours > 0 and 0.1 <= ours / pub <= 10 else "differs"
+    return "agrees" if abs(ours - pub) <= r["tolerance"] * abs(pub) else "differs"
+
+
+@pytest.mark.parametrize("published, ours, tolerance, kind, expected", [
+    (10.0, 10.9, 0.1, "value", "agrees"), (10.0, 11.1, 0.1, "value", "differs"),
+    (1e4, 9.9e4, None, "value", "agrees"), (1e4, 1.1e5, None, "value", "differs"), (1e4, -1e4, None, "value", "differs"),
+    (2e-3, 1e-3, None, "upper", "agrees"), (2e-3, 3e-3, None, "upper", "differs"),
+])
+def test_status_rule_on_numbers_whose_status_is_known(published, ours, tolerance, kind, expected):
+    assert rp.status_of(published, ours, tolerance, kind=kind)[0] == expected
+    assert rp.status_of(published, None, tolerance, kind=kind)[0] == "not reproducible"
+
+
+def test_closed_form_rows_agree(report):
+    """Rows whose published value is a closed form must agree whatever else changes: the CW 2:1 ellipse
+    (seed 004 Eq. 25 at tau_p = 2 pi) and the Kepler residual requirement (seed 002 A2)."""
+    rows = {r["id"]: r for r in json.loads((report / "results.json").read_text())}
+    assert rows["004.eq25.ratio_2pi"]["status"] == "agrees" and abs(rows["004.eq25.ratio_2pi"]["ours"] + 2) < 1e-9
+    assert rows["002.a2.kepler_residual"]["status"] == "agrees"
+
+
 def test_every_status_is_computed_from_the_numbers(report):
     rows = json.loads((report / "results.json").read_text())
     assert len(rows) >= 30 and len({r["id"] for r in rows}) == len(rows)
     for r in rows:
         assert set(r) >= {"id", "published", "ours", "unit", "rel_diff", "status"}
-        expected, rel = rp.status_of(r["published"], r["ours"], r["tolerance"],
-                                     r["status"] != "not reproducible", r["kind"])
-        assert expected == r["status"], r["id"]
-        if rel is not None:
-            assert math.isclose(rel, r["rel_diff"], rel_tol=1e-12, abs_tol=1e-300)
+        if r["status"] == "not reproducible":
+            assert r["published"] is None or r["ours"] is None or len(r["note"]) > 20, r["id"]
+        else:
+            assert r["status"] == independent_status(r), r
+            assert math.isclose(r["rel_diff"], (r["ours"] - r["published"]) / abs(r["published"]), rel_tol=1e-12)
     statuses = {r["status"] for r in rows}
     assert statuses <= {"agrees", "differs", "not reproducible"} and "agrees" in statuses
     # no fakes: rows that cannot be reproduced say why
@@ -62,8 +90,9 @@ def test_report_has_every_figure_with_a_caption(report):
 def test_changing_the_craft_mass_moves_table_4_as_eq_6_says(tmp_path):
     # Eq. 6: sum Q_i Q_j ... = k_c m a, so reduced charges scale with sqrt(m); the normalized
     # voltages (Eq. 16, Q / sqrt(m L^3)) do not change.
-    base = {r.id: r for r in rp.seed001(rp.Config(quick=True, out=tmp_path / "a"))}
-    heavy = {r.id: r for r in rp.seed001(rp.Config(quick=True, mass=600.0, out=tmp_path / "b"))}
+    from coulombfmu.reports import seed001
+    base = {r.id: r for r in seed001.compute(rp.Config(quick=True)).rows}
+    heavy = {r.id: r for r in seed001.compute(rp.Config(quick=True, mass=600.0)).rows}
     assert math.isclose(heavy["001.table4.3z.V0r0"].ours / base["001.table4.3z.V0r0"].ours, 2.0, rel_tol=1e-9)
     assert math.isclose(heavy["001.table4.3x.V0r0"].ours, base["001.table4.3x.V0r0"].ours, rel_tol=1e-9)
     assert heavy["001.table4.3z.V0r0"].status == "differs" and base["001.table4.3z.V0r0"].status == "agrees"

@@ -3,7 +3,7 @@
 For communication steps of 1 s, 10 s and 60 s prints, from one run each: wall time of the
 stepping loop, time inside FMU calls, the master's own overhead as a fraction of wall time
 (recording included), MCAP bytes per step, and the final position error against the
-monolithic reference (coulombfmu.cosim.references.two_craft_tether, rtol 1e-12).
+monolithic reference (coulombfmu.cosim.systems.two_craft_tether.reference, rtol 1e-12).
 
     .venv/bin/python tools/bench_cosim.py [--steps 1 10 60] [--stop 86400] [--coupling zoh extrapolate]
 """
@@ -16,9 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from coulombfmu.cosim import references
+from coulombfmu.cosim.systems import two_craft_tether
 from coulombfmu.cosim.master import run_system
-from coulombfmu.fmi.build import build_all, build_systems
+from coulombfmu.packaging.fmus import build_all
+from coulombfmu.packaging.systems import build_systems
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -31,7 +32,7 @@ def main() -> None:
     args = ap.parse_args()
     build_all(ROOT, log=lambda *_: None)
     ssp = {p.stem: p for p in build_systems(ROOT, log=lambda *_: None)}["TwoCraftTether"]
-    ref = references.two_craft_tether(args.stop)
+    ref = two_craft_tether.reference(args.stop)
     ref_r = np.concatenate((ref[0:3], ref[6:9]))
     print(f"TwoCraftTether, {args.stop:g} s simulated, Gauss-Seidel, every step recorded to MCAP")
     print(f"{'coupling':>11} {'step':>6} {'steps':>7} {'wall':>9} {'in FMUs':>9} {'overhead':>9} {'MCAP B/step':>12} "

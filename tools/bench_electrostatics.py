@@ -24,6 +24,7 @@ import numpy as np
 
 from coulombfmu.analysis.electrostatic_accuracy import random_dcm
 from coulombfmu.physics import body_models as bm
+from coulombfmu.physics import electrostatics as es
 from coulombfmu.physics.interaction import AfmModel, MsmModel
 
 
@@ -49,7 +50,7 @@ def main() -> None:
           f"{'AFM force err':>14} {'AFM torque err':>15} {'block err':>10}")
     target = None
     for per_body in (1, 5, 25, 100, 200, 350, 500):
-        body = bm.smsm_model(f"sphere_{per_body}", bm.fibonacci_sphere(per_body, 1.0), bm.sphere_capacitance(1.0)) \
+        body = bm.smsm_model(f"sphere_{per_body}", bm.fibonacci_sphere(per_body, 1.0), es.sphere_capacitance(1.0)) \
             if per_body > 1 else bm.BodyModel("sphere", [[0, 0, 0]], [1.0])
         msm = MsmModel([body, body], shielding=False)
         afm = AfmModel([body, body], 2)

@@ -14,8 +14,8 @@ import statistics
 import time
 from pathlib import Path
 
-from coulombfmu.fmi.build import build_all
-from coulombfmu.fmutools import LoadedFmu
+from coulombfmu.packaging.fmus import build_all
+from coulombfmu.cosim.fmu import LoadedFmu
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -24,6 +24,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from coulombfmu.physics import body_models as bm
+from coulombfmu.physics import electrostatics as es
 from coulombfmu.physics.afm import susceptibilities
 
 OUT = Path(__file__).resolve().parents[1] / "python" / "coulombfmu" / "data" / "bodies"
@@ -41,7 +42,7 @@ def main() -> None:
     write(bm.BodyModel("sphere_r1m", [[0, 0, 0]], [1.0]))
     write(bm.BodyModel("sphere_d1m", [[0, 0, 0]], [0.5]))
 
-    C_sphere = bm.sphere_capacitance(1.0)
+    C_sphere = es.sphere_capacitance(1.0)
     write(bm.smsm_model("sphere_r1m_smsm", bm.fibonacci_sphere(200, 1.0), C_sphere))
 
     cyl = lambda h: bm.surface_cylinder(3.0, 0.5, h, axis=1)

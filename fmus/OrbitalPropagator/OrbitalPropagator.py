@@ -9,12 +9,11 @@ import math
 
 import numpy as np
 
-from coulombfmu.constants import MU_EARTH, R_GEO, SOLAR_FLUX_1AU
+from coulombfmu.constants import MU_EARTH, N_GEO, R_GEO, SOLAR_FLUX_1AU
 from coulombfmu.fmi import Fmi2Slave, Variable, vector
 from coulombfmu.physics import cw, relative_motion as rm
 from coulombfmu.physics.srp import SUN_DIRECTION_SEED004, srp_force
 
-N_GEO = math.sqrt(MU_EARTH / R_GEO**3)
 
 MODELS = {1: "linear CW, exact", 2: "nonlinear, circular chief", 3: "nonlinear, eccentric chief",
           4: "inertial two-body with SRP"}

@@ -109,7 +109,7 @@ class PlasmaCharging(Fmi2Slave):
             return p["capacitance"]
         if p["sheath_capacitance"]:
             return plasma.sphere_capacitance_sheath(p["radius"], p["lambda_D"])
-        return plasma.sphere_capacitance_vacuum(p["radius"])
+        return plasma.sphere_capacitance(p["radius"])
 
     def _command(self) -> float:
         return self.values["V_cmd"] if self.mode == 2 else self.values["I_cmd"]

@@ -6,12 +6,11 @@ Equations, sources and limits: README.md beside this file. The physics lives in
 
 import math
 
-from coulombfmu.constants import MU_EARTH, R_GEO
+from coulombfmu.constants import N_GEO
 from coulombfmu.fmi import Fmi2Slave, Variable, vector
 from coulombfmu.physics import plasma
 from coulombfmu.physics.environment_model import DEFAULT_FOURIER, LocalTimeDebye, is_sunlit
 
-N_GEO = math.sqrt(MU_EARTH / R_GEO**3)
 
 VARIABLES = [
     Variable("environment", "parameter", "String", start="geo_average",

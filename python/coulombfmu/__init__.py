@@ -1,14 +1,26 @@
 """coulombfmu: FMI 2.0 co-simulation components for electrostatically actuated spacecraft.
 
-Layout (see README.md and ../shared/DESIGN.md):
+Layout (README.md, "Layout"), imports flowing one way, runtime first:
 
+The runtime (what an FMU bundles, ``packaging.fmus.RUNTIME``):
+
+- ``constants``, ``library`` and ``data/``: physical constants and the body-model and
+  environment data, one place each;
 - ``physics/``  pure SI functions, one home for each equation, citing the seeds;
-- ``fmi/``      the shared FMI glue: variable tables, the slave base, the build pipeline;
-- ``analysis/`` paper analyses built on ``physics/``;
-- ``cosim/``    the co-simulation master and recorder.
+- ``control/``  the control laws the controller FMUs fly;
+- ``fmi/``      the slave-side FMI glue: variable tables, the slave base, the exit guard.
+
+The tooling, which no FMU contains:
+
+- ``analysis/``  paper analyses built on the runtime (equilibria, AFM accuracy, charging figures);
+- ``cosim/``     host side: FMU loading, SSP model/reader/writer, the system specs, the master,
+  the MCAP recorder and results;
+- ``packaging/`` ``coulombfmu build``: FMUs, modelDescription.xml, generated docs, the SSP stage;
+- ``reports/``   ``coulombfmu reproduce``: compute and render per seed;
+- ``cli``, ``demo``: the command line.
 
 Every import inside this package is relative, so that ``coulombfmu build`` can
-bundle the package into an FMU under a build-unique name (see ``fmi/build.py``).
+bundle the runtime into an FMU under a build-unique name (see ``packaging/fmus.py``).
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"

@@ -6,13 +6,16 @@ import argparse
 import sys
 from pathlib import Path
 
+from .constants import OMEGA_GEO_SEED001
+
 
 def cmd_build(args) -> int:
-    from .fmi.build import build_all, build_systems
+    from .packaging.fmus import build_all
+    from .packaging.systems import build_systems
     print("Building FMUs:")
     build_all(force=args.force, only=args.only or None)
     if not args.only:
-        print("Packing SSP systems:")
+        print("Writing ssp/ from the system specs and packing SSP systems:")
         build_systems()
     return 0
 
@@ -106,7 +109,7 @@ def _validate_system(path: Path) -> int:
 
 
 def cmd_docs(args) -> int:
-    from .fmi.docs_update import update_docs
+    from .packaging.docs_update import update_docs
     changed = update_docs(check=args.check)
     for p in changed:
         print(("stale: " if args.check else "updated: ") + str(p))
@@ -147,7 +150,7 @@ def cmd_analyze_equilibrium(args) -> int:
 
 def cmd_analyze_periodic(args) -> int:
     import json
-    from .analysis.periodic_orbits import InadmissibleOrbit, full_state_orbit, in_plane_orbit
+    from .physics.periodic_orbits import InadmissibleOrbit, full_state_orbit, in_plane_orbit
     try:
         if args.Az is not None:
             if args.Bz is None:
@@ -181,7 +184,7 @@ def cmd_analyze_periodic(args) -> int:
 
 
 def cmd_reproduce(args) -> int:
-    from .analysis.reproduce import reproduce
+    from .reports.reproduce import reproduce
     results = reproduce(Path(args.out), args.only or None, args.quick)
     counts = {}
     for r in results:
@@ -193,16 +196,15 @@ def cmd_reproduce(args) -> int:
 
 def cmd_demo(args) -> int:
     from .demo import run_demo
-    run_demo(out_dir=Path(args.out))
+    run_demo(out_dir=Path(args.out), stop=args.stop)
     return 0
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="coulombfmu", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("build", help="build every fmus/<Name> into build/fmus/<Name>.fmu (incremental)")
+def _add_build_and_run(sub) -> None:
+    p = sub.add_parser("build", help="build every fmus/<Name> into build/fmus/<Name>.fmu (incremental), "
+                                     "write ssp/ from the system specs and pack build/ssp/*.ssp")
     p.add_argument("--force", action="store_true", help="rebuild even if the sources are unchanged")
-    p.add_argument("only", nargs="*", help="FMU names to build (default: all)")
+    p.add_argument("only", nargs="*", help="FMU names to build (default: all, and the systems)")
     p.set_defaults(func=cmd_build)
     p = sub.add_parser("run", help="run an SSP system with the FMPy master and record it to MCAP")
     p.add_argument("system", help="an .ssp file (or an .ssd beside its FMUs)")
@@ -219,6 +221,9 @@ def main(argv: list[str] | None = None) -> int:
                    help="record only these outputs (repeatable; * and ? are wildcards, e.g. 'craft*.r[*]'); "
                         "default: every output")
     p.set_defaults(func=cmd_run)
+
+
+def _add_results_and_fmus(sub) -> None:
     p = sub.add_parser("plot", help="PNG plots of a recorded MCAP file")
     p.add_argument("results")
     p.add_argument("--vars", nargs="*", help="component.variable names (default: the first 24)")
@@ -236,6 +241,9 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("docs", help="regenerate the README tables from the variable tables")
     p.add_argument("--check", action="store_true", help="only report stale READMEs (exit 1 if any)")
     p.set_defaults(func=cmd_docs)
+
+
+def _add_analyze(sub) -> None:
     an = sub.add_parser("analyze", help="formation analyses (static equilibria, periodic orbits)")
     asub = an.add_subparsers(dest="analysis", required=True)
     p = asub.add_parser("equilibrium", help="static Coulomb formation charges (seed 001 §3)")
@@ -243,7 +251,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--mass", type=float, default=150.0, help="craft mass [kg] (default 150)")
     p.add_argument("--separation", type=float, default=10.0, help="combiner-collector distance L [m] (default 10)")
     p.add_argument("--radius", type=float, default=1.0, help="craft radius for the potentials [m] (default 1)")
-    p.add_argument("--mean-motion", type=float, default=7.2915e-5, help="[rad/s] (default GEO, seed 001)")
+    p.add_argument("--mean-motion", type=float, default=OMEGA_GEO_SEED001,
+                   help=f"[rad/s] (default {OMEGA_GEO_SEED001}, the GEO rate of seed 001)")
     p.add_argument("--equal-magnitude", action="store_true", help="the equal-|q| solution instead of minimum norm")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_analyze_equilibrium)
@@ -255,6 +264,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--period", type=float, help="in-plane relative-orbit period [s]")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_analyze_periodic)
+
+
+def _add_reports(sub) -> None:
     p = sub.add_parser("reproduce", help="regenerate the seeds' published results beside ours (report.md, results.json)")
     p.add_argument("--out", default="report")
     p.add_argument("--only", nargs="*", help="result ids or id prefixes (e.g. 001.table4 004)")
@@ -262,8 +274,20 @@ def main(argv: list[str] | None = None) -> int:
     p.set_defaults(func=cmd_reproduce)
     p = sub.add_parser("demo", help="run the default simulation and write out/demo.png")
     p.add_argument("--out", default="out")
+    p.add_argument("--stop", type=float, help="stop time [s] (default: the system's, one day)")
     p.set_defaults(func=cmd_demo)
-    args = parser.parse_args(argv)
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="coulombfmu", description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True)
+    for add in (_add_build_and_run, _add_results_and_fmus, _add_analyze, _add_reports):
+        add(sub)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
     return args.func(args)
 
 

@@ -1,4 +1,4 @@
-"""``./run demo``: the TwoCraftTether system for one day.
+"""``./run demo``: the TwoCraftTether system for one day (``--stop`` for less).
 
 Runs ``build/ssp/TwoCraftTether.ssp`` with the FMPy master (Gauss-Seidel,
 10 s steps) and records everything to ``out/demo.mcap`` (open it in Foxglove:
@@ -15,7 +15,8 @@ import numpy as np
 
 from .cosim.master import run_system
 from .cosim.results import load
-from .fmi.build import project_root
+from .cosim.systems.two_craft_tether import SPEC
+from .packaging.fmus import project_root
 
 
 def run_demo(out_dir: Path, ssp: Path | None = None, stop: float | None = None, step: float | None = None) -> dict:
@@ -28,7 +29,7 @@ def run_demo(out_dir: Path, ssp: Path | None = None, stop: float | None = None, 
     r1 = np.column_stack([d[f"craft1.r[{i}]"] for i in (1, 2, 3)])
     r2 = np.column_stack([d[f"craft2.r[{i}]"] for i in (1, 2, 3)])
     sep = np.linalg.norm(r2 - r1, axis=1)
-    err = sep - 25.0
+    err = sep - SPEC.L_ref
     P = d["chg1.P_beam"] + d["chg2.P_beam"]
     settled = t >= t[-1] / 4
     summary = {"final_separation_error_m": float(err[-1]), "max_error_after_first_quarter_m": float(np.max(np.abs(err[settled]))),
@@ -39,10 +40,16 @@ def run_demo(out_dir: Path, ssp: Path | None = None, stop: float | None = None, 
     print(f"  initial separation error   {err[0] * 100:+.3f} cm")
     print(f"  final separation error     {err[-1] * 1000:+.4f} mm "
           f"(max |error| over the last three quarters {summary['max_error_after_first_quarter_m'] * 1000:.3f} mm)")
-    print(f"  craft potentials           {summary['V1_kV']:+.3f} kV, {summary['V2_kV']:+.3f} kV (limit 50 kV)")
+    print(f"  craft potentials           {summary['V1_kV']:+.3f} kV, {summary['V2_kV']:+.3f} kV "
+          f"(limit {SPEC.V_max / 1e3:g} kV)")
     print(f"  beam power (both craft)    {summary['beam_power_W']:.3f} W")
     print(f"  results                    {mcap_path} (Foxglove: topics per component, poses on /tf)")
+    png = plot_demo(t, err, d, P, out_dir / "demo.png")
+    print(f"  plot                       {png}")
+    return summary
 
+
+def plot_demo(t, err, d: dict, P, png: Path) -> Path:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -51,8 +58,9 @@ def run_demo(out_dir: Path, ssp: Path | None = None, stop: float | None = None, 
     axes[0].plot(h, err * 100)
     axes[0].axhline(1.0, color="gray", ls=":")
     axes[0].axhline(-1.0, color="gray", ls=":")
-    axes[0].set_ylabel("separation - 25 m [cm]")
-    axes[0].set_title("TwoCraftTether: separation feedback (ChargeController law 3) from a 10 cm offset")
+    axes[0].set_ylabel(f"separation - {SPEC.L_ref:g} m [cm]")
+    axes[0].set_title(f"TwoCraftTether: separation feedback (ChargeController law 3) from a "
+                      f"{100 * abs(err[0]):.0f} cm offset")
     axes[1].plot(h, d["chg1.V"] / 1e3, label="craft 1")
     axes[1].plot(h, d["chg2.V"] / 1e3, label="craft 2")
     axes[1].set_ylabel("potential [kV]")
@@ -63,8 +71,6 @@ def run_demo(out_dir: Path, ssp: Path | None = None, stop: float | None = None, 
     for ax in axes:
         ax.grid(alpha=0.3)
     fig.tight_layout()
-    png = out_dir / "demo.png"
     fig.savefig(png, dpi=110)
     plt.close(fig)
-    print(f"  plot                       {png}")
-    return summary
+    return png

@@ -29,7 +29,7 @@ def king_transient(power: float = 0.2, V_final: float = 6000.0, radius: float = 
                    environment: str = "geo_average", current_limit: float = 1e-3) -> dict:
     env = plasma.load_environment(environment)
     col = plasma.Collector(radius=radius)
-    C = plasma.sphere_capacitance_vacuum(radius)
+    C = plasma.sphere_capacitance(radius)
     const_power = charging.time_to_reach(V_final, env, col, C, charging.Emitter(current_limit, power), 1,
                                          current_limit)
     I_e = power / V_final

@@ -28,9 +28,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import least_squares, minimize
 
-from ..constants import K_COULOMB
+from ..constants import K_COULOMB, OMEGA_GEO_SEED001
 
-OMEGA_GEO_SEED001 = 7.2915e-5  # rad/s, seed 001 §3.3
 
 
 def formation_positions(name: str, L: float) -> np.ndarray:

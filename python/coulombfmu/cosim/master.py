@@ -5,14 +5,13 @@ system model (``ssd``), the stepping algorithm (:class:`Master`) and an
 observer (:class:`recorder.McapRecorder`).
 
 - Every component is an ``fmpy.fmi2.FMU2Slave`` (through
-  :class:`coulombfmu.fmutools.LoadedFmu`, which also captures the FMU log).
+  :class:`coulombfmu.cosim.fmu.LoadedFmu`, which also captures the FMU log).
 - Initialization: setupExperiment, enterInitializationMode, the parameter and
   start values of the .ssv files and ``--set`` overrides, exitInitializationMode;
   then one exchange of outputs to inputs in dependency order, so that the first
-  step starts from consistent inputs (``initial_exchange="ordered"``, default).
-  libcosim makes a single simultaneous transfer instead, in which algebraic
-  components still see their start inputs; ``initial_exchange="simultaneous"``
-  reproduces that, for like-for-like comparisons with it.
+  step starts from consistent inputs (libcosim instead iterates initial values
+  in initialization mode, which these FMUs support by computing provisional
+  outputs there).
 - Stepping with communication step h from the integer step count (t_k = t0 + k h):
   **Jacobi** sets every input from the outputs at t_k and steps every component
   (libcosim's fixed-step algorithm); **Gauss-Seidel** steps the components in
@@ -53,7 +52,7 @@ from pathlib import Path
 
 from fmpy.fmi1 import FMICallException
 
-from ..fmutools import LoadedFmu
+from .fmu import LoadedFmu
 from .recorder import McapRecorder, Pose
 from .ssd import SspError, System, cast_value, open_system
 
@@ -89,17 +88,14 @@ def parse_override(text: str) -> tuple[str, str, str]:
 
 class Master:
     def __init__(self, system: System, algorithm: str = "gauss-seidel", overrides: list[str] = (),
-                 initial_exchange: str = "ordered", coupling: str = "zoh"):
+                 coupling: str = "zoh"):
         if algorithm not in ("gauss-seidel", "jacobi"):
             raise SspError(f"algorithm {algorithm!r} is invalid: valid values are gauss-seidel, jacobi")
         if coupling not in COUPLINGS:
             raise SspError(f"coupling {coupling!r} is invalid: valid values are {', '.join(COUPLINGS)}")
         self.coupling = coupling
-        if initial_exchange not in ("ordered", "simultaneous"):
-            raise SspError(f"initial_exchange {initial_exchange!r} is invalid: valid values are ordered, simultaneous")
         self.system = system
         self.algorithm = algorithm
-        self.initial_exchange = initial_exchange
         self.fmu_time = 0.0        # wall time spent inside FMU calls while stepping [s]
         self.components: dict[str, ComponentRuntime] = {}
         self.overrides = [parse_override(o) for o in overrides]
@@ -178,22 +174,22 @@ class Master:
 
     def initialize(self) -> None:
         params = self._parameters()
+        for name, values in params.items():
+            fmu = self.components[name].fmu
+            for var in values:
+                if var not in fmu.vars:
+                    raise SspError(f"system {self.system.name}: parameter {name}.{var} is not a variable of "
+                                   f"{fmu.md.modelName}")
         for name in self.order:
             rt = self.components[name]
             try:
                 rt.fmu.initialize({var: cast_value(rt.fmu.vars[var].type, val, f"{name}.{var}")
-                                   for var, val in params[name].items() if self._known(rt, name, var)},
+                                   for var, val in params[name].items()},
                                   start_time=self.system.start_time)
             except FMICallException as exc:
                 raise SimulationError(self._failure(name, self.system.start_time, "initialization", exc)) from None
         self.time_index = 0
         self._exchange(initial=True)
-
-    def _known(self, rt, name, var) -> bool:
-        if var not in rt.fmu.vars:
-            raise SspError(f"system {self.system.name}: parameter {name}.{var} is not a variable of "
-                           f"{rt.fmu.md.modelName}")
-        return True
 
     # -- stepping ---------------------------------------------------------------------------------
     def _set_inputs(self, rt: ComponentRuntime, stepping: bool = True) -> None:
@@ -244,10 +240,6 @@ class Master:
         if initial:
             for name in self.order:
                 self._get_outputs(self.components[name])
-            if self.initial_exchange == "simultaneous":
-                for rt in self.components.values():
-                    self._set_inputs(rt, stepping=False)
-                return
             # in dependency order: each component's inputs from outputs already made consistent
             for name in self.order:
                 rt = self.components[name]

@@ -82,7 +82,7 @@ def recover(path) -> dict[str, np.ndarray]:
 
 
 def plot(path, variables: list[str] | None = None, out: Path | None = None) -> Path:
-    """PNG of the recorded variables (all outputs of up to 4 components when none are given)."""
+    """PNG of the recorded variables, one panel per component (the first 24 variables when none are given)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

@@ -23,13 +23,14 @@ from pathlib import Path
 
 from lxml import etree
 
+from ..fmi.variables import TYPES, xml_literal
+
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
     "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
     "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
     "osp": "https://opensimulationplatform.com/SSP/OSPAnnotations",
 }
-TYPES = ("Real", "Integer", "Boolean", "String")
 
 
 class SspError(ValueError):
@@ -107,6 +108,7 @@ def _parameter_set(node, where: str) -> dict[str, tuple[str, object]]:
 
 
 def read_ssd(path: Path) -> System:
+    """The system of an .ssd file (with its .ssv bindings), checked for what this master supports."""
     path = Path(path)
     try:
         root = etree.parse(str(path)).getroot()
@@ -122,63 +124,80 @@ def read_ssd(path: Path) -> System:
     comps: dict[str, Component] = {}
     elements = sysel.find("ssd:Elements", NS)
     for el in (list(elements) if elements is not None else []):
-        tag = etree.QName(el).localname
-        if tag != "Component":
-            raise SspError(f"{where}: element ssd:{tag} {el.get('name')!r} is not supported (only FMU components)")
-        name, source = el.get("name"), el.get("source")
-        if not name or not source:
-            raise SspError(f"{where}: ssd:Component needs name and source attributes")
-        if el.get("type", "application/x-fmu-sharedlibrary") != "application/x-fmu-sharedlibrary":
-            raise SspError(f"{where}: component {name!r} has type {el.get('type')!r}: only FMUs are supported")
-        comp = Component(name, source)
-        cons = el.find("ssd:Connectors", NS)
-        for c in (cons.findall("ssd:Connector", NS) if cons is not None else []):
-            typed = [t for t in c if etree.QName(t).localname in TYPES]
-            if len(typed) != 1:
-                raise SspError(f"{where}: connector {name}.{c.get('name')} needs exactly one ssc type element "
-                               f"({', '.join('ssc:' + t for t in TYPES)})")
-            comp.connectors[c.get("name")] = (c.get("kind"), etree.QName(typed[0]).localname)
-        pb = el.find("ssd:ParameterBindings", NS)
-        for binding in (pb.findall("ssd:ParameterBinding", NS) if pb is not None else []):
-            src = binding.get("source")
-            if src:
-                ssv = path.parent / src
-                try:
-                    ssv_root = etree.parse(str(ssv)).getroot()
-                except (OSError, etree.XMLSyntaxError) as exc:
-                    raise SspError(f"{where}: component {name!r} parameter binding {src!r}: {exc}") from None
-                comp.parameters.update(_parameter_set(ssv_root, str(ssv)))
-            else:
-                pv = binding.find("ssd:ParameterValues/ssv:ParameterSet", NS)
-                if pv is None:
-                    raise SspError(f"{where}: component {name!r}: ssd:ParameterBinding without source or values")
-                comp.parameters.update(_parameter_set(pv, f"{where}: component {name!r}"))
-        if name in comps:
-            raise SspError(f"{where}: two components are named {name!r}")
-        comps[name] = comp
-    conns = []
+        comp = _read_component(el, path)
+        if comp.name in comps:
+            raise SspError(f"{where}: two components are named {comp.name!r}")
+        comps[comp.name] = comp
     cel = sysel.find("ssd:Connections", NS)
-    for c in (cel.findall("ssd:Connection", NS) if cel is not None else []):
-        if len(c):
-            raise SspError(f"{where}: connection {c.get('startElement')}.{c.get('startConnector')} -> "
-                           f"{c.get('endElement')}.{c.get('endConnector')}: transformations are not supported")
-        conn = Connection(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
-        for elem, con, role in ((conn.start_element, conn.start_connector, "start"),
-                                (conn.end_element, conn.end_connector, "end")):
-            if elem not in comps:
-                raise SspError(f"{where}: connection {role} element {elem!r} is not a component of the system")
-            if con not in comps[elem].connectors:
-                raise SspError(f"{where}: connection {role} connector {elem}.{con} is not declared in ssd:Connectors")
-        ks, ts = comps[conn.start_element].connectors[conn.start_connector]
-        ke, te = comps[conn.end_element].connectors[conn.end_connector]
-        if ts != te:
-            raise SspError(f"{where}: connection {conn.start_element}.{conn.start_connector} ({ts}) -> "
-                           f"{conn.end_element}.{conn.end_connector} ({te}): type mismatch")
-        if ks not in ("output",) or ke not in ("input",):
-            raise SspError(f"{where}: connection {conn.start_element}.{conn.start_connector} -> "
-                           f"{conn.end_element}.{conn.end_connector} must go from an output to an input "
-                           f"(kinds {ks!r} -> {ke!r})")
-        conns.append(conn)
+    conns = [_read_connection(c, comps, where) for c in (cel.findall("ssd:Connection", NS) if cel is not None else [])]
+    start, stop, step = _read_experiment(root, where)
+    return System(sysel.get("name") or root.get("name"), comps, conns, start, stop, step,
+                  sysel.get("description", ""), path.parent)
+
+
+def _read_component(el, path: Path) -> Component:
+    where = str(path)
+    tag = etree.QName(el).localname
+    if tag != "Component":
+        raise SspError(f"{where}: element ssd:{tag} {el.get('name')!r} is not supported (only FMU components)")
+    name, source = el.get("name"), el.get("source")
+    if not name or not source:
+        raise SspError(f"{where}: ssd:Component needs name and source attributes")
+    if el.get("type", "application/x-fmu-sharedlibrary") != "application/x-fmu-sharedlibrary":
+        raise SspError(f"{where}: component {name!r} has type {el.get('type')!r}: only FMUs are supported")
+    comp = Component(name, source)
+    cons = el.find("ssd:Connectors", NS)
+    for c in (cons.findall("ssd:Connector", NS) if cons is not None else []):
+        typed = [t for t in c if etree.QName(t).localname in TYPES]
+        if len(typed) != 1:
+            raise SspError(f"{where}: connector {name}.{c.get('name')} needs exactly one ssc type element "
+                           f"({', '.join('ssc:' + t for t in TYPES)})")
+        comp.connectors[c.get("name")] = (c.get("kind"), etree.QName(typed[0]).localname)
+    pb = el.find("ssd:ParameterBindings", NS)
+    for binding in (pb.findall("ssd:ParameterBinding", NS) if pb is not None else []):
+        comp.parameters.update(_read_binding(binding, name, path))
+    return comp
+
+
+def _read_binding(binding, component: str, path: Path) -> dict[str, tuple[str, object]]:
+    where = str(path)
+    src = binding.get("source")
+    if src:
+        ssv = path.parent / src
+        try:
+            ssv_root = etree.parse(str(ssv)).getroot()
+        except (OSError, etree.XMLSyntaxError) as exc:
+            raise SspError(f"{where}: component {component!r} parameter binding {src!r}: {exc}") from None
+        return _parameter_set(ssv_root, str(ssv))
+    pv = binding.find("ssd:ParameterValues/ssv:ParameterSet", NS)
+    if pv is None:
+        raise SspError(f"{where}: component {component!r}: ssd:ParameterBinding without source or values")
+    return _parameter_set(pv, f"{where}: component {component!r}")
+
+
+def _read_connection(c, comps: dict[str, Component], where: str) -> Connection:
+    if len(c):
+        raise SspError(f"{where}: connection {c.get('startElement')}.{c.get('startConnector')} -> "
+                       f"{c.get('endElement')}.{c.get('endConnector')}: transformations are not supported")
+    conn = Connection(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
+    for elem, con, role in ((conn.start_element, conn.start_connector, "start"),
+                            (conn.end_element, conn.end_connector, "end")):
+        if elem not in comps:
+            raise SspError(f"{where}: connection {role} element {elem!r} is not a component of the system")
+        if con not in comps[elem].connectors:
+            raise SspError(f"{where}: connection {role} connector {elem}.{con} is not declared in ssd:Connectors")
+    ks, ts = comps[conn.start_element].connectors[conn.start_connector]
+    ke, te = comps[conn.end_element].connectors[conn.end_connector]
+    label = f"{conn.start_element}.{conn.start_connector} -> {conn.end_element}.{conn.end_connector}"
+    if ts != te:
+        raise SspError(f"{where}: connection {conn.start_element}.{conn.start_connector} ({ts}) -> "
+                       f"{conn.end_element}.{conn.end_connector} ({te}): type mismatch")
+    if ks not in ("output",) or ke not in ("input",):
+        raise SspError(f"{where}: connection {label} must go from an output to an input (kinds {ks!r} -> {ke!r})")
+    return conn
+
+
+def _read_experiment(root, where: str) -> tuple[float, float, float]:
     start, stop, step = 0.0, 1.0, None
     de = root.find("ssd:DefaultExperiment", NS)
     if de is not None:
@@ -190,8 +209,7 @@ def read_ssd(path: Path) -> System:
     if step is None:
         raise SspError(f"{where}: ssd:DefaultExperiment needs an osp:FixedStepAlgorithm baseStepSize annotation "
                        "(the communication step)")
-    return System(sysel.get("name") or root.get("name"), comps, conns, start, stop, step,
-                  sysel.get("description", ""), path.parent)
+    return start, stop, step
 
 
 def open_system(path: Path, workdir: Path | None = None) -> System:
@@ -228,12 +246,6 @@ def _q(prefix: str, tag: str) -> str:
     return f"{{{NS[prefix]}}}{tag}"
 
 
-def _fmt(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    return repr(v) if isinstance(v, float) else str(v)
-
-
 def write_ssd(system: System, folder: Path) -> list[Path]:
     """Write SystemStructure.ssd and resources/<component>.ssv into ``folder``; returns the files."""
     folder = Path(folder)
@@ -261,7 +273,7 @@ def write_ssd(system: System, folder: Path) -> list[Path]:
             params = etree.SubElement(ps, _q("ssv", "Parameters"))
             for pname, (t, v) in comp.parameters.items():
                 p = etree.SubElement(params, _q("ssv", "Parameter"), name=pname)
-                etree.SubElement(p, _q("ssv", t), value=_fmt(v))
+                etree.SubElement(p, _q("ssv", t), value=xml_literal(v))
             ssv_path = folder / ssv_name
             ssv_path.write_bytes(etree.tostring(ps, pretty_print=True, xml_declaration=True, encoding="UTF-8"))
             files.append(ssv_path)
@@ -270,12 +282,12 @@ def write_ssd(system: System, folder: Path) -> list[Path]:
         for c in system.connections:
             etree.SubElement(cel, _q("ssd", "Connection"), startElement=c.start_element,
                              startConnector=c.start_connector, endElement=c.end_element, endConnector=c.end_connector)
-    de = etree.SubElement(root, _q("ssd", "DefaultExperiment"), startTime=_fmt(float(system.start_time)),
-                          stopTime=_fmt(float(system.stop_time)))
+    de = etree.SubElement(root, _q("ssd", "DefaultExperiment"), startTime=xml_literal(float(system.start_time)),
+                          stopTime=xml_literal(float(system.stop_time)))
     ann = etree.SubElement(etree.SubElement(de, _q("ssd", "Annotations")), _q("ssc", "Annotation"),
                            type="com.opensimulationplatform")
     etree.SubElement(etree.SubElement(ann, _q("osp", "Algorithm")), _q("osp", "FixedStepAlgorithm"),
-                     baseStepSize=_fmt(float(system.step_size)))
+                     baseStepSize=xml_literal(float(system.step_size)))
     files[0].write_bytes(etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="UTF-8"))
     return files
 

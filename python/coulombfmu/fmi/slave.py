@@ -1,7 +1,7 @@
 """The slave base class shared by every FMU.
 
-A slave declares ``variables`` (its table), ``model_name``, ``summary`` and a
-``default_experiment``, and implements :meth:`Fmi2Slave.initialize` and
+A slave declares ``variables`` (its table), ``model_name``, ``summary`` and an
+``experiment`` (start, stop, step), and implements :meth:`Fmi2Slave.initialize` and
 :meth:`Fmi2Slave.step`. This base registers the table with pythonfmu, checks
 parameters and inputs against it, and turns every failure into a deliberate
 FMI status with a message naming the variable, its value and its valid range.
@@ -145,7 +145,7 @@ class Fmi2Slave(_PythonFmuSlave):
                   atol) -> np.ndarray:
         """Integrate ``y' = rhs(t, y, *args)`` over [t, t + h] with DOP853 and error control.
 
-        The one embedded Runge-Kutta used inside the FMUs (DESIGN.md: exact
+        The one embedded Runge-Kutta used inside the FMUs (exact
         discretization where it exists, otherwise an error-controlled method
         inside each doStep, so that results do not depend on the communication step).
         """

@@ -6,7 +6,7 @@ Every Real variable's ``unit`` must be a key of :data:`UNITS` (a test checks it)
 
 from __future__ import annotations
 
-ELEMENTARY_CHARGE = 1.602176634e-19  # C (exact, SI 2019), for the eV
+from ..constants import ELEMENTARY_CHARGE   # the eV
 
 #: unit name -> (base-unit exponents, factor)
 UNITS: dict[str, tuple[dict[str, int], float]] = {

@@ -19,6 +19,13 @@ CAUSALITIES = ("parameter", "calculatedParameter", "input", "output", "local")
 TYPES = ("Real", "Integer", "Boolean", "String")
 
 
+def xml_literal(value) -> str:
+    """A value as the XML Schema literal FMI and SSP attributes use (``true``, ``1e-05``, ``3``)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return repr(value) if isinstance(value, float) else str(value)
+
+
 @dataclass(frozen=True)
 class Variable:
     name: str

@@ -2,7 +2,7 @@
 
 A body model is data: ``{"name": ..., "spheres": [{"position": [x, y, z], "radius": R}, ...]}``
 with positions in the body frame relative to the centre of mass, in metres
-(DESIGN.md). The library ships JSON files under ``coulombfmu/data/bodies/``;
+(README, "Conventions"). The library ships JSON files under ``coulombfmu/data/bodies/``;
 :func:`load_body_model` takes a library name or a path to such a file.
 
 Surface MSM (SMSM, seed 000 "Numerical Validation"): n equal spheres placed
@@ -196,11 +196,6 @@ def smsm_model(name: str, centres: np.ndarray, target_capacitance: float) -> Bod
         hi = spacing
     R = brentq(mismatch, lo, hi, xtol=1e-14, rtol=1e-12)
     return BodyModel(name, c, np.full(len(c), R))
-
-
-def sphere_capacitance(radius: float) -> float:
-    """Exact capacitance of an isolated sphere [F]: 4 pi eps0 R."""
-    return radius / K_COULOMB
 
 
 # -- the library ---------------------------------------------------------------------------------

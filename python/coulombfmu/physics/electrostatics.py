@@ -24,6 +24,31 @@ from ..constants import K_COULOMB
 LAWS = ("gradient", "king")
 
 
+def sphere_capacitance(radius: np.ndarray | float) -> np.ndarray | float:
+    """Capacitance [F] of an isolated sphere of radius [m] in vacuum: 4 pi eps0 R = R / k_c (seed 004 Eq. 1)."""
+    return radius / K_COULOMB
+
+
+def shielded_elastance(distance: np.ndarray | float, debye_length: float = math.inf) -> np.ndarray | float:
+    """Mutual elastance [V/C] of two point charges at ``distance`` [m]: ``k_c e^{-d/lambda_D} / d``
+    (seed 000 Eq. 32; Debye-shielded as seed 001 Eq. 3; vacuum for an infinite Debye length)."""
+    S = K_COULOMB / distance
+    return S * np.exp(-distance / debye_length) if math.isfinite(debye_length) else S
+
+
+def pair_force_weight(q_i, q_j, r, debye_length: float, law: str = "gradient"):
+    """w with F_j = w (r_j - r_i): the force on charge j from charge i at distance r [m] over r.
+
+    ``law="gradient"``: the gradient of the shielded potential (seed 004 Eq. 5),
+    ``w = k_c q_i q_j (1 + r/lambda_D) e^{-r/lambda_D} / r^3``; ``law="king"``: seed 001 Eq. 1,
+    without the ``(1 + r/lambda_D)`` factor. Scalars or numpy arrays (elementwise)."""
+    if law not in LAWS:
+        raise ValueError(f"law = {law!r} is invalid: valid values are {LAWS}")
+    x = r / debye_length
+    w = K_COULOMB * q_i * q_j * (math.exp(-x) if isinstance(x, float) else np.exp(-x)) / r**3
+    return w * (1.0 + x) if law == "gradient" else w
+
+
 def sphere_charge(potential: np.ndarray | float, radius: np.ndarray | float) -> np.ndarray | float:
     """Charge [C] of an isolated sphere of radius [m] at potential [V] (seed 004 Eq. 1)."""
     return np.asarray(radius) * np.asarray(potential) / K_COULOMB
@@ -35,15 +60,11 @@ def shielded_potential(q: float, r: float, debye_length: float) -> float:
 
 
 def pair_force(q_i: float, q_j: float, r_ij: np.ndarray, debye_length: float, law: str = "gradient") -> np.ndarray:
-    """Force [N] on charge j from charge i, r_ij = r_j - r_i [m]."""
-    if law not in LAWS:
-        raise ValueError(f"law = {law!r} is invalid: valid values are {LAWS}")
+    """Force [N] on charge j from charge i, r_ij = r_j - r_i [m] (:func:`pair_force_weight`)."""
     r = float(np.linalg.norm(r_ij))
     if not r > 0.0:
         raise ValueError("two point charges at the same position: the force is singular")
-    x = r / debye_length
-    factor = (1.0 + x) if law == "gradient" else 1.0
-    return K_COULOMB * q_i * q_j * factor * math.exp(-x) / r**3 * np.asarray(r_ij, dtype=float)
+    return pair_force_weight(float(q_i), float(q_j), r, debye_length, law) * np.asarray(r_ij, dtype=float)
 
 
 def point_charge_forces(positions: np.ndarray, charges: np.ndarray, debye_length: float,

@@ -56,11 +56,6 @@ def check_separation(models: list[BodyModel], positions: np.ndarray) -> None:
                                     f"the sum of their bounding radii ({limit:.6g} m): they overlap or coincide")
 
 
-def _mutual_elastance(d: np.ndarray, debye_length: float) -> np.ndarray:
-    S = K_COULOMB / d
-    return S * np.exp(-d / debye_length) if np.isfinite(debye_length) else S
-
-
 class PointChargeModel:
     def __init__(self, models: list[BodyModel], law: str = "gradient", mutual_capacitance: bool = False):
         self.models = models
@@ -73,7 +68,7 @@ class PointChargeModel:
             return self.C_S * V
         d = np.linalg.norm(positions[:, None] - positions[None, :], axis=-1)
         np.fill_diagonal(d, 1.0)
-        S = _mutual_elastance(d, debye_length)
+        S = es.shielded_elastance(d, debye_length)
         np.fill_diagonal(S, 1.0 / self.C_S)
         return msm.solve_charges(S, V)
 

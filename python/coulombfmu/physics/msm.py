@@ -22,7 +22,7 @@ from scipy.linalg import cho_factor, cho_solve, lu_factor, lu_solve
 from scipy.spatial.distance import cdist
 
 from ..constants import K_COULOMB
-from .electrostatics import pair_force
+from .electrostatics import pair_force_weight, shielded_elastance
 
 
 def elastance_matrix(centres: np.ndarray, radii: np.ndarray, debye_length: float = np.inf) -> np.ndarray:
@@ -31,9 +31,7 @@ def elastance_matrix(centres: np.ndarray, radii: np.ndarray, debye_length: float
     R = np.asarray(radii, dtype=float)
     d = np.linalg.norm(c[:, None, :] - c[None, :, :], axis=-1)
     np.fill_diagonal(d, 1.0)
-    S = K_COULOMB / d
-    if np.isfinite(debye_length):
-        S *= np.exp(-d / debye_length)
+    S = shielded_elastance(d, debye_length)
     np.fill_diagonal(S, K_COULOMB / R)
     return S
 
@@ -51,12 +49,10 @@ def body_forces_torques(centres: np.ndarray, charges: np.ndarray, body_of_sphere
                         law: str = "gradient") -> tuple[np.ndarray, np.ndarray]:
     """Force [N] on each body and torque [N m] about each body's centre of mass, in the common frame.
 
-    Sums the sphere-pair forces of :func:`electrostatics.pair_force` (same law,
+    Sums the sphere-pair forces of :func:`electrostatics.pair_force_weight` (same law,
     vectorized over each pair of bodies); each pair force is added to one body
     and subtracted from the other, so forces cancel to round-off.
     """
-    if law not in ("gradient", "king"):
-        raise ValueError(f"law = {law!r} is invalid: valid values are ('gradient', 'king')")
     c = np.asarray(centres, dtype=float)
     q = np.asarray(charges, dtype=float)
     b = np.asarray(body_of_sphere)
@@ -71,10 +67,7 @@ def body_forces_torques(centres: np.ndarray, charges: np.ndarray, body_of_sphere
             r = cdist(ci, cj)                                   # sphere of i to sphere of j
             if np.any(r <= 0.0):
                 raise ValueError(f"spheres of bodies {i + 1} and {j + 1} coincide: the force is singular")
-            x = r / debye_length
-            w = K_COULOMB * np.outer(q[groups[i]], q[groups[j]]) * np.exp(-x) / r**3
-            if law == "gradient":
-                w = w * (1.0 + x)
+            w = pair_force_weight(np.outer(q[groups[i]], q[groups[j]]), 1.0, r, debye_length, law)
             # force on sphere j from all of i: sum_i w_ij (c_j - c_i), and the reaction on i
             f_j = cj * w.sum(axis=0)[:, None] - w.T @ ci
             f_i = ci * w.sum(axis=1)[:, None] - w @ cj
@@ -111,11 +104,7 @@ class BlockElastance:
             start += len(r)
 
     def _mutual(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        d = cdist(a, b)
-        S = K_COULOMB / d
-        if np.isfinite(self.debye_length):
-            S *= np.exp(-d / self.debye_length)
-        return S
+        return shielded_elastance(cdist(a, b), self.debye_length)
 
     def sphere_centres(self, positions: np.ndarray, dcms_BN: list[np.ndarray]) -> np.ndarray:
         """Sphere centres in the common frame: r_b + [BN]^T p for each body's body-frame centres p."""

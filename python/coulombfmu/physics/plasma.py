@@ -48,6 +48,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import library
+from .electrostatics import sphere_capacitance
 from ..constants import ELECTRON_MASS, ELEMENTARY_CHARGE, EPSILON_0, PROTON_MASS
 
 E = ELEMENTARY_CHARGE
@@ -173,15 +174,10 @@ def plasma_current(V: float, env: Environment, col: Collector, sunlit: bool = Fa
 
 # -- capacitance ---------------------------------------------------------------------------------
 
-def sphere_capacitance_vacuum(radius: float) -> float:
-    """4 pi eps0 R [F]."""
-    return 4.0 * math.pi * EPSILON_0 * radius
-
-
 def sphere_capacitance_sheath(radius: float, debye: float) -> float:
     """Sphere inside a Debye sheath, a spherical capacitor R to R + lambda_D (seed 002 Eq. 2.14):
     ``4 pi eps0 (R || -(R + lambda_D)) = 4 pi eps0 R (1 + R/lambda_D)`` (-> R^2/lambda_D for lambda_D << R)."""
-    return 4.0 * math.pi * EPSILON_0 * radius * (1.0 + radius / debye)
+    return sphere_capacitance(radius) * (1.0 + radius / debye)
 
 
 # -- environments as data ------------------------------------------------------------------------

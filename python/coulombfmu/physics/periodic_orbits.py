@@ -157,7 +157,8 @@ class PeriodicOrbit:
         th, pm = self.theta, _sign(self.case)
         return -(th**2 + 3 + (-3 + pm * math.sqrt(9 + 16 * th**2)) / 2) / self.system.psi(r)
 
-    def Q_schedule(self, tau: float, r_vec=None) -> float:
+    def Q_schedule(self, tau: float) -> float:
+        """Q~ on the time schedule: from the nominal orbit's distance at tau."""
         return self.Q_of_r(float(np.linalg.norm(self.state(tau)[0:3])))
 
     def potential_history(self, samples: int = 73) -> tuple[np.ndarray, np.ndarray]:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from .variables import Variable
+from ..fmi.variables import Variable
 
 
 def variable_table(variables: list[Variable]) -> str:

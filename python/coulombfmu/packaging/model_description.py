@@ -4,7 +4,8 @@ pythonfmu writes a minimal modelDescription.xml; ``coulombfmu build``
 replaces it with this one, which adds what a demanding importer expects:
 ``<UnitDefinitions>`` with SI base-unit exponents, ``unit``/``min``/``max`` and
 a description on every variable, ``<DefaultExperiment>``, ``<ModelStructure>``
-with outputs (no direct feedthrough: outputs change only in fmi2DoStep) and
+with outputs (their ``dependencies``: none for stateful FMUs, whose outputs
+change only in fmi2DoStep; every Real input for direct-feedthrough ones) and
 initial unknowns, the structured naming convention, and a GUID derived from
 the interface alone (names, value references, types, causality, variability,
 units), so it changes exactly when a connection could break.
@@ -18,8 +19,8 @@ from datetime import datetime, timezone
 
 from lxml import etree
 
-from .units import UNITS
-from .variables import Variable
+from ..fmi.units import UNITS
+from ..fmi.variables import Variable, xml_literal
 
 GUID_NAMESPACE = uuid.UUID("7c1d4f0e-5b36-4f6a-9a55-2d0c6f1b9e21")
 
@@ -54,14 +55,6 @@ def interface_guid(model_name: str, variables: list[Variable]) -> str:
     return "{" + str(uuid.uuid5(GUID_NAMESPACE, h.hexdigest())) + "}"
 
 
-def _fmt(x) -> str:
-    if isinstance(x, bool):
-        return "true" if x else "false"
-    if isinstance(x, float):
-        return repr(x)
-    return str(x)
-
-
 def model_description_xml(model_name: str, summary: str, variables: list[Variable],
                           experiment: tuple[float, float, float], version: str,
                           generation_tool: str, direct_feedthrough: bool = False) -> bytes:
@@ -77,10 +70,23 @@ def model_description_xml(model_name: str, summary: str, variables: list[Variabl
         "numberOfEventIndicators": "0",
     })
     etree.SubElement(root, "CoSimulation", {"modelIdentifier": model_name, **COSIMULATION_CAPABILITIES})
+    _unit_definitions(root, variables)
+    cats = etree.SubElement(root, "LogCategories")
+    for name, text in LOG_CATEGORIES.items():
+        etree.SubElement(cats, "Category", {"name": name, "description": text})
+    start, stop, step = experiment
+    etree.SubElement(root, "DefaultExperiment", {"startTime": repr(float(start)), "stopTime": repr(float(stop)),
+                                                 "stepSize": repr(float(step))})
+    mv = etree.SubElement(root, "ModelVariables")
+    for vr, v in enumerate(variables):
+        _scalar_variable(mv, vr, v)
+    _model_structure(root, variables, direct_feedthrough)
+    return etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="UTF-8")
 
-    used_units = sorted({v.unit for v in variables if v.type == "Real"})
+
+def _unit_definitions(root, variables: list[Variable]) -> None:
     units_el = etree.SubElement(root, "UnitDefinitions")
-    for name in used_units:
+    for name in sorted({v.unit for v in variables if v.type == "Real"}):
         if name not in UNITS:
             raise KeyError(f"unit {name!r} is not defined in coulombfmu.fmi.units.UNITS")
         exps, factor = UNITS[name]
@@ -90,39 +96,33 @@ def model_description_xml(model_name: str, summary: str, variables: list[Variabl
             attrs["factor"] = repr(factor)
         etree.SubElement(unit_el, "BaseUnit", attrs)
 
-    cats = etree.SubElement(root, "LogCategories")
-    for name, text in LOG_CATEGORIES.items():
-        etree.SubElement(cats, "Category", {"name": name, "description": text})
 
-    start, stop, step = experiment
-    etree.SubElement(root, "DefaultExperiment", {"startTime": repr(float(start)), "stopTime": repr(float(stop)),
-                                                 "stepSize": repr(float(step))})
+def _scalar_variable(parent, vr: int, v: Variable) -> None:
+    attrs = {"name": v.name, "valueReference": str(vr), "description": v.full_description,
+             "causality": v.causality, "variability": v.fmi_variability}
+    if v.fmi_initial is not None:
+        attrs["initial"] = v.fmi_initial
+    sv = etree.SubElement(parent, "ScalarVariable", attrs)
+    tattrs = {}
+    if v.type == "Real":
+        tattrs["unit"] = v.unit
+    if v.type in ("Real", "Integer"):
+        lo = v.min if v.min is not None else (min(v.choices) if v.choices else None)
+        hi = v.max if v.max is not None else (max(v.choices) if v.choices else None)
+        if lo is not None:
+            tattrs["min"] = xml_literal(float(lo) if v.type == "Real" else int(lo))
+        if hi is not None:
+            tattrs["max"] = xml_literal(float(hi) if v.type == "Real" else int(hi))
+    if v.start is not None and v.fmi_initial != "calculated":
+        tattrs["start"] = xml_literal(float(v.start) if v.type == "Real" else v.start)
+    etree.SubElement(sv, v.type, tattrs)
 
-    mv = etree.SubElement(root, "ModelVariables")
-    for vr, v in enumerate(variables):
-        attrs = {"name": v.name, "valueReference": str(vr), "description": v.full_description,
-                 "causality": v.causality, "variability": v.fmi_variability}
-        if v.fmi_initial is not None:
-            attrs["initial"] = v.fmi_initial
-        sv = etree.SubElement(mv, "ScalarVariable", attrs)
-        tattrs = {}
-        if v.type == "Real":
-            tattrs["unit"] = v.unit
-        if v.type in ("Real", "Integer"):
-            lo = v.min if v.min is not None else (min(v.choices) if v.choices else None)
-            hi = v.max if v.max is not None else (max(v.choices) if v.choices else None)
-            if lo is not None:
-                tattrs["min"] = _fmt(float(lo) if v.type == "Real" else int(lo))
-            if hi is not None:
-                tattrs["max"] = _fmt(float(hi) if v.type == "Real" else int(hi))
-        if v.start is not None and v.fmi_initial != "calculated":
-            tattrs["start"] = _fmt(float(v.start) if v.type == "Real" else v.start)
-        etree.SubElement(sv, v.type, tattrs)
 
+def _model_structure(root, variables: list[Variable], direct_feedthrough: bool) -> None:
     ms = etree.SubElement(root, "ModelStructure")
     outputs = [i + 1 for i, v in enumerate(variables) if v.causality == "output"]
-    # Stateful FMUs change outputs only in fmi2DoStep (no dependency on inputs);
-    # algebraic ones depend on every continuous input.
+    # Stateful FMUs change outputs only in fmi2DoStep: their outputs list no input
+    # (an empty dependencies attribute). Direct-feedthrough ones depend on every Real input.
     deps = " ".join(str(i + 1) for i, v in enumerate(variables)
                     if v.causality == "input" and v.type == "Real") if direct_feedthrough else ""
     if outputs:
@@ -136,4 +136,3 @@ def model_description_xml(model_name: str, summary: str, variables: list[Variabl
         init_el = etree.SubElement(ms, "InitialUnknowns")
         for idx in initial:
             etree.SubElement(init_el, "Unknown", {"index": str(idx)})
-    return etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="UTF-8")

@@ -1,10 +1,16 @@
 """``coulombfmu build``: every ``fmus/<Name>/<Name>.py`` -> ``build/fmus/<Name>.fmu``.
 
+An FMU bundles the **runtime** only (:data:`RUNTIME`: the constants, the data
+library, ``physics/``, ``control/`` and the slave glue ``fmi/``), never the
+CLI, the master, the recorder, the SSP tools or the reports; a test checks
+that no runtime module imports anything outside it.
+
 Steps for one FMU:
 
-1. Fingerprint the slave file, the ``coulombfmu`` package sources and the
-   pythonfmu version; skip the FMU if the fingerprint is unchanged.
-2. Stage a copy of the package as ``coulombfmu_<hash>`` and of the slave as
+1. Fingerprint the slave file, its README, the runtime sources and the
+   pythonfmu version; skip the FMU if the fingerprint is unchanged (so an edit
+   of the CLI, the master or a report rebuilds nothing).
+2. Stage a copy of the runtime as the package ``coulombfmu_<hash>`` and of the slave as
    ``<Name>.py`` with its ``coulombfmu`` imports pointed at that copy.
    Isolation: pythonfmu FMUs share the host's interpreter and module cache,
    so a plain ``coulombfmu`` in an FMU would resolve to whatever version the
@@ -38,8 +44,10 @@ from .. import __version__
 from .model_description import model_description_xml
 
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
+#: the runtime: what an FMU bundles, relative to the package (files and folders)
+RUNTIME = ("__init__.py", "constants.py", "library.py", "data", "physics", "control", "fmi")
 #: bumped when the build recipe itself changes, to invalidate old fingerprints
-BUILD_RECIPE = "4"
+BUILD_RECIPE = "5"
 #: what the host Python process must provide to run any of the FMUs
 HOST_REQUIREMENTS = ["numpy>=1.26", "scipy>=1.11"]
 
@@ -81,9 +89,15 @@ def load_slave_class(src: SlaveSource):
     return getattr(module, src.name)
 
 
-def _package_files(package_dir: Path) -> list[Path]:
-    return sorted(p for p in package_dir.rglob("*")
-                  if p.is_file() and "__pycache__" not in p.parts and p.suffix in (".py", ".json", ".txt"))
+def runtime_files(package_dir: Path = PACKAGE_DIR) -> list[Path]:
+    """The runtime's source and data files (what an FMU bundles and its fingerprint covers)."""
+    out = []
+    for entry in RUNTIME:
+        path = package_dir / entry
+        candidates = [path] if path.is_file() else path.rglob("*")
+        out += [p for p in candidates if p.is_file() and "__pycache__" not in p.parts
+                and p.suffix in (".py", ".json", ".txt")]
+    return sorted(out)
 
 
 def fingerprint(src: SlaveSource, package_dir: Path = PACKAGE_DIR) -> str:
@@ -92,7 +106,7 @@ def fingerprint(src: SlaveSource, package_dir: Path = PACKAGE_DIR) -> str:
     h.update(src.path.read_bytes())
     if src.readme.exists():
         h.update(src.readme.read_bytes())
-    for f in _package_files(package_dir):
+    for f in runtime_files(package_dir):
         h.update(str(f.relative_to(package_dir)).encode())
         h.update(f.read_bytes())
     return h.hexdigest()
@@ -119,7 +133,10 @@ def build_fmu(src: SlaveSource, dest_dir: Path, package_dir: Path = PACKAGE_DIR,
     module = f"{src.name}_{tag}"
     with tempfile.TemporaryDirectory(prefix="coulombfmu_build_") as tmp:
         stage = Path(tmp)
-        shutil.copytree(package_dir, stage / package, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+        for f in runtime_files(package_dir):
+            target = stage / package / f.relative_to(package_dir)
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(f, target)
         script = stage / f"{src.name}.py"
         script.write_text(rewrite_imports(src.path.read_text(), package))
         raw = stage / "raw"
@@ -184,22 +201,3 @@ def build_all(root: Path | None = None, force: bool = False, only: list[str] | N
             continue
         built.append(build_fmu(src, out_dir, force=force, log=log))
     return built
-
-
-def build_systems(root: Path | None = None, log=print) -> list[Path]:
-    """Pack every ssp/<System> with the FMUs it uses into build/ssp/<System>.ssp (when inputs changed)."""
-    from ..cosim.ssd import pack_ssp
-    root = root or project_root()
-    out = []
-    for folder in sorted((root / "ssp").iterdir()) if (root / "ssp").is_dir() else []:
-        if not (folder / "SystemStructure.ssd").is_file():
-            continue
-        target = root / "build" / "ssp" / f"{folder.name}.ssp"
-        inputs = [f for f in folder.rglob("*") if f.is_file()] + list((root / "build" / "fmus").glob("*.fmu"))
-        if target.exists() and all(f.stat().st_mtime <= target.stat().st_mtime for f in inputs):
-            log(f"  {folder.name}.ssp: up to date")
-        else:
-            pack_ssp(folder, root / "build" / "fmus", target)
-            log(f"  {folder.name}.ssp: packed {target}")
-        out.append(target)
-    return out

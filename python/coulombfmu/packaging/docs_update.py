@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .build import discover, load_slave_class, project_root
+from .fmus import discover, load_slave_class, project_root
 from .docs import catalogue, render_fmu_readme, replace_block
 
 

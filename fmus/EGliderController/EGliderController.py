@@ -1,0 +1,83 @@
+"""EGliderController: the seed 002 §3.1 2D charge controller of an E-Glider.
+
+Equations, frames and limits: README.md beside this file. The law lives in
+``coulombfmu.control.eglider``; this file maps variables to it and keeps the
+integrator state of the X error.
+"""
+
+import numpy as np
+
+from coulombfmu.control import eglider
+from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, matrix, vector
+
+DEFAULT = eglider.EGliderParams()
+
+VARIABLES = [
+    Variable("mass", "parameter", unit="kg", start=DEFAULT.mass, min=0.0, exclusive=True, description="glider mass m"),
+    Variable("inertia", "parameter", unit="kg.m2", start=DEFAULT.inertia, min=0.0, exclusive=True,
+             description="moment of inertia I_mz about the plane normal"),
+    Variable("arm", "parameter", unit="m", start=DEFAULT.arm, min=0.0, exclusive=True,
+             description="electrode span L (electrodes at L/2 from the centre)"),
+    Variable("Q0", "parameter", unit="C", start=DEFAULT.Q0, description="equilibrium net charge"),
+    *vector("target", 3, "parameter", "reference (X, R) [m] and theta [rad]"),
+    *vector("kp", 3, "parameter", "proportional gains (X, R, theta)", "1/s2", start=list(DEFAULT.kp)),
+    *vector("ki", 3, "parameter", "integral gains (X, R, theta)", "1/s3", start=list(DEFAULT.ki)),
+    *vector("kd", 3, "parameter", "derivative gains (X, R, theta)", "1/s", start=list(DEFAULT.kd)),
+    Variable("integral_limit", "parameter", unit="1", start=DEFAULT.integral_limit, min=0.0,
+             description="anti-windup bound on the X error integral [m s]"),
+    Variable("Q_max", "parameter", unit="C", start=DEFAULT.Q_max, min=0.0, exclusive=True, description="|Q| limit"),
+    Variable("q_max", "parameter", unit="C", start=DEFAULT.q_max, min=0.0, exclusive=True,
+             description="|q1|, |q2| limit"),
+    Variable("deadband", "parameter", unit="m", start=DEFAULT.deadband, min=0.0, description="dead band R_DB"),
+    *vector("s", 2, "input", "glider position (X axial, R radial), in the (X, R) plane", "m"),
+    *vector("s_dot", 2, "input", "glider velocity (X, R)", "m/s"),
+    Variable("theta", "input", unit="rad", start=0.0, description="attitude angle in the (X, R) plane"),
+    Variable("theta_dot", "input", unit="rad/s", start=0.0, description="angular rate"),
+    *vector("E", 2, "input", "local electric field (X, R)", "V/m", start=[1.0, 0.0]),
+    *matrix("G", 2, 2, "input", "local field gradient dE_i/ds_j (X, R)", "V/m2", start=[[0.0, 0.0], [0.0, 0.0]]),
+    *vector("charge_cmd", 3, "output", "commanded charges (Q net, q1, q2 differential)", "C"),
+    Variable("saturated", "output", "Boolean", description="a limit clipped the command"),
+]
+
+
+class EGliderController(Fmi2Slave):
+    variables = VARIABLES
+    summary = ("The seed 002 §3.1 E-Glider 2D charge controller: three parallel PIDs (X, R, theta) inverted "
+               "through the local field and its gradient for the net and differential charges.")
+    experiment = (0.0, 3600.0, 1.0)
+    direct_feedthrough = True
+
+    def initialize(self):
+        p = self.values
+        self.params = eglider.EGliderParams(
+            p["mass"], p["inertia"], p["arm"], p["Q0"], tuple(self.vec("target", 3)), tuple(self.vec("kp", 3)),
+            tuple(self.vec("ki", 3)), tuple(self.vec("kd", 3)), p["integral_limit"], p["Q_max"], p["q_max"],
+            p["deadband"])
+        self.state = np.zeros(1)   # integral of the X error [m s]
+
+    def _errors(self):
+        v = self.values
+        state = np.array([v["s[1]"], v["s[2]"], v["theta"]])
+        rates = np.array([v["s_dot[1]"], v["s_dot[2]"], v["theta_dot"]])
+        return state - np.asarray(self.params.target), rates
+
+    def evaluate(self):
+        err, rates = self._errors()
+        E = self.vec("E", 2)
+        if not np.linalg.norm(E) > 0:
+            raise FmuError("E = [0, 0] V/m is invalid: the E-Glider law needs a non-zero local field")
+        accel = eglider.eglider_accelerations(err, rates, np.array([self.state[0], 0.0, 0.0]), self.params)
+        try:
+            *charges, sat = eglider.eglider_charges(accel, self.vec("s", 2), self.values["theta"], E,
+                                                    self.mat("G", 2, 2), self.params)
+        except np.linalg.LinAlgError:
+            raise FmuError("the E-Glider control matrix (seed 002 Eq. 3.5) is singular for this field and "
+                           "gradient; increase deadband") from None
+        self.set_vec("charge_cmd", charges)
+        self.values["saturated"] = bool(sat)
+
+    def step(self, t, h):
+        err, _ = self._errors()
+        lim = self.params.integral_limit
+        self.state = np.array([min(max(self.state[0] + err[0] * h, -lim), lim)])
+        self.evaluate()

@@ -1,0 +1,2 @@
+"""The verification report (``coulombfmu reproduce``): one module per seed, each a pure
+``compute`` (rows and data) and a ``render`` (figures, tables), driven by :mod:`.reproduce`."""
