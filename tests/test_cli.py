@@ -98,19 +98,29 @@ def test_docs_check_finds_no_stale_table():
 
 
 def test_tf_poses_are_the_recorded_states(ssp, tmp_path):
-    """Each /tf FrameTransform carries the craft's recorded position and its Attitude quaternion."""
+    """Each /tf FrameTransform is the craft in the Hill frame: translation its recorded H-frame r,
+    rotation the body axes in H, C_HB = C_HN(theta) C_NB(q_BN), checked with scipy's quaternion
+    convention (an independent implementation of the Hamilton rotation)."""
     from mcap.reader import make_reader
     from foxglove_schemas_protobuf.FrameTransform_pb2 import FrameTransform
+    from scipy.spatial.transform import Rotation
     from coulombfmu.cosim import load
     out = tmp_path / "t.mcap"
-    assert cli("run", ssp["TwoCraftTether"], "--stop", "600", "--set", "att2.omega0[3]=0.01", "--out", out).returncode == 0
+    assert cli("run", ssp["TwoCraftTether"], "--stop", "600", "--set", "att2.omega0[3]=0.01", "--set",
+               "att2.omega0[1]=0.004", "--out", out).returncode == 0
     d = load(out)
     with open(out, "rb") as f:
         tf = [FrameTransform.FromString(m.data) for _, _, m in make_reader(f).iter_messages(topics=["/tf"])]
-    assert {p.child_frame_id for p in tf} == {"craft1", "craft2"}
+    assert {p.child_frame_id for p in tf} == {"craft1", "craft2"} and {p.parent_frame_id for p in tf} == {"H"}
     for p in tf:
         k = int(np.searchsorted(d["time"], p.timestamp.ToNanoseconds() / 1e9))
-        k_att = p.child_frame_id.replace("craft", "att")
-        assert [p.translation.x, p.translation.y, p.translation.z] == [d[f"{p.child_frame_id}.r[{i}]"][k] for i in (1, 2, 3)]
-        assert [p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z] == [d[f"{k_att}.q[{i}]"][k] for i in (1, 2, 3, 4)]
-    assert tf[-1].rotation.z != 0.0                       # the spinning craft's attitude did move
+        craft, att = p.child_frame_id, p.child_frame_id.replace("craft", "att")
+        assert [p.translation.x, p.translation.y, p.translation.z] == [d[f"{craft}.r[{i}]"][k] for i in (1, 2, 3)]
+        q = [d[f"{att}.q[{i}]"][k] for i in (1, 2, 3, 4)]                  # q_BN, scalar first
+        th = d[f"{craft}.theta"][k]
+        C_NH = np.array([[np.cos(th), -np.sin(th), 0], [np.sin(th), np.cos(th), 0], [0, 0, 1]])
+        C_NB = Rotation.from_quat([q[1], q[2], q[3], q[0]]).as_matrix()
+        R = Rotation.from_quat([p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w]).as_matrix()
+        assert np.allclose(R, C_NH.T @ C_NB, atol=1e-12)
+    assert not np.allclose(Rotation.from_quat([tf[-1].rotation.x, tf[-1].rotation.y, tf[-1].rotation.z,
+                                               tf[-1].rotation.w]).as_matrix(), np.eye(3), atol=1e-3)

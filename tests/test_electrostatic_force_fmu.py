@@ -105,7 +105,7 @@ DISCARD, FATAL, ERROR = 2, 4, 3
 
 @pytest.mark.parametrize("inputs, message", [
     ({"body[2].r[1]": 0.0}, "bodies 1 and 2 are 0 m apart"),
-    ({"body[2].r[1]": 1.5}, "they overlap or coincide"),
+    ({"body[2].r[1]": 1.5}, "valid only outside its bounding sphere"),
     ({"lambda_D": 0.0}, "lambda_D = 0.0 m is invalid: valid range is (0, inf)"),
     ({"body[1].V": math.nan}, "non-finite input: body[1].V = nan"),
     ({"body[2].q[1]": 0.0, "body[2].q[2]": 0.0, "body[2].q[3]": 0.0, "body[2].q[4]": 0.0},

@@ -11,13 +11,13 @@ FATAL, DISCARD, ERROR = 4, 2, 3
 
 @pytest.mark.parametrize("name, params, expected", [
     ("OrbitalPropagator", {"mass": -1.0}, "mass = -1.0 kg is invalid: valid range is (0, inf)"),
-    ("OrbitalPropagator", {"mean_motion": 0.0}, "mean_motion = 0.0 rad/s is invalid: valid range is (0, inf)"),
+    ("OrbitalPropagator", {"mean_motion": 0.0}, "mean_motion = 0.0 rad/s is invalid: valid range is (0, 1)"),
     ("OrbitalPropagator", {"model": 3, "eccentricity": 1.0}, "eccentricity = 1.0 is invalid: valid range is [0, 0.99]"),
     ("OrbitalPropagator", {"model": 7}, "model = 7 is invalid: valid range is {1, 2, 3, 4}"),
     ("OrbitalPropagator", {"model": 2, "eccentricity": 0.2}, "only model 3 has an eccentric chief"),
     ("Attitude", {f"J[{i},{j}]": 0.0 for i in (1, 2, 3) for j in (1, 2, 3)}, "the inertia tensor is zero"),
     ("Attitude", {"J[1,2]": 5.0}, "the inertia tensor is not symmetric"),
-    ("Attitude", {"q0[1]": 0.0}, "q0 = [0, 0, 0, 0] is invalid"),
+    ("Attitude", {"q0[1]": 0.0}, "q0 = [0.0, 0.0, 0.0, 0.0] is invalid"),
     ("EGliderController", {"inertia": 0.0}, "inertia = 0.0 kg.m2 is invalid: valid range is (0, inf)"),
     ("ChargeController", {"body[2].radius": -1.0}, "body[2].radius = -1.0 m is invalid: valid range is (0, inf)"),
 ])

@@ -15,7 +15,7 @@ import pytest
 from coulombfmu.analysis.static_formations import OMEGA_GEO_SEED001, formation_positions, solve_equilibrium
 from coulombfmu.cosim import load
 from coulombfmu.cosim.master import SimulationError, run_system
-from coulombfmu.cosim.results import recover
+from coulombfmu.cosim.results import RecordingError, recover
 from coulombfmu.cosim.ssd import SspError, read_ssd, validate_schema
 from coulombfmu.cosim.systems import SYSTEMS
 from coulombfmu.packaging.systems import build_systems
@@ -283,7 +283,8 @@ def test_a_killed_run_leaves_a_recoverable_mcap(ssp_paths, tmp_path):
     data = recover(out)
     assert len(data["time"]) > 10 and np.all(np.diff(data["time"]) > 0)
     assert np.all(np.isfinite(data["craft1.r[1]"]))
-    assert load(out)["time"].shape == data["time"].shape          # load() falls back to recovery
+    with pytest.raises(RecordingError, match="coulombfmu recover"):   # load() refuses it, pointing at recover
+        load(out)
 
 
 def corrupt(ssp: Path, tmp: Path, edit) -> Path:
@@ -332,7 +333,7 @@ def test_failure_mid_run_names_component_and_time_and_keeps_results(ssp_paths, t
     with pytest.raises(SimulationError) as info:
         run_system(ssp_paths["ThreeCraftStatic"], overrides=["control.V_const[1]=200000"], out=out, progress=False)
     msg = str(info.value)
-    assert "component 'coulomb' failed at t = " in msg and "overlap" in msg
+    assert "component 'coulomb' failed at t = " in msg and "bounding radii" in msg
     d = load(out)
     assert len(d["time"]) > 3 and np.all(np.isfinite(d["craft1.r[1]"]))
 

@@ -4,6 +4,8 @@ Equations, frames and limits: README.md beside this file. The physics lives in
 ``coulombfmu.physics.rigid_body`` and ``coulombfmu.physics.rotations``.
 """
 
+import math
+
 import numpy as np
 
 from coulombfmu.constants import MU_EARTH, R_GEO
@@ -53,8 +55,8 @@ class Attitude(Fmi2Slave):
         self.J, self.J_inv = J, np.linalg.inv(J)
         q0 = self.vec("q0", 4)
         norm = float(np.linalg.norm(q0))
-        if not norm > 0.0:
-            self.fail("q0 = [0, 0, 0, 0] is invalid: valid range is any non-zero quaternion")
+        if not (norm > 0.0 and math.isfinite(norm)):
+            self.fail(f"q0 = {q0.tolist()} is invalid: valid range is any non-zero quaternion of finite norm")
         if abs(norm - 1.0) > 1e-9:
             self.warn(f"q0 has norm {norm:.12g}; it was normalized")
         self.gravity_gradient = bool(p["gravity_gradient"])

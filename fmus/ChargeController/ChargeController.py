@@ -27,7 +27,7 @@ VARIABLES = [
                description=f"laws 2, 3: mass of craft {b}") for b in (1, 2)],
     *[Variable(f"body[{b}].radius", "parameter", unit="m", start=1.0, min=0.0, exclusive=True,
                description=f"laws 2, 3: radius of craft {b} (potential of its charge)") for b in (1, 2)],
-    Variable("mean_motion", "parameter", unit="rad/s", start=N_GEO, min=0.0, exclusive=True,
+    Variable("mean_motion", "parameter", unit="rad/s", start=N_GEO, min=0.0, max=1.0, exclusive=True,
              description="mean motion of the reference orbit (laws 2, 3)"),
     Variable("pp_case", "parameter", "Integer", start=2, choices={1: "case A (+ root)", 2: "case B (- root)"},
              description="law 2: seed 004 Eq. 25 root"),

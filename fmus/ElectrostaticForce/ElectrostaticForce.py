@@ -10,7 +10,7 @@ import numpy as np
 from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, vector
 from coulombfmu.physics.body_models import load_body_model
 from coulombfmu.physics.interaction import (AfmModel, GeometryError, MsmModel, PointChargeModel,
-                                            check_separation)
+                                            check_separation, check_sphere_overlap)
 from coulombfmu.physics.relative_motion import hill_dcm_NH
 from coulombfmu.physics.rotations import dcm_from_quaternion
 
@@ -114,7 +114,11 @@ class ElectrostaticForce(Fmi2Slave):
         V = np.array([self.values[f"body[{b}].V"] for b in range(1, self.n + 1)])
         dcms = self._dcms()
         try:
-            check_separation(self.bodies, positions)
+            if isinstance(self.model, MsmModel):
+                check_sphere_overlap(self.bodies, positions, dcms)
+            else:
+                check_separation(self.bodies, positions, "the point-charge and AFM models expand each body's "
+                                 "charge about its centre, valid only outside its bounding sphere (use model 2, MSM)")
         except GeometryError as exc:
             raise FmuError(str(exc)) from None
         debye = lam if self.shielding else np.inf

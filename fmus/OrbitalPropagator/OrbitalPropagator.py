@@ -23,7 +23,7 @@ VARIABLES = [
              description="dynamics model"),
     Variable("mass", "parameter", unit="kg", start=150.0, min=0.0, exclusive=True,
              description="mass of the craft"),
-    Variable("mean_motion", "parameter", unit="rad/s", start=N_GEO, min=0.0, exclusive=True,
+    Variable("mean_motion", "parameter", unit="rad/s", start=N_GEO, min=0.0, max=1.0, exclusive=True,
              description="mean motion n of the reference (chief) orbit; GEO by default"),
     Variable("mu", "parameter", unit="m3/s2", start=MU_EARTH, min=0.0, exclusive=True,
              description="gravitational parameter of the central body (models 2-4)"),

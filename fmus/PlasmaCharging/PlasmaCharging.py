@@ -13,6 +13,10 @@ from coulombfmu.physics.plasma import COLLECTION_MODELS
 
 AVERAGE = plasma.load_environment("geo_average")
 
+#: a given capacitance [F]: a femtofarad (far below any spacecraft) to a farad (far above); outside
+#: it the circuit's time constant under- or overflows the step arithmetic
+CAPACITANCE_RANGE = (1e-15, 1.0)
+
 VARIABLES = [
     Variable("mode", "parameter", "Integer", start=2,
              choices={0: "floating (no beam)", 1: "beam current command", 2: "potential command"},
@@ -20,7 +24,8 @@ VARIABLES = [
     Variable("radius", "parameter", unit="m", start=1.0, min=0.0, exclusive=True,
              description="radius of the (spherical) craft: collection area, photoemission cross-section, capacitance"),
     Variable("capacitance", "parameter", unit="F", start=0.0, min=0.0,
-             description="capacitance; 0 uses the sphere of the given radius (e.g. set C_S of an MSM body model)"),
+             description="capacitance; 0 uses the sphere of the given radius (e.g. set C_S of an MSM body model); "
+                         "else within [1e-15, 1] F"),
     Variable("sheath_capacitance", "parameter", "Boolean", start=False,
              description="sphere capacitance enhanced by the Debye sheath, 4 pi eps0 R (1 + R/lambda_D) (seed 002 Eq. 2.14)"),
     Variable("collection_model", "parameter", "Integer", start=1, choices=COLLECTION_MODELS,
@@ -75,6 +80,10 @@ class PlasmaCharging(Fmi2Slave):
 
     def initialize(self):
         p = self.values
+        C = p["capacitance"]
+        if C != 0.0 and not CAPACITANCE_RANGE[0] <= C <= CAPACITANCE_RANGE[1]:
+            self.fail(f"capacitance = {C!r} F is invalid: valid range is 0 (from the radius) or "
+                      f"[{CAPACITANCE_RANGE[0]:g}, {CAPACITANCE_RANGE[1]:g}] F")
         self.collector = plasma.Collector(p["collection_model"], p["radius"], tuple(self.vec("cuboid", 3)),
                                           (p["wire_radius"], p["wire_length"]), p["flow_factor"])
         self.emitter = charging.Emitter(p["I_max"], p["P_max"], p["ion_mass"], p["response_time"])

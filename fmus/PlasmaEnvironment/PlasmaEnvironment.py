@@ -16,7 +16,7 @@ VARIABLES = [
     Variable("environment", "parameter", "String", start="geo_average",
              description="geo_average, geo_worst (seed 001 Tables 1-2), see_worst, see_ats6, see_sep97 "
                          "(Table 3), solar_wind (seed 002 §2.2.1, with distance_au), or an environment JSON file"),
-    Variable("distance_au", "parameter", unit="1", start=1.0, min=0.0, exclusive=True,
+    Variable("distance_au", "parameter", unit="1", start=1.0, min=0.01, max=100.0,
              description="heliocentric distance in AU for the solar_wind environment"),
     Variable("debye_model", "parameter", "Integer", start=0,
              choices={0: "Eq. 2.1 of the populations, constant", 1: "local-time Fourier model (seed 004 §6.1)"},
@@ -30,7 +30,7 @@ VARIABLES = [
     Variable("Kp", "parameter", start=0.0, min=0.0, max=9.0, description="geomagnetic activity index"),
     Variable("kp_sensitivity", "parameter", start=DEFAULT_FOURIER["kp_sensitivity"], min=-0.11, max=1.0,
              description="local-time model: relative change of the Debye length per unit Kp"),
-    Variable("mean_motion", "parameter", unit="rad/s", start=N_GEO, min=0.0, exclusive=True,
+    Variable("mean_motion", "parameter", unit="rad/s", start=N_GEO, min=0.0, max=1.0, exclusive=True,
              description="mean motion of the chief; local time is its mean anomaly"),
     Variable("M0", "parameter", unit="rad", start=0.0,
              description="chief mean anomaly at t = 0 (0 = local midnight, pi = between Earth and Sun)"),

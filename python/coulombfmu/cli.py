@@ -3,8 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
+
+# One BLAS thread, set before numpy loads: results are then bit-identical on every machine (two
+# OpenBLAS threads change MSM sums in the last bit); the FMUs' matrices are too small to gain from more.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_var] = "1"
 
 from .constants import OMEGA_GEO_SEED001
 
@@ -20,40 +26,76 @@ def cmd_build(args) -> int:
     return 0
 
 
+#: exit statuses: 0 done, 1 a run or a file failed, 2 the command line was wrong
+FAILED, USAGE = 1, 2
+
+
+def fail(message: str, status: int = FAILED) -> int:
+    print(f"error: {message}", file=sys.stderr)
+    return status
+
+
+def _stamp(path: Path | None):
+    return path.stat().st_mtime_ns if path is not None and path.is_file() else None
+
+
 def cmd_run(args) -> int:
     from .cosim.master import SimulationError, run_system
-    from .cosim.ssd import SspError
+    from .cosim.results import RecordingError
+    from .cosim.ssd import SspError, UsageError
     out = Path(args.out) if args.out else None
+    before = _stamp(out)
     try:
         res = run_system(Path(args.system), args.stop, args.step, args.algorithm, args.set or [], out,
-                         args.interval, record=args.record, coupling=args.coupling)
-    except (SspError, SimulationError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        if out is not None and out.exists():
+                         args.interval, record=args.record, coupling=args.coupling, force=args.force)
+    except UsageError as exc:
+        return fail(str(exc), USAGE)
+    except (SspError, SimulationError, RecordingError, OSError) as exc:
+        if out is not None and _stamp(out) not in (None, before):      # this run wrote it
             print(f"the results up to the failure are in {out}", file=sys.stderr)
-        return 1
+        return fail(str(exc))
+    if res.terminated:
+        print(f"{res.system}: {res.terminated}")
     print(f"{res.system}: {res.steps} steps in {res.wall_time:.2f} s wall" + (f", results in {out}" if out else ""))
     return 0
 
 
 def cmd_plot(args) -> int:
-    from .cosim.results import plot
-    png = plot(Path(args.results), args.vars or None, Path(args.out) if args.out else None)
+    from .cosim.results import RecordingError, plot
+    if not Path(args.results).is_file():
+        return fail(f"{args.results}: no such recording", USAGE)
+    try:
+        png = plot(Path(args.results), args.vars or None, Path(args.out) if args.out else None)
+    except (RecordingError, OSError) as exc:
+        return fail(str(exc), USAGE if "no recorded variable" in str(exc) else FAILED)
     print(f"wrote {png}")
     return 0
 
 
 def cmd_recover(args) -> int:
-    from .cosim.results import recover
-    data = recover(Path(args.results))
-    print(f"{args.results}: recovered {len(data['time'])} samples of {len(data) - 1} variables"
+    from .cosim.results import RecordingError, recover
+    if not Path(args.results).is_file():
+        return fail(f"{args.results}: no such recording", USAGE)
+    report = {}
+    try:
+        data = recover(Path(args.results), report)
+    except (RecordingError, OSError) as exc:
+        return fail(str(exc))
+    print(f"{args.results}: recovered {report['samples']} samples of {len(data) - 1} variables"
           + (f", t = {data['time'][0]:.6g} to {data['time'][-1]:.6g} s" if len(data["time"]) else ""))
+    if report["damage_offset"] is not None:
+        print(f"  reading stopped at byte {report['damage_offset']}: {report['reason']}")
     return 0
 
 
 def cmd_info(args) -> int:
     from fmpy import read_model_description
-    md = read_model_description(args.fmu)
+    if not Path(args.fmu).is_file():
+        return fail(f"{args.fmu}: no such FMU", USAGE)
+    try:
+        md = read_model_description(args.fmu)
+    except Exception as exc:
+        return fail(f"{args.fmu}: not a readable FMU ({exc})")
     print(f"{md.modelName}  (FMI {md.fmiVersion}, guid {md.guid})")
     if md.description:
         print(md.description)
@@ -93,13 +135,18 @@ def cmd_validate(args) -> int:
 
 def _validate_system(path: Path) -> int:
     import tempfile
-    from .cosim.master import Master
+    from .cosim.master import Master, experiment_steps
     from .cosim.ssd import SspError, open_system, validate_schema
     with tempfile.TemporaryDirectory() as tmp:
         try:
             system = open_system(path, Path(tmp))
             problems = validate_schema(system.base_dir / "SystemStructure.ssd")
-            Master(system).close()      # FMUs present, connectors and types match the FMUs
+            experiment_steps(system, None, None)
+            master = Master(system)      # FMUs present and supported, connectors and types match the FMUs
+            try:
+                master.check()           # everything else run checks before stepping
+            finally:
+                master.close()
         except SspError as exc:
             problems = [str(exc)]
     for p in problems:
@@ -133,19 +180,27 @@ def cmd_analyze_equilibrium(args) -> int:
            "normalized_voltages": eq.normalized_voltages(args.mass, args.separation).tolist(),
            "family_dimension": eq.family_dimension}
     if args.json:
-        print(json.dumps(out, indent=1))
+        print(json.dumps(out, indent=1, default=_json_number))
         return 0
     print(f"Static Coulomb formation {args.formation} (seed 001 Eq. 6), {out['solution']}; m = {args.mass:g} kg, "
           f"L = {args.separation:g} m, r = {args.radius:g} m, n = {args.mean_motion:.6g} rad/s")
-    print(f"{'craft':>6} {'charge [C]':>14} {'k_c q [kV m]':>14} {'potential [kV]':>15} {'normalized':>11}")
+    print(f"{'craft':>12} {'charge [C]':>14} {'k_c q [kV m]':>14} {'potential [kV]':>15} {'normalized':>11}")
     for i, (q, Q, V, Vn) in enumerate(zip(out["charges"], out["reduced_charges"], out["potentials"],
                                           out["normalized_voltages"])):
         label = "0 (combiner)" if i == 0 else str(i)
-        print(f"{label:>6} {q:>14.6e} {Q / 1e3:>14.4f} {V / 1e3:>15.4f} {Vn:>11.3f}")
+        print(f"{label:>12} {q:>14.6e} {Q / 1e3:>14.4f} {V / 1e3:>15.4f} {Vn:>11.3f}")
     if eq.family_dimension:
         print(f"(the solutions form a {eq.family_dimension}-parameter family; this is its minimum-norm member)"
               if not args.equal_magnitude else "")
     return 0
+
+
+def _json_number(x):
+    """numpy scalars (e.g. an int64 family dimension) as JSON numbers."""
+    import numpy as np
+    if isinstance(x, np.generic):
+        return x.item()
+    raise TypeError(f"{type(x).__name__} is not JSON serializable")
 
 
 def cmd_analyze_periodic(args) -> int:
@@ -171,7 +226,7 @@ def cmd_analyze_periodic(args) -> int:
     if args.Az is not None:
         out.update({"Az_m": args.Az, "Bz": args.Bz})
     if args.json:
-        print(json.dumps(out, indent=1))
+        print(json.dumps(out, indent=1, default=_json_number))
         return 0
     print(f"Periodic Coulomb formation (seed 004), case {args.case}, A_x = {args.Ax:g} m"
           + (f", A_z = {args.Az:g} m, B_z = {args.Bz:g}" if args.Az is not None else ""))
@@ -217,6 +272,7 @@ def _add_build_and_run(sub) -> None:
     p.add_argument("--set", action="append", metavar="COMP.VAR=VALUE", help="override a parameter or start value")
     p.add_argument("--out", help="MCAP file to write (default: none)")
     p.add_argument("--interval", type=int, default=1, help="record every N-th step (default 1)")
+    p.add_argument("--force", action="store_true", help="overwrite an --out file that is not a recording")
     p.add_argument("--record", action="append", metavar="COMP.VAR",
                    help="record only these outputs (repeatable; * and ? are wildcards, e.g. 'craft*.r[*]'); "
                         "default: every output")

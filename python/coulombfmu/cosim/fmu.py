@@ -1,12 +1,20 @@
-"""Small helpers for loading built FMUs through FMPy as any user would.
+"""Loading FMUs through FMPy as any user would (``fmpy.fmi2.FMU2Slave``, batched get/set).
 
-Used by the CLI, the demo, the tests and the benchmarks, so that all of them
-drive the FMUs the same way (``fmpy.fmi2.FMU2Slave``, batched get/set).
+Used by the master, the CLI, the demo, the tests and the benchmarks, so that all
+of them drive FMUs the same way. Each instance unpacks its FMU into a folder of
+its own, removed again by :meth:`LoadedFmu.close`, under :func:`unpack_root`: a
+folder whose path needs no escaping in a ``file://`` URI, because pythonfmu 0.7.0
+does not decode ``%XX`` in the resource URI and dies when the path holds ``#``,
+``%`` or a non-ASCII character (a Windows user name in ``%TEMP%``).
 """
 
 from __future__ import annotations
 
+import atexit
+import os
 import re
+import shutil
+import sys
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,6 +25,78 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import defaultCallbacks, fmi2Fatal
 
 STATUS_NAMES = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal", 5: "Pending"}
+#: characters a path may hold and still be its own file:// URI (RFC 3986 unreserved, "/" and a few safe ones)
+_URI_SAFE = re.compile(r"[A-Za-z0-9/._~+=,@-]*\Z")
+
+
+class UnsupportedFmu(ValueError):
+    """An FMU this master cannot run correctly (wrong FMI version, Model Exchange only, ...)."""
+
+
+#: unpack folders still in use by the process, removed at exit instead: glibc keeps the first copy
+#: of a library that FMPy loads mapped even after dlclose, and a pythonfmu FMU's bundled runtime is
+#: imported once per process, from the first instance's folder, and used by every later instance of
+#: the same build (it reads its data files from there). Deleting either crashes a later
+#: instantiation. Registered at import, so that it runs after the FMUs' own exit handlers (atexit
+#: is last-in, first-out).
+_deferred: set[str] = set()
+_never_freed: list = []
+atexit.register(lambda: [shutil.rmtree(d, ignore_errors=True) for d in sorted(_deferred)])
+
+
+def _in_use(folder: str) -> bool:
+    prefix = folder + os.sep
+    if any(getattr(m, "__file__", None) and str(m.__file__).startswith(prefix) for m in list(sys.modules.values())):
+        return True
+    try:
+        with open("/proc/self/maps") as f:
+            return prefix in f.read()
+    except OSError:
+        return True        # cannot tell (not Linux): keep the folder until exit
+
+
+def _remove_unpacked(folder: str) -> None:
+    if _in_use(folder):
+        _deferred.add(folder)
+        return
+    # pythonfmu put the instance's resources on sys.path: drop them with the folder, or a later
+    # import would look for files that are gone
+    prefix = folder + os.sep
+    sys.path[:] = [p for p in sys.path if not str(p).startswith(prefix)]
+    for key in [k for k in sys.path_importer_cache if str(k).startswith(prefix)]:
+        del sys.path_importer_cache[key]
+    shutil.rmtree(folder, ignore_errors=True)
+
+
+def uri_safe(path: Path) -> bool:
+    return bool(_URI_SAFE.match(str(path)))
+
+
+def unpack_root() -> Path:
+    """Where FMUs are unpacked: the temporary folder if its path is URI-safe, else ``/tmp``, else
+    ``~/.cache/coulombfmu``, else the current folder's ``.coulombfmu_unpack``."""
+    candidates = [Path(tempfile.gettempdir()), Path("/tmp"), Path.home() / ".cache" / "coulombfmu",
+                  Path.cwd() / ".coulombfmu_unpack"]
+    for c in candidates:
+        c = c.resolve()
+        if uri_safe(c):
+            try:
+                c.mkdir(parents=True, exist_ok=True)
+            except OSError:
+                continue
+            if os.access(c, os.W_OK):
+                return c
+    raise UnsupportedFmu("no folder to unpack FMUs into has a path without characters that need escaping in a "
+                         f"file:// URI (tried {', '.join(map(str, candidates))}); set TMPDIR to such a folder")
+
+
+def check_supported(md, path) -> None:
+    """Refuse what this master would run wrongly (README, "What the master supports")."""
+    if md.fmiVersion != "2.0":
+        raise UnsupportedFmu(f"{path}: FMI {md.fmiVersion} FMU; the master runs FMI 2.0 Co-Simulation FMUs only")
+    if md.coSimulation is None:
+        raise UnsupportedFmu(f"{path}: a Model Exchange-only FMU (no <CoSimulation>); the master runs "
+                             "Co-Simulation FMUs only (it has no integrator or event handling for Model Exchange)")
 
 
 @dataclass
@@ -29,8 +109,13 @@ class LoadedFmu:
 
     def __post_init__(self):
         self.md = read_model_description(str(self.path))
-        self._dir = tempfile.mkdtemp(prefix="coulombfmu_fmu_")
-        extract(str(self.path), self._dir)
+        check_supported(self.md, self.path)
+        self._dir = tempfile.mkdtemp(prefix="coulombfmu_fmu_", dir=unpack_root())
+        try:
+            extract(str(self.path), self._dir)
+        except Exception:
+            shutil.rmtree(self._dir, ignore_errors=True)
+            raise
         self.vars = {v.name: v for v in self.md.modelVariables}
         self.vr = {n: v.valueReference for n, v in self.vars.items()}
         self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self._dir,
@@ -84,17 +169,24 @@ class LoadedFmu:
             getattr(self.slave, f"set{t}")(refs, vals)
 
     def get(self, names: list[str]) -> list[float]:
-        return self.slave.getReal([self.vr[n] for n in names])
+        return self._guard(self.slave.getReal, [self.vr[n] for n in names])
 
     def step(self, t: float, h: float) -> None:
         self._guard(self.slave.doStep, currentCommunicationPoint=t, communicationStepSize=h)
 
     def close(self) -> None:
-        if self.fatal:
-            # FMI 2.0 forbids any call after fmi2Fatal, and pythonfmu 0.7.0 crashes the
-            # process on fmi2Terminate then: leave the instance alone.
-            return
+        """Terminate and free the instance (not after fmi2Fatal) and remove its unpack folder."""
         try:
-            self.slave.terminate()
+            if self.fatal:
+                # FMI 2.0 forbids any call after fmi2Fatal, and pythonfmu 0.7.0 crashes the
+                # process on fmi2Terminate then: leave the instance alone, and keep the logger
+                # callback it holds alive for the life of the process (collecting it would leave
+                # the library a dangling function pointer to call at exit).
+                _never_freed.append((self.slave, self._logger, self._callbacks))
+                return
+            try:
+                self.slave.terminate()
+            finally:
+                self.slave.freeInstance()
         finally:
-            self.slave.freeInstance()
+            _remove_unpacked(self._dir)

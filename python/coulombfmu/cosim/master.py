@@ -41,6 +41,7 @@ observer (:class:`recorder.McapRecorder`).
 
 from __future__ import annotations
 
+import math
 import re
 import shutil
 import sys
@@ -51,14 +52,24 @@ from graphlib import CycleError, TopologicalSorter
 from pathlib import Path
 
 from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import fmi2LastSuccessfulTime, fmi2Terminated
 
-from .fmu import LoadedFmu
-from .recorder import McapRecorder, Pose
-from .ssd import SspError, System, cast_value, open_system
+from .fmu import LoadedFmu, unpack_root
+from .recorder import MCAP_MAGIC, McapRecorder, Pose
+from .ssd import SspError, System, UsageError, cast_value, open_system
 
 
 class SimulationError(RuntimeError):
     """A failure during a run, naming the component, the time and the FMU's message."""
+
+
+class SimulationTerminated(Exception):
+    """A component ended the simulation (fmi2Discard with fmi2Terminated true, FMI 2.0 §4.2.3):
+    the run stops there normally."""
+
+    def __init__(self, component: str, t: float, completed: bool):
+        super().__init__(f"component {component!r} terminated the simulation at t = {t:.9g} s")
+        self.component, self.time, self.completed = component, t, completed
 
 
 COUPLINGS = ("zoh", "extrapolate")
@@ -69,18 +80,37 @@ class ComponentRuntime:
     name: str
     fmu: LoadedFmu
     feedthrough: bool
+    # FMI 2.0 value references are unique per base type only: every key below is (type, vr)
     inputs: dict[str, list[tuple[int, str, int]]] = field(default_factory=dict)   # type -> [(vr, src comp, src vr)]
     outputs: dict[str, list[int]] = field(default_factory=dict)                   # type -> output vrs to read
     output_names: dict[str, list[str]] = field(default_factory=dict)
-    values: dict[int, float] = field(default_factory=dict)                        # latest output values by vr
+    values: dict[tuple[str, int], object] = field(default_factory=dict)          # latest output values
     tag: int = 0                 # time index k of ``values`` (t_k = t0 + k h)
     next_tag: int = 0            # time index of the outputs the next read returns
-    history: dict[int, dict[int, float]] = field(default_factory=dict)           # tag -> Real outputs then
+    history: dict[int, dict[tuple[str, int], object]] = field(default_factory=dict)   # tag -> outputs then
+
+
+#: decimal prefixes an .ssv unit may put before the FMU's unit (``km`` for ``m``, ``kV`` for ``V``)
+PREFIXES = {"p": 1e-12, "n": 1e-9, "u": 1e-6, "µ": 1e-6, "m": 1e-3, "c": 1e-2, "k": 1e3, "M": 1e6, "G": 1e9}
+
+
+def fmu_unit(v) -> str | None:
+    return v.unit or (v.declaredType.unit if getattr(v, "declaredType", None) is not None else None)
+
+
+def unit_factor(given: str | None, declared: str | None, where: str) -> float:
+    """The factor turning a value in the ``.ssv`` unit ``given`` into the FMU's unit ``declared``."""
+    if not given or given == declared:
+        return 1.0
+    if declared and len(given) > len(declared) and given.endswith(declared) and given[:-len(declared)] in PREFIXES:
+        return PREFIXES[given[:-len(declared)]]
+    raise SspError(f"{where} has unit {given!r}, but the FMU variable's unit is {declared!r}: give it in "
+                   f"{declared!r} (or a decimal prefix of it, e.g. k{declared})")
 
 
 def parse_override(text: str) -> tuple[str, str, str]:
     if "=" not in text or "." not in text.split("=", 1)[0]:
-        raise SspError(f"--set {text!r}: expected component.variable=value")
+        raise UsageError(f"--set {text!r}: expected component.variable=value")
     lhs, value = text.split("=", 1)
     comp, var = lhs.split(".", 1)
     return comp, var, value
@@ -97,6 +127,7 @@ class Master:
         self.system = system
         self.algorithm = algorithm
         self.fmu_time = 0.0        # wall time spent inside FMU calls while stepping [s]
+        self.terminated: SimulationTerminated | None = None
         self.components: dict[str, ComponentRuntime] = {}
         self.overrides = [parse_override(o) for o in overrides]
         try:
@@ -117,7 +148,8 @@ class Master:
                 fmu = LoadedFmu(path, comp.name)
             except Exception as exc:
                 raise SspError(f"system {sysm.name}: component {comp.name!r}: cannot load {comp.source}: {exc}") from None
-            fed = {u.variable.name for u in fmu.md.outputs if u.dependencies}
+            # FMI 2.0: an output without a dependencies attribute may depend on every input (FMPy: None)
+            fed = [u for u in fmu.md.outputs if u.dependencies is None or u.dependencies]
             self.components[comp.name] = ComponentRuntime(comp.name, fmu, bool(fed))
             for cname, (kind, t) in comp.connectors.items():
                 v = fmu.vars.get(cname)
@@ -127,24 +159,33 @@ class Master:
                 if v.type != t:
                     raise SspError(f"system {sysm.name}: connector {comp.name}.{cname} is declared {t} but the "
                                    f"FMU variable is {v.type}")
-                if kind and v.causality != kind and not (kind == "input" and v.causality == "parameter"):
+                tunable = v.causality == "parameter" and v.variability == "tunable"
+                if kind and v.causality != kind and not (kind == "input" and tunable):
                     raise SspError(f"system {sysm.name}: connector {comp.name}.{cname} has kind {kind!r} but the "
-                                   f"FMU variable's causality is {v.causality!r}")
+                                   f"FMU variable's causality is {v.causality!r}"
+                                   + (f" ({v.variability}: it cannot change while the system runs)"
+                                      if v.causality == "parameter" else ""))
         for conn in sysm.connections:
             src, dst = self.components[conn.start_element], self.components[conn.end_element]
             sv, dv = src.fmu.vars[conn.start_connector], dst.fmu.vars[conn.end_connector]
             dst.inputs.setdefault(dv.type, []).append((dv.valueReference, src.name, sv.valueReference))
             if sv.valueReference not in src.outputs.setdefault(sv.type, []):
                 src.outputs[sv.type].append(sv.valueReference)
-        # every Real output is read each step (recorded and available to connections)
+        # every Real, Integer and Boolean output is read each step (recorded, and available to
+        # connections); String outputs only when connected
         for rt in self.components.values():
-            reals = [v for v in rt.fmu.md.modelVariables if v.causality == "output" and v.type == "Real"]
-            rt.outputs["Real"] = [v.valueReference for v in reals]
-            rt.output_names["Real"] = [v.name for v in reals]
-            for t in ("Integer", "Boolean"):
-                vrs = rt.outputs.get(t, [])
-                rt.output_names[t] = [next(v.name for v in rt.fmu.md.modelVariables if v.valueReference == vr
-                                           and v.type == t) for vr in vrs]
+            for t in ("Real", "Integer", "Boolean"):
+                outs = [v for v in rt.fmu.md.modelVariables if v.causality == "output" and v.type == t]
+                rt.outputs[t] = [v.valueReference for v in outs]
+                rt.output_names[t] = [v.name for v in outs]
+            vrs = rt.outputs.get("String", [])
+            rt.output_names["String"] = [next(v.name for v in rt.fmu.md.modelVariables if v.valueReference == vr
+                                              and v.type == "String") for vr in vrs]
+
+    def recorded_outputs(self) -> dict[str, list[str]]:
+        """{component: names} of the numeric outputs the recorder can store (Integer and Boolean as doubles)."""
+        return {name: rt.output_names["Real"] + rt.output_names["Integer"] + rt.output_names["Boolean"]
+                for name, rt in self.components.items()}
 
     def _order(self) -> list[str]:
         graph = {name: set() for name in self.components}
@@ -159,8 +200,8 @@ class Master:
                            f"{loop}") from None
 
     def _parameters(self) -> dict[str, dict[str, object]]:
-        values = {name: {var: v for var, (t, v) in comp.parameters.items()}
-                  for name, comp in self.system.components.items()}
+        """Start values per component: the system's bindings (checked against the FMUs) and --set."""
+        values = {name: self._bound_values(comp) for name, comp in self.system.components.items()}
         for comp, var, value in self.overrides:
             if comp not in self.components:
                 raise SspError(f"--set {comp}.{var}: no component {comp!r} in system {self.system.name}")
@@ -172,14 +213,31 @@ class Master:
             values[comp][var] = cast_value(v.type, value, f"--set {comp}.{var}")
         return values
 
+    def _bound_values(self, comp) -> dict[str, object]:
+        """A component's .ssv values, refused where they would run wrongly: unknown variables, outputs,
+        another type than the FMU's, or a unit that is neither the FMU's nor a decimal prefix of it."""
+        fmu, out = self.components[comp.name].fmu, {}
+        for var, (t, value) in comp.parameters.items():
+            where = f"{comp.origins.get(var, self.system.name)}: parameter {comp.name}.{var}"
+            v = fmu.vars.get(var)
+            if v is None:
+                raise SspError(f"{where} is not a variable of {fmu.md.modelName}")
+            if v.causality not in ("parameter", "input"):
+                raise SspError(f"{where}: {var} is an {v.causality} of {fmu.md.modelName}; only parameters and "
+                               "inputs take start values")
+            if t != v.type:
+                raise SspError(f"{where} is given as ssv:{t} {value!r}, but the FMU variable is {v.type}")
+            out[var] = value * unit_factor(comp.units.get(var), fmu_unit(v), where) if t == "Real" else value
+        return out
+
+    def check(self) -> None:
+        """What :meth:`initialize` and the recorder would refuse, without instantiating anything more:
+        the parameter bindings and --set values, and the declared poses."""
+        self._parameters()
+        declared_poses(self)
+
     def initialize(self) -> None:
         params = self._parameters()
-        for name, values in params.items():
-            fmu = self.components[name].fmu
-            for var in values:
-                if var not in fmu.vars:
-                    raise SspError(f"system {self.system.name}: parameter {name}.{var} is not a variable of "
-                                   f"{fmu.md.modelName}")
         for name in self.order:
             rt = self.components[name]
             try:
@@ -206,7 +264,7 @@ class Master:
             if when is not None and t == "Real":
                 vals = [self._at(self.components[src], svr, when) for _, src, svr in items]
             else:
-                vals = [self.components[src].values[svr] for _, src, svr in items]
+                vals = [self.components[src].values[(t, svr)] for _, src, svr in items]
             t0 = time.perf_counter()
             getattr(rt.fmu.slave, f"set{t}")(vrs, vals)
             self.fmu_time += time.perf_counter() - t0
@@ -218,10 +276,11 @@ class Master:
     @staticmethod
     def _at(src: ComponentRuntime, vr: int, when: float) -> float:
         """Source output ``vr`` at time index ``when``, linear through its last two points."""
+        key = ("Real", vr)
         now, before = src.history.get(src.tag), src.history.get(src.tag - 1)
         if now is None or before is None:
-            return src.values[vr]
-        return now[vr] + (when - src.tag) * (now[vr] - before[vr])
+            return src.values[key]
+        return now[key] + (when - src.tag) * (now[key] - before[key])
 
     def _get_outputs(self, rt: ComponentRuntime) -> None:
         for t, vrs in rt.outputs.items():
@@ -229,7 +288,7 @@ class Master:
                 t0 = time.perf_counter()
                 got = getattr(rt.fmu.slave, f"get{t}")(vrs)
                 self.fmu_time += time.perf_counter() - t0
-                rt.values.update(zip(vrs, got))
+                rt.values.update(zip(((t, vr) for vr in vrs), got))
         rt.tag = rt.next_tag
         if self.coupling == "extrapolate":
             rt.history[rt.tag] = dict(rt.values)
@@ -250,33 +309,64 @@ class Master:
             self._get_outputs(rt)
 
     def step(self, h: float) -> None:
+        """One communication step. A component that terminates the simulation (FMI 2.0) still lets
+        the others finish this step; :class:`SimulationTerminated` is raised after it."""
         k = self.time_index
         t = self.system.start_time + k * h
+        ended = None
         if self.algorithm == "jacobi":
             for rt in self.components.values():
                 self._set_inputs(rt)
-            for name, rt in self.components.items():
+        for name in (self.components if self.algorithm == "jacobi" else self.order):
+            rt = self.components[name]
+            if self.algorithm != "jacobi":
+                self._set_inputs(rt)
+            try:
                 self._do_step(rt, t, h)
+            except SimulationTerminated as end:
+                ended = ended or end
+            if self.algorithm != "jacobi":
+                self._get_outputs(rt)
+        if self.algorithm == "jacobi":
             for rt in self.components.values():
                 self._get_outputs(rt)
-        else:
-            for name in self.order:
-                rt = self.components[name]
-                self._set_inputs(rt)
-                self._do_step(rt, t, h)
-                self._get_outputs(rt)
         self.time_index = k + 1
+        if ended is not None:
+            raise ended
 
     def _do_step(self, rt: ComponentRuntime, t: float, h: float) -> None:
         t0 = time.perf_counter()
+        logged = len(rt.fmu.log)
         try:
             rt.fmu.step(t, h)
         except FMICallException as exc:
             self.fmu_time += time.perf_counter() - t0
+            # fmi2Discard with fmi2Terminated true ends the simulation, unless the FMU reported an
+            # error with it: pythonfmu answers "terminated" after every discard, also for a bad input
+            errors = [m for s, m in rt.fmu.log[logged:] if s >= 3]
+            if exc.status == 2 and not errors and self._terminated(rt):
+                last = self._last_successful_time(rt, t + h)
+                raise SimulationTerminated(rt.name, last, completed=abs(last - (t + h)) <= 1e-9 * max(1.0, abs(t))) \
+                    from None
             raise SimulationError(self._failure(rt.name, t, f"doStep({t:.9g}, {h:.9g})", exc)) from None
         self.fmu_time += time.perf_counter() - t0
         if not rt.feedthrough or not rt.inputs:
             rt.next_tag = self.time_index + 1
+
+    @staticmethod
+    def _terminated(rt: ComponentRuntime) -> bool:
+        """fmi2GetBooleanStatus(fmi2Terminated) after an fmi2Discard; False where the FMU does not say."""
+        try:
+            return bool(rt.fmu.slave.getBooleanStatus(fmi2Terminated))
+        except Exception:
+            return False
+
+    @staticmethod
+    def _last_successful_time(rt: ComponentRuntime, default: float) -> float:
+        try:
+            return float(rt.fmu.slave.getRealStatus(fmi2LastSuccessfulTime))
+        except Exception:
+            return default
 
     def _failure(self, name: str, t: float, call: str, exc: FMICallException) -> str:
         msgs = self.components[name].fmu.messages(min_status=2) or "(the FMU logged no message)"
@@ -288,7 +378,7 @@ class Master:
             d = {}
             for t, names in rt.output_names.items():
                 for n, vr in zip(names, rt.outputs.get(t, [])):
-                    d[n] = rt.values[vr]
+                    d[n] = rt.values[(t, vr)]
             out[name] = d
         return out
 
@@ -300,25 +390,17 @@ class Master:
                 pass
 
 
-def default_poses(master: Master) -> list[Pose]:
-    """Poses from the ElectrostaticForce wiring: body positions and (if connected) attitudes."""
+def declared_poses(master: Master) -> list[Pose]:
+    """The poses the system declares (``ssd.PoseSource``), checked against the components' outputs."""
     poses = []
-    sysm = master.system
-    for comp in sysm.components.values():
-        if comp.fmu_name != "ElectrostaticForce":
-            continue
-        for b in range(1, 9):
-            src_r = [c for c in sysm.connections if c.end_element == comp.name and c.end_connector == f"body[{b}].r[1]"]
-            if not src_r:
-                continue
-            s = src_r[0]
-            base = s.start_connector.rsplit("[", 1)[0]
-            src_q = [c for c in sysm.connections if c.end_element == comp.name and c.end_connector == f"body[{b}].q[1]"]
-            att = None
-            if src_q:
-                qbase = src_q[0].start_connector.rsplit("[", 1)[0]
-                att = (src_q[0].start_element, [f"{qbase}[{i}]" for i in (1, 2, 3, 4)])
-            poses.append(Pose(s.start_element, (s.start_element, [f"{base}[{i}]" for i in (1, 2, 3)]), att))
+    for src in master.system.poses:
+        pose = Pose.from_source(src)
+        for comp, var in pose.variables():
+            rt = master.components.get(comp)
+            if rt is None or var not in rt.output_names.get("Real", []):
+                raise SspError(f"system {master.system.name}: pose {pose.frame!r} needs the Real output "
+                               f"{comp}.{var}, which the system does not have")
+        poses.append(pose)
     return poses
 
 
@@ -330,6 +412,7 @@ class RunResult:
     fmu_time: float       # of which inside FMU calls (setReal, doStep, getReal) [s]
     out: Path | None
     final: dict[str, dict[str, float]]
+    terminated: str = ""  # set when a component ended the simulation before the stop time
 
 
 def select_outputs(outputs: dict[str, list[str]], patterns: list[str] | None) -> dict[str, list[str]]:
@@ -363,54 +446,113 @@ def select_outputs(outputs: dict[str, list[str]], patterns: list[str] | None) ->
     return selected
 
 
+def check_output_path(out: Path, inputs: list[Path], force: bool = False) -> None:
+    """Refuse an ``--out`` that is a folder, one of the run's inputs, or an existing file that is not
+    an MCAP recording (``force`` overwrites such a file, never an input)."""
+    out = Path(out)
+    if out.is_dir():
+        raise UsageError(f"--out {out}: is a folder; give a file name such as {out / 'run.mcap'}")
+    if out.exists() and any(out.resolve() == Path(p).resolve() for p in inputs):
+        raise UsageError(f"--out {out}: is the system being run; choose another file")
+    if out.exists() and not force:
+        with open(out, "rb") as f:
+            head = f.read(len(MCAP_MAGIC))
+        if head != MCAP_MAGIC:
+            raise UsageError(f"--out {out}: exists and is not an MCAP recording; refusing to overwrite it "
+                           "(use --force to replace it)")
+
+
+def experiment_steps(system: System, stop: float | None, step: float | None) -> tuple[float, int]:
+    """(step h, number of steps n) of a run, refusing what would run wrongly."""
+    h = float(step if step is not None else system.step_size)
+    t_stop = float(stop if stop is not None else system.stop_time)
+    if not (math.isfinite(h) and h > 0):
+        raise UsageError(f"step = {h!r} s is invalid: valid range is (0, inf)")
+    if h < 1e-9:
+        raise UsageError(f"step = {h!r} s is invalid: recordings resolve 1 ns, so the step must be at least 1e-09 s")
+    if not math.isfinite(t_stop) or t_stop < system.start_time:
+        raise UsageError(f"stop = {t_stop!r} s is invalid: valid range is [{system.start_time!r}, inf) "
+                       "(the start time), finite")
+    span = t_stop - system.start_time
+    n = int(round(span / h))
+    if abs(n * h - span) > 1e-9 * max(span, h):
+        lo, hi = system.start_time + math.floor(span / h) * h, system.start_time + math.ceil(span / h) * h
+        raise UsageError(f"stop = {t_stop!r} s is not a whole number of {h!r} s steps from {system.start_time!r} s; "
+                       f"use {lo:.12g} or {hi:.12g}")
+    return h, n
+
+
 def run_system(path: Path, stop: float | None = None, step: float | None = None, algorithm: str = "gauss-seidel",
                overrides: list[str] = (), out: Path | None = None, interval: int = 1,
                progress: bool | None = None, flush_seconds: float = 2.0,
-               record: list[str] | None = None, coupling: str = "zoh") -> RunResult:
+               record: list[str] | None = None, coupling: str = "zoh", force: bool = False) -> RunResult:
     """Run an .ssp (or an .ssd beside its FMUs) and record its outputs to MCAP (if ``out``).
 
     ``record`` selects the recorded outputs (:func:`select_outputs`; default all), ``interval``
-    records every N-th communication step. Craft poses (``/tf``) are recorded either way.
+    records every N-th communication step. Craft poses (``/tf``) are recorded as the system
+    declares them. Whatever fails, every FMU is terminated and freed and the run's unpack folder
+    removed; the recording written so far stays readable.
     """
-    workdir = Path(tempfile.mkdtemp(prefix="coulombfmu_run_"))
-    recorder = None
-    master = None
+    if int(interval) != interval or interval < 1:
+        raise UsageError(f"interval = {interval!r} is invalid: valid range is whole numbers >= 1")
+    if out is not None:
+        check_output_path(out, [path], force)
+    workdir = Path(tempfile.mkdtemp(prefix="coulombfmu_run_", dir=unpack_root()))
+    recorder = master = None
     try:
         system = open_system(Path(path), workdir)
-        h = float(step if step is not None else system.step_size)
-        t_stop = float(stop if stop is not None else system.stop_time)
-        if not (h > 0):
-            raise SspError(f"step = {h!r} s is invalid: valid range is (0, inf)")
-        n = int(round((t_stop - system.start_time) / h))
+        h, n = experiment_steps(system, stop, step)
         master = Master(system, algorithm, overrides, coupling=coupling)
         master.initialize()
         if out is not None:
-            variables = select_outputs({name: rt.output_names["Real"] for name, rt in master.components.items()},
-                                       record)
-            recorder = McapRecorder(out, variables, default_poses(master), system.start_time, h, interval,
-                                    flush_seconds, {"system": system.name, "algorithm": algorithm, "step": h,
-                                                      "coupling": coupling})
+            recorder = McapRecorder(out, select_outputs(master.recorded_outputs(), record), declared_poses(master),
+                                    system.start_time, h, interval, flush_seconds,
+                                    {"system": system.name, "algorithm": algorithm, "step": h, "coupling": coupling})
             recorder.record(0, master.snapshot())
-        show = sys.stderr.isatty() if progress is None else progress
-        t0 = time.perf_counter()
-        last = t0
-        for k in range(n):
-            master.step(h)
-            if recorder is not None and (k + 1) % recorder.interval == 0:
-                recorder.record(k + 1, master.snapshot())
-            if show and time.perf_counter() - last > 0.5:
-                last = time.perf_counter()
-                frac = (k + 1) / n
-                bar = "#" * int(30 * frac)
-                print(f"\r{system.name} [{bar:<30}] {100 * frac:5.1f} % t = {(k + 1) * h:.6g} s", end="",
-                      file=sys.stderr, flush=True)
-        if show and n:
-            print(file=sys.stderr)
-        wall = time.perf_counter() - t0
-        return RunResult(system.name, n, wall, master.fmu_time, Path(out) if out else None, master.snapshot())
+        wall = _step_loop(master, recorder, system.name, h, n, progress)
+        return RunResult(system.name, master.time_index, wall, master.fmu_time, Path(out) if out else None,
+                         master.snapshot(), str(master.terminated) if master.terminated else "")
     finally:
-        if recorder is not None:
+        _close_run(recorder, master, workdir)
+
+
+def _step_loop(master: Master, recorder, name: str, h: float, n: int, progress: bool | None) -> float:
+    show = sys.stderr.isatty() if progress is None else progress
+    t0 = last = time.perf_counter()
+    for k in range(n):
+        try:
+            master.step(h)
+        except SimulationTerminated as end:
+            master.terminated = end
+            if end.completed:           # the step finished: its outputs are the last sample
+                if recorder is not None:
+                    recorder.record(k + 1, master.snapshot(), force=True)
+            break
+        if recorder is not None and (k + 1) % recorder.interval == 0:
+            recorder.record(k + 1, master.snapshot())
+        if show and time.perf_counter() - last > 0.5:
+            last = time.perf_counter()
+            frac = (k + 1) / n
+            print(f"\r{name} [{'#' * int(30 * frac):<30}] {100 * frac:5.1f} % t = {(k + 1) * h:.6g} s", end="",
+                  file=sys.stderr, flush=True)
+    if show and n:
+        print(file=sys.stderr)
+    return time.perf_counter() - t0
+
+
+def _close_run(recorder, master, workdir: Path) -> None:
+    """Close the recording, the FMUs and the unpack folder, each even if another failed."""
+    problem = None
+    if recorder is not None:
+        try:
             recorder.close()
+        except Exception as exc:                 # e.g. a full disk: the FMUs must still be released
+            problem = SimulationError(f"the recording {recorder.path} could not be completed: "
+                                      f"{type(exc).__name__}: {exc}")
+    try:
         if master is not None:
             master.close()
+    finally:
         shutil.rmtree(workdir, ignore_errors=True)
+    if problem is not None and sys.exc_info()[0] is None:
+        raise problem

@@ -5,8 +5,11 @@
   variable, named ``r_1`` for ``r[1]``, ``body_1_F_2`` for ``body[1].F[2]``, plus
   ``time``), so Foxglove plots them by field name. The original variable names
   are kept in the channel metadata (``variables``, JSON) for :func:`results.load`.
-- Craft poses on ``/tf`` as ``foxglove.FrameTransform`` (parent ``world``, the
-  common frame of the positions) with ``timestamp`` equal to ``log_time``.
+- Craft poses on ``/tf`` as ``foxglove.FrameTransform`` with ``timestamp`` equal to
+  ``log_time``, as the system declares them (``ssd.PoseSource``): parent ``H``
+  (the Hill frame of the reference orbit), translation the craft's H-frame
+  position, rotation the body axes in H, ``[HB] = [NH]^T [BN]^T`` from the
+  N->B quaternion and the H-frame angle (identity where the system has no attitude).
 - ``log_time`` in integer nanoseconds from the integer step count:
   ``t0_ns + k * step_ns``, never by accumulating floats.
 - Encoding: protobuf (the issue's measurement with mcap 1.6.0: about 150k msg/s
@@ -25,8 +28,15 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
 from mcap.writer import CompressionType, Writer
+
+from ..physics.relative_motion import hill_dcm_NH
+from ..physics.rotations import dcm_from_quaternion, quaternion_from_dcm
+
+
+MCAP_MAGIC = b"\x89MCAP0\r\n"
 
 
 def field_name(var: str) -> str:
@@ -80,11 +90,44 @@ def _file_descriptor_set(descriptor) -> bytes:
 
 @dataclass
 class Pose:
-    """Where a body's pose comes from: position (component, [x, y, z] vars) and optional attitude."""
+    """A declared pose resolved to recorded values: position (component, [x, y, z] vars in H),
+    the H-frame angle about N z (component, var) and the N->B quaternion (component, [4 vars])."""
 
     frame: str
     position: tuple[str, list[str]]
+    angle: tuple[str, str] | None = None
     attitude: tuple[str, list[str]] | None = None
+
+    @classmethod
+    def from_source(cls, src) -> "Pose":
+        def split(name):
+            comp, var = name.split(".", 1)
+            return comp, var
+        pc, pv = split(src.position)
+        att = None
+        if src.attitude:
+            ac, av = split(src.attitude)
+            att = (ac, [f"{av}[{i}]" for i in (1, 2, 3, 4)])
+        return cls(src.frame, (pc, [f"{pv}[{i}]" for i in (1, 2, 3)]), split(src.angle) if src.angle else None, att)
+
+    def variables(self) -> list[tuple[str, str]]:
+        out = [(self.position[0], n) for n in self.position[1]]
+        if self.angle:
+            out.append(self.angle)
+        if self.attitude:
+            out += [(self.attitude[0], n) for n in self.attitude[1]]
+        return out
+
+    def rotation_HB(self, values) -> tuple[float, float, float, float]:
+        """(w, x, y, z) of the rotation taking body components to H components."""
+        if self.attitude is None:
+            return 1.0, 0.0, 0.0, 0.0
+        comp, names = self.attitude
+        C_BN = dcm_from_quaternion(np.array([values[comp][n] for n in names], dtype=float))
+        C_NH = hill_dcm_NH(values[self.angle[0]][self.angle[1]]) if self.angle else np.eye(3)
+        # FrameTransform.rotation is the active rotation taking body components to H ones, [HB]; the
+        # quaternion whose (passive) DCM is [HB]^T = [BH] = [BN][NH] is exactly that rotation
+        return tuple(float(x) for x in quaternion_from_dcm(C_BN @ C_NH))
 
 
 class McapRecorder:
@@ -100,7 +143,8 @@ class McapRecorder:
         self.interval = max(1, int(interval))
         self.flush_seconds = flush_seconds
         self._file = open(self.path, "wb")
-        self.writer = Writer(self._file, compression=CompressionType.ZSTD)
+        # data-section CRC as well as chunk CRCs: results.load refuses a file with any damaged byte
+        self.writer = Writer(self._file, compression=CompressionType.ZSTD, enable_data_crcs=True)
         self.writer.start(profile="", library="coulombfmu")
         if metadata:
             self.writer.add_metadata("coulombfmu", {k: str(v) for k, v in metadata.items()})
@@ -123,9 +167,9 @@ class McapRecorder:
         self._last_flush = time.monotonic()
         self.messages = 0
 
-    def record(self, k: int, values: dict[str, dict[str, float]]) -> None:
-        """Record step k (time t0 + k h) if it falls on the output interval; ``values[comp][var]``."""
-        if k % self.interval:
+    def record(self, k: int, values: dict[str, dict[str, float]], force: bool = False) -> None:
+        """Record step k (time t0 + k h) if it falls on the output interval (or ``force``); ``values[comp][var]``."""
+        if k % self.interval and not force:
             return
         t_ns = self.t0_ns + k * self.step_ns
         t = t_ns / 1e9
@@ -140,17 +184,11 @@ class McapRecorder:
         for pose in self.poses:
             ft = self._tf()
             ft.timestamp.FromNanoseconds(t_ns)
-            ft.parent_frame_id = "world"
+            ft.parent_frame_id = "H"
             ft.child_frame_id = pose.frame
             comp, names = pose.position
             ft.translation.x, ft.translation.y, ft.translation.z = (float(values[comp][n]) for n in names)
-            if pose.attitude:
-                acomp, q = pose.attitude
-                # q is the N->B Euler-parameter set (scalar first); read as an active rotation it maps
-                # body axes into the parent frame, which is what FrameTransform.rotation means.
-                ft.rotation.w, ft.rotation.x, ft.rotation.y, ft.rotation.z = (float(values[acomp][n]) for n in q)
-            else:
-                ft.rotation.w = 1.0
+            ft.rotation.w, ft.rotation.x, ft.rotation.y, ft.rotation.z = pose.rotation_HB(values)
             self.writer.add_message(self.tf_channel, log_time=t_ns, data=ft.SerializeToString(), publish_time=t_ns)
             self.messages += 1
         now = time.monotonic()

@@ -50,35 +50,67 @@ def _to_arrays(data) -> dict[str, np.ndarray]:
     return out
 
 
-def load(path) -> dict[str, np.ndarray]:
-    """``{"<component>.<variable>": array, "time": array}`` from a recorded MCAP file.
-
-    A file without a footer (a run that was killed) is read by :func:`recover` instead.
-    """
-    from mcap.reader import make_reader
-    path = Path(path)
-    try:
-        with open(path, "rb") as f:
-            reader = make_reader(f)
-            records = []
-            for schema, channel, message in reader.iter_messages():
-                records += [schema, channel, message]
-            return _to_arrays(_decode_stream(records))
-    except Exception:
-        return recover(path)
+class RecordingError(ValueError):
+    """A recording that cannot be read whole: damaged, truncated, or not an MCAP file."""
 
 
-def recover(path) -> dict[str, np.ndarray]:
-    """Salvage every complete record (and chunk) of an MCAP file that was not finished."""
+def _records(path: Path, stop_at_damage: bool):
+    """(records, None) of a whole, CRC-checked file; with ``stop_at_damage`` the records before the
+    first damage and where it starts ((records, (byte offset, reason)) then)."""
+    from mcap.records import Footer
     from mcap.stream_reader import StreamReader
     collected = []
     with open(path, "rb") as f:
         try:
-            for rec in StreamReader(f).records:
+            for rec in StreamReader(f, validate_crcs=True).records:
                 collected.append(rec)
-        except Exception:
-            pass                       # the truncated tail: keep what was complete
-    return _to_arrays(_decode_stream(collected))
+        except Exception as exc:
+            if not stop_at_damage:
+                raise
+            return collected, (f.tell(), f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__)
+    if not any(isinstance(r, Footer) for r in collected):
+        if not stop_at_damage:
+            raise RecordingError("the file ends without its footer")
+        return collected, (Path(path).stat().st_size, "the file ends without its footer")
+    return collected, None
+
+
+def load(path) -> dict[str, np.ndarray]:
+    """``{"<component>.<variable>": array, "time": array}`` from a finished MCAP recording.
+
+    Every chunk's and the data section's CRC is checked: a damaged or unfinished file raises
+    :class:`RecordingError` (``coulombfmu recover`` salvages what is intact), never wrong data.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise RecordingError(f"{path}: no such recording")
+    try:
+        records, _ = _records(path, stop_at_damage=False)
+    except Exception as exc:
+        raise RecordingError(f"{path}: the recording is damaged or unfinished ({str(exc) or type(exc).__name__}); "
+                             f"`coulombfmu recover {path}` salvages the intact part") from None
+    return _to_arrays(_decode_stream(records))
+
+
+def recover(path, report: dict | None = None) -> dict[str, np.ndarray]:
+    """Salvage every intact record (and chunk) of an MCAP file up to its first damage.
+
+    ``report``, if given, receives ``damage_offset`` (byte offset where reading stopped, None if the
+    file is whole), ``reason`` and ``samples``. A file that is not MCAP raises :class:`RecordingError`.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise RecordingError(f"{path}: no such recording")
+    from .recorder import MCAP_MAGIC
+    with open(path, "rb") as f:
+        if f.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
+            raise RecordingError(f"{path}: not an MCAP file (no MCAP magic at its start)")
+    records, damage = _records(path, stop_at_damage=True)
+    data = _to_arrays(_decode_stream(records))
+    if report is not None:
+        report.update(damage_offset=None if damage is None else damage[0],
+                      reason="" if damage is None else damage[1], samples=len(data["time"]))
+    return data
 
 
 def plot(path, variables: list[str] | None = None, out: Path | None = None) -> Path:
@@ -91,7 +123,8 @@ def plot(path, variables: list[str] | None = None, out: Path | None = None) -> P
     names = variables or [k for k in data if k != "time"][:24]
     missing = [n for n in names if n not in data]
     if missing:
-        raise KeyError(f"{path} has no recorded variable(s) {missing}")
+        raise RecordingError(f"{path} has no recorded variable(s) {', '.join(missing)}; it has "
+                             f"{', '.join(list(k for k in data if k != 'time')[:6])}, ...")
     groups: dict[str, list[str]] = {}
     for n in names:
         groups.setdefault(n.split(".", 1)[0], []).append(n)

@@ -15,6 +15,7 @@ which libcosim needs; they validate against the SSP 1.0 schema shipped with FMPy
 
 from __future__ import annotations
 
+import math
 import shutil
 import tempfile
 import zipfile
@@ -30,11 +31,23 @@ NS = {
     "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
     "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
     "osp": "https://opensimulationplatform.com/SSP/OSPAnnotations",
+    "oms": "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd",
+    "cf": "https://coulombfmu.org/SSP/Annotations",
 }
+#: annotation types: OSP's step (libcosim), OMSimulator's (which refuses files without it), ours (poses)
+OSP_ANNOTATION, OMS_ANNOTATION, POSE_ANNOTATION = "com.opensimulationplatform", "org.openmodelica", "org.coulombfmu.poses"
+#: limits on an .ssp archive: total unpacked size [bytes], and the ratio of a large member's size to its
+#: compressed size (real FMUs and SSD files compress 3-10x; a zip bomb 1000x)
+MAX_UNPACKED_BYTES = 2 * 1024**3
+MAX_COMPRESSION_RATIO = 200
 
 
 class SspError(ValueError):
     """A malformed or unsupported system structure: the message names file, element and problem."""
+
+
+class UsageError(SspError):
+    """A run argument (stop, step, interval, --out, --set) that is invalid: the command line's fault."""
 
 
 @dataclass
@@ -43,6 +56,8 @@ class Component:
     source: str                                   # path relative to the .ssd, e.g. resources/X.fmu
     connectors: dict[str, tuple[str, str]] = field(default_factory=dict)   # name -> (kind, type)
     parameters: dict[str, tuple[str, object]] = field(default_factory=dict)  # name -> (type, value)
+    units: dict[str, str] = field(default_factory=dict)          # parameter -> unit given in the .ssv
+    origins: dict[str, str] = field(default_factory=dict)        # parameter -> the file that set it
 
     @property
     def fmu_name(self) -> str:
@@ -57,6 +72,18 @@ class Connection:
     end_connector: str
 
 
+@dataclass(frozen=True)
+class PoseSource:
+    """Where a craft's pose on ``/tf`` comes from, declared by the system (``org.coulombfmu.poses``):
+    ``position`` the H-frame position output (``craft1.r`` for r[1..3]), ``angle`` the H-frame angle
+    about N z (``craft1.theta``; none: H and N coincide), ``attitude`` the N->B quaternion
+    (``att1.q``; none: the body axes are taken as H's)."""
+    frame: str
+    position: str
+    angle: str | None = None
+    attitude: str | None = None
+
+
 @dataclass
 class System:
     name: str
@@ -67,6 +94,7 @@ class System:
     step_size: float = 1.0
     description: str = ""
     base_dir: Path | None = None                 # where relative sources resolve
+    poses: list[PoseSource] = field(default_factory=list)
 
     def fmu_path(self, comp: Component) -> Path:
         return (self.base_dir or Path(".")) / comp.source
@@ -92,7 +120,7 @@ def cast_value(type_: str, value, where: str):
         raise SspError(f"{where}: value {value!r} is not a valid {type_}") from None
 
 
-def _parameter_set(node, where: str) -> dict[str, tuple[str, object]]:
+def _parameter_set(node, where: str, units: dict | None = None) -> dict[str, tuple[str, object]]:
     params = {}
     ps = node.find("ssv:Parameters", NS)
     if ps is None:
@@ -104,6 +132,8 @@ def _parameter_set(node, where: str) -> dict[str, tuple[str, object]]:
             raise SspError(f"{where}: ssv:Parameter {name!r} needs a name and exactly one of {TYPES}")
         t = etree.QName(typed[0]).localname
         params[name] = (t, cast_value(t, typed[0].get("value", ""), f"{where}: parameter {name!r}"))
+        if units is not None and typed[0].get("unit"):
+            units[name] = typed[0].get("unit")
     return params
 
 
@@ -130,9 +160,28 @@ def read_ssd(path: Path) -> System:
         comps[comp.name] = comp
     cel = sysel.find("ssd:Connections", NS)
     conns = [_read_connection(c, comps, where) for c in (cel.findall("ssd:Connection", NS) if cel is not None else [])]
+    fed: dict[tuple[str, str], Connection] = {}
+    for c in conns:
+        first = fed.setdefault((c.end_element, c.end_connector), c)
+        if first is not c:
+            raise SspError(f"{where}: input {c.end_element}.{c.end_connector} has two connections, from "
+                           f"{first.start_element}.{first.start_connector} and {c.start_element}.{c.start_connector}: "
+                           "an input takes one source")
     start, stop, step = _read_experiment(root, where)
     return System(sysel.get("name") or root.get("name"), comps, conns, start, stop, step,
-                  sysel.get("description", ""), path.parent)
+                  sysel.get("description", ""), path.parent, _read_poses(sysel, comps, where))
+
+
+def _read_poses(sysel, comps: dict[str, Component], where: str) -> list[PoseSource]:
+    poses = []
+    for ann in sysel.findall(f"ssd:Annotations/ssc:Annotation[@type='{POSE_ANNOTATION}']", NS):
+        for p in ann.findall("cf:Poses/cf:Pose", NS):
+            pose = PoseSource(p.get("frame", ""), p.get("position", ""), p.get("angle"), p.get("attitude"))
+            for what in (pose.position, pose.angle, pose.attitude):
+                if what is not None and what.split(".", 1)[0] not in comps:
+                    raise SspError(f"{where}: pose {pose.frame!r}: {what!r} names no component of the system")
+            poses.append(pose)
+    return poses
 
 
 def _read_component(el, path: Path) -> Component:
@@ -155,24 +204,27 @@ def _read_component(el, path: Path) -> Component:
         comp.connectors[c.get("name")] = (c.get("kind"), etree.QName(typed[0]).localname)
     pb = el.find("ssd:ParameterBindings", NS)
     for binding in (pb.findall("ssd:ParameterBinding", NS) if pb is not None else []):
-        comp.parameters.update(_read_binding(binding, name, path))
+        values, origin = _read_binding(binding, name, path, comp.units)
+        comp.parameters.update(values)
+        comp.origins.update({k: origin for k in values})
     return comp
 
 
-def _read_binding(binding, component: str, path: Path) -> dict[str, tuple[str, object]]:
+def _read_binding(binding, component: str, path: Path, units: dict) -> tuple[dict, str]:
+    """(parameters, the file they come from) of one ssd:ParameterBinding."""
     where = str(path)
     src = binding.get("source")
     if src:
         ssv = path.parent / src
         try:
-            ssv_root = etree.parse(str(ssv)).getroot()
+            ssv_root = etree.parse(str(ssv), etree.XMLParser(resolve_entities=False, no_network=True)).getroot()
         except (OSError, etree.XMLSyntaxError) as exc:
             raise SspError(f"{where}: component {component!r} parameter binding {src!r}: {exc}") from None
-        return _parameter_set(ssv_root, str(ssv))
+        return _parameter_set(ssv_root, str(ssv), units), str(ssv)
     pv = binding.find("ssd:ParameterValues/ssv:ParameterSet", NS)
     if pv is None:
         raise SspError(f"{where}: component {component!r}: ssd:ParameterBinding without source or values")
-    return _parameter_set(pv, f"{where}: component {component!r}")
+    return _parameter_set(pv, f"{where}: component {component!r}", units), where
 
 
 def _read_connection(c, comps: dict[str, Component], where: str) -> Connection:
@@ -197,18 +249,36 @@ def _read_connection(c, comps: dict[str, Component], where: str) -> Connection:
     return conn
 
 
+def _time(text, what: str, where: str) -> float:
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        raise SspError(f"{where}: {what} = {text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise SspError(f"{where}: {what} = {text!r} is invalid: valid range is finite")
+    return value
+
+
 def _read_experiment(root, where: str) -> tuple[float, float, float]:
     start, stop, step = 0.0, 1.0, None
     de = root.find("ssd:DefaultExperiment", NS)
     if de is not None:
-        start = float(de.get("startTime", 0.0))
-        stop = float(de.get("stopTime", 1.0))
+        start = _time(de.get("startTime", "0"), "ssd:DefaultExperiment startTime", where)
+        stop = _time(de.get("stopTime", "1"), "ssd:DefaultExperiment stopTime", where)
         fsa = de.find("ssd:Annotations/ssc:Annotation/osp:Algorithm/osp:FixedStepAlgorithm", NS)
-        if fsa is not None and fsa.get("baseStepSize"):
-            step = float(fsa.get("baseStepSize"))
+        if fsa is not None and fsa.get("baseStepSize") is not None:
+            step = _time(fsa.get("baseStepSize"), "osp:FixedStepAlgorithm baseStepSize", where)
+            if not step > 0:
+                raise SspError(f"{where}: osp:FixedStepAlgorithm baseStepSize = {step!r} s is invalid: valid "
+                               "range is (0, inf)")
     if step is None:
         raise SspError(f"{where}: ssd:DefaultExperiment needs an osp:FixedStepAlgorithm baseStepSize annotation "
                        "(the communication step)")
+    if start < 0:
+        raise SspError(f"{where}: ssd:DefaultExperiment startTime = {start!r} s is invalid: valid range is [0, inf) "
+                       "(recordings count time in unsigned nanoseconds from 0)")
+    if stop < start:
+        raise SspError(f"{where}: ssd:DefaultExperiment stopTime = {stop!r} s is before startTime = {start!r} s")
     return start, stop, step
 
 
@@ -221,6 +291,7 @@ def open_system(path: Path, workdir: Path | None = None) -> System:
         target = Path(workdir or tempfile.mkdtemp(prefix="coulombfmu_ssp_"))
         try:
             with zipfile.ZipFile(path) as z:
+                _check_archive(z, path)
                 z.extractall(target)
         except zipfile.BadZipFile as exc:
             raise SspError(f"{path}: not an SSP archive ({exc})") from None
@@ -229,6 +300,19 @@ def open_system(path: Path, workdir: Path | None = None) -> System:
             raise SspError(f"{path}: the archive has no SystemStructure.ssd at its root")
         return read_ssd(ssd)
     return read_ssd(path)
+
+
+def _check_archive(z: zipfile.ZipFile, path: Path) -> None:
+    """Refuse an archive that would unpack to more than MAX_UNPACKED_BYTES or holds a member
+    compressed more than MAX_COMPRESSION_RATIO times (a zip bomb), before unpacking anything."""
+    total = 0
+    for info in z.infolist():
+        total += info.file_size
+        if info.file_size > 1024**2 and info.file_size > MAX_COMPRESSION_RATIO * max(info.compress_size, 1):
+            raise SspError(f"{path}: member {info.filename!r} unpacks to {info.file_size} bytes from "
+                           f"{info.compress_size}: a compression ratio over {MAX_COMPRESSION_RATIO} is refused")
+    if total > MAX_UNPACKED_BYTES:
+        raise SspError(f"{path}: unpacks to {total} bytes, more than the {MAX_UNPACKED_BYTES} this master accepts")
 
 
 def validate_schema(path: Path) -> list[str]:
@@ -244,6 +328,23 @@ def validate_schema(path: Path) -> list[str]:
 
 def _q(prefix: str, tag: str) -> str:
     return f"{{{NS[prefix]}}}{tag}"
+
+
+def _system_annotations(sysel, system: System) -> None:
+    """OMSimulator's fixed-step master (without it OMSimulator 3.0 refuses the file: "Unable to add
+    System"), and the craft poses the recorder draws on /tf."""
+    anns = etree.SubElement(sysel, _q("ssd", "Annotations"))
+    oms = etree.SubElement(etree.SubElement(anns, _q("ssc", "Annotation"), type=OMS_ANNOTATION),
+                           _q("oms", "Annotations"), nsmap={"oms": NS["oms"]})
+    etree.SubElement(etree.SubElement(oms, _q("oms", "SimulationInformation")), _q("oms", "FixedStepMaster"),
+                     description="oms-ma", stepSize=xml_literal(float(system.step_size)), relativeTolerance="1e-6")
+    if system.poses:
+        ann = etree.SubElement(anns, _q("ssc", "Annotation"), type=POSE_ANNOTATION)
+        poses = etree.SubElement(ann, _q("cf", "Poses"), nsmap={"cf": NS["cf"]})   # an annotation holds one element
+        for p in system.poses:
+            attrs = {"frame": p.frame, "position": p.position, **({"angle": p.angle} if p.angle else {}),
+                     **({"attitude": p.attitude} if p.attitude else {})}
+            etree.SubElement(poses, _q("cf", "Pose"), attrs)
 
 
 def write_ssd(system: System, folder: Path) -> list[Path]:
@@ -282,10 +383,11 @@ def write_ssd(system: System, folder: Path) -> list[Path]:
         for c in system.connections:
             etree.SubElement(cel, _q("ssd", "Connection"), startElement=c.start_element,
                              startConnector=c.start_connector, endElement=c.end_element, endConnector=c.end_connector)
+    _system_annotations(sysel, system)
     de = etree.SubElement(root, _q("ssd", "DefaultExperiment"), startTime=xml_literal(float(system.start_time)),
                           stopTime=xml_literal(float(system.stop_time)))
     ann = etree.SubElement(etree.SubElement(de, _q("ssd", "Annotations")), _q("ssc", "Annotation"),
-                           type="com.opensimulationplatform")
+                           type=OSP_ANNOTATION)
     etree.SubElement(etree.SubElement(ann, _q("osp", "Algorithm")), _q("osp", "FixedStepAlgorithm"),
                      baseStepSize=xml_literal(float(system.step_size)))
     files[0].write_bytes(etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="UTF-8"))

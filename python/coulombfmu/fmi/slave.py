@@ -97,6 +97,9 @@ class Fmi2Slave(_PythonFmuSlave):
         self._in_init = False
         self._provisional = False
         self._init_dirty = True
+        self._held: list[str] = []
+        self._terminated = False
+        self._next_time: float | None = None     # where the last step ended (FMI: the next must start there)
 
     # -- registration ---------------------------------------------------------
     def _register(self, var: Variable) -> None:
@@ -159,8 +162,20 @@ class Fmi2Slave(_PythonFmuSlave):
         raise FmuError(f"{self.label}: {message}")
 
     def warn(self, message: str) -> None:
+        """A warning, held back until the current call succeeds: pythonfmu 0.7.0 flushes its log queue
+        when a call raises, which clears the pending error, and the host would see only "unknown
+        error". A failing call puts its held warnings into its own message instead."""
         if not self._provisional:
-            self.log(f"{self.label}: {message}", Fmi2Status.warning)
+            self._held.append(f"{self.label}: {message}")
+
+    def _release_warnings(self) -> None:
+        for message in self._held:
+            self.log(message, Fmi2Status.warning)
+        self._held.clear()
+
+    def _fail_with_warnings(self, exc: FmuError) -> FmuError:
+        held, self._held = self._held, []
+        return FmuError(str(exc) + "".join(f" (earlier warning: {w})" for w in held)) if held else exc
 
     # -- to be implemented by subclasses ------------------------------------------
     def initialize(self) -> None:
@@ -183,9 +198,21 @@ class Fmi2Slave(_PythonFmuSlave):
         self.start_time = float(start_time)
 
     def exit_initialization_mode(self):
+        try:
+            self._initialize_checked()
+        except FmuError as exc:
+            raise self._fail_with_warnings(exc) from None
+        self._release_warnings()
+
+    def _initialize_checked(self) -> None:
         problems = [msg for v in self._parameters if (msg := v.check(self.values[v.name]))]
         if problems:
             raise FmuError(f"{self.label}: " + "; ".join(problems))
+        # Inputs are checked at each step (fmi2Discard), not here: a non-finite start value of an input
+        # is set aside for the initial outputs and reported, and the first step is discarded.
+        bad = {n: self.values[n] for n in self._real_inputs if not math.isfinite(self.values[n])}
+        for n in bad:
+            self.values[n] = float(self._by_name[n].start or 0.0)
         try:
             self.initialize()
         except FmuError:
@@ -193,6 +220,12 @@ class Fmi2Slave(_PythonFmuSlave):
         except Exception as exc:  # a bug or an unforeseen numerical failure: say where
             raise FmuError(f"{self.label}: initialization failed: {type(exc).__name__}: {exc}\n"
                            f"{traceback.format_exc(limit=4)}") from exc
+        finally:
+            self.values.update(bad)
+        if bad:
+            self.warn("non-finite input start value " + ", ".join(f"{n} = {v!r}" for n, v in bad.items())
+                      + " (valid range: finite): the initial outputs use the declared start, and every step is "
+                      "discarded until the input is finite")
         self._initialized = True
         self._in_init = False
         if self.direct_feedthrough:
@@ -210,21 +243,61 @@ class Fmi2Slave(_PythonFmuSlave):
         if self._in_init:
             self._init_dirty = True
 
+    def _settable(self, vrs, values, kind: str):
+        """The (vr, value) pairs FMI 2.0 allows to set now; the others are reported and left unchanged:
+        a fixed parameter only before fmi2ExitInitializationMode, nothing after fmi2Terminate."""
+        keep_r, keep_v = [], []
+        for vr, value in zip(vrs, values):
+            var = self.vars.get(vr)
+            name = var.name if var is not None else None
+            table = self._by_name.get(name)
+            if var is None or type(var).__name__ != kind:
+                raise FmuError(f"{self.label}: set{kind}: value reference {vr} is not a {kind} variable of this FMU")
+            if self._terminated or (self._initialized and table is not None and table.causality == "parameter"
+                                    and table.fmi_variability == "fixed"):
+                why = "after fmi2Terminate" if self._terminated else \
+                    "after initialization: a fixed parameter is set before fmi2ExitInitializationMode"
+                self.log(f"{self.label}: {name} is a fixed parameter (or the instance is terminated) and cannot "
+                         f"be set {why}; the value {value!r} was ignored", Fmi2Status.error)
+                continue
+            keep_r.append(vr)
+            keep_v.append(value)
+        return keep_r, keep_v
+
     def set_real(self, vrs, values):
-        super().set_real(vrs, values)
+        super().set_real(*self._settable(vrs, values, "Real"))
         self._changed()
 
     def set_integer(self, vrs, values):
-        super().set_integer(vrs, values)
+        super().set_integer(*self._settable(vrs, values, "Integer"))
         self._changed()
 
     def set_boolean(self, vrs, values):
-        super().set_boolean(vrs, values)
+        super().set_boolean(*self._settable(vrs, values, "Boolean"))
         self._changed()
 
     def set_string(self, vrs, values):
-        super().set_string(vrs, values)
+        super().set_string(*self._settable(vrs, values, "String"))
         self._changed()
+
+    def _known(self, vrs, kind: str) -> None:
+        for vr in vrs:
+            var = self.vars.get(vr)
+            if var is None or type(var).__name__ != kind:
+                raise FmuError(f"{self.label}: get{kind}: value reference {vr} is not a {kind} variable of this "
+                               f"FMU (see modelDescription.xml)")
+
+    def get_integer(self, vrs):
+        self._known(vrs, "Integer")
+        return super().get_integer(vrs)
+
+    def get_boolean(self, vrs):
+        self._known(vrs, "Boolean")
+        return super().get_boolean(vrs)
+
+    def get_string(self, vrs):
+        self._known(vrs, "String")
+        return super().get_string(vrs)
 
     def _provisional_outputs(self) -> None:
         """Initialization mode: outputs from the parameters and inputs set so far (errors come at exit)."""
@@ -251,6 +324,7 @@ class Fmi2Slave(_PythonFmuSlave):
             self._provisional = False
 
     def get_real(self, vrs):
+        self._known(vrs, "Real")
         if self._in_init and not self._initialized:
             self._provisional_outputs()
         elif self.direct_feedthrough and self._initialized and self._inputs_changed:
@@ -276,8 +350,30 @@ class Fmi2Slave(_PythonFmuSlave):
         return True
 
     def do_step(self, current_time: float, step_size: float) -> bool:
+        ok = self._do_step(current_time, step_size)
+        self._release_warnings()
+        if ok:
+            self._next_time = current_time + step_size
+        return ok
+
+    def _sequence_error(self, current_time: float) -> str | None:
+        """What the FMI 2.0 state machine forbids about this fmi2DoStep, or None."""
+        if self._terminated:
+            return "fmi2DoStep called after fmi2Terminate"
         if not self._initialized:
-            self.log(f"{self.label}: doStep called before a successful initialization", Fmi2Status.error)
+            return "fmi2DoStep called before a successful initialization"
+        if self._next_time is not None and abs(current_time - self._next_time) > 1e-9 * max(1.0, abs(self._next_time)):
+            return (f"communication point {current_time:.9g} s is not where the last step ended "
+                    f"({self._next_time:.9g} s): a step cannot jump back or skip time")
+        return None
+
+    def terminate(self):
+        self._terminated = True
+
+    def _do_step(self, current_time: float, step_size: float) -> bool:
+        problem = self._sequence_error(current_time)
+        if problem:
+            self.log(f"{self.label}: {problem}", Fmi2Status.error)
             return False
         bad = [f"{n} = {self.values[n]!r}" for n in self._real_inputs if not math.isfinite(self.values[n])]
         if bad:

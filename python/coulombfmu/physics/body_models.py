@@ -204,6 +204,10 @@ def library_names() -> list[str]:
     return library.names("bodies")
 
 
+#: spheres per body model: the direct MSM solve of two such bodies takes about a second and 0.3 GB
+MAX_SPHERES = 2000
+
+
 def body_model_from_dict(data: dict, source: str = "") -> BodyModel:
     try:
         spheres = data["spheres"]
@@ -214,6 +218,9 @@ def body_model_from_dict(data: dict, source: str = "") -> BodyModel:
                          f"'radius': R}}, ...]}} ({exc!r} missing or malformed)") from None
     if any(len(p) != 3 for p in pos):
         raise ValueError(f"body model {source}: every sphere position needs 3 coordinates")
+    if len(rad) > MAX_SPHERES:
+        raise ValueError(f"body model {source}: {len(rad)} spheres, more than the {MAX_SPHERES} a body may have "
+                         f"(the MSM solve grows as the cube of the sphere count: use fewer, larger spheres)")
     return BodyModel(data.get("name", source), np.array(pos, dtype=float), np.array(rad, dtype=float))
 
 

@@ -26,6 +26,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial.distance import cdist
 
 from ..constants import K_COULOMB
 from . import afm, electrostatics as es, msm
@@ -44,8 +45,9 @@ class GeometryError(ValueError):
     """Singular geometry: coincident or overlapping bodies."""
 
 
-def check_separation(models: list[BodyModel], positions: np.ndarray) -> None:
-    """Raise GeometryError if any two bodies' bounding spheres overlap (MSM and AFM are invalid there)."""
+def check_separation(models: list[BodyModel], positions: np.ndarray, reason: str = "") -> None:
+    """Raise GeometryError if any two bodies' bounding spheres overlap: what the point-charge and AFM
+    models need (an expansion about each body's centre, valid outside its bounding sphere)."""
     n = len(models)
     for i in range(n):
         for j in range(i + 1, n):
@@ -53,7 +55,21 @@ def check_separation(models: list[BodyModel], positions: np.ndarray) -> None:
             limit = models[i].bounding_radius + models[j].bounding_radius
             if not d > limit:
                 raise GeometryError(f"bodies {i + 1} and {j + 1} are {d:.6g} m apart, which is not more than "
-                                    f"the sum of their bounding radii ({limit:.6g} m): they overlap or coincide")
+                                    f"the sum of their bounding radii ({limit:.6g} m)" + (f": {reason}" if reason
+                                                                                         else ": they overlap"))
+
+
+def check_sphere_overlap(models: list[BodyModel], positions: np.ndarray, dcms_BW: list[np.ndarray]) -> None:
+    """Raise GeometryError if a sphere of one body touches or overlaps a sphere of another: the MSM
+    condition (bounding spheres may overlap, e.g. a servicer beside a long solar array)."""
+    centres = [np.asarray(r, float) + m.positions @ np.asarray(C) for m, r, C in zip(models, positions, dcms_BW)]
+    for i in range(len(models)):
+        for j in range(i + 1, len(models)):
+            gap = cdist(centres[i], centres[j]) - (models[i].radii[:, None] + models[j].radii[None, :])
+            a, b = np.unravel_index(int(np.argmin(gap)), gap.shape)
+            if not gap[a, b] > 0.0:
+                raise GeometryError(f"sphere {a + 1} of body {i + 1} and sphere {b + 1} of body {j + 1} overlap: "
+                                    f"their surfaces are {gap[a, b]:.6g} m apart (valid range: > 0)")
 
 
 class PointChargeModel:

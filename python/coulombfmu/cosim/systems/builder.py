@@ -8,7 +8,7 @@ have, or sets an output, fails when it is built, not when it runs.
 
 from __future__ import annotations
 
-from ..ssd import Component, Connection, SspError, System, cast_value
+from ..ssd import Component, Connection, PoseSource, SspError, System, cast_value
 
 ENV_SIGNALS = [f"{v}[{k}]" for v in ("n_e", "T_e", "n_i", "T_i") for k in (1, 2)] + ["lambda_D", "sunlit", "j_ph", "T_ph"]
 
@@ -42,6 +42,19 @@ class SystemBuilder:
         ca.connectors[a_var] = (ka, ta)
         cb.connectors[b_var] = (kb, tb)
         self.system.connections.append(Connection(a, a_var, b, b_var))
+        return self
+
+    def pose(self, frame: str, position: str, angle: str | None = None, attitude: str | None = None):
+        """Declare a craft's pose on /tf (:class:`~coulombfmu.cosim.ssd.PoseSource`)."""
+        for what, n in ((position, 3), (attitude, 4)):
+            if what:
+                comp, var = what.split(".", 1)
+                for i in range(1, n + 1):
+                    self._var(self.system.components[comp].fmu_name, f"{var}[{i}]")
+        if angle:
+            comp, var = angle.split(".", 1)
+            self._var(self.system.components[comp].fmu_name, var)
+        self.system.poses.append(PoseSource(frame, position, angle, attitude))
         return self
 
     def connect_vector(self, a, a_base, b, b_base, n=3):

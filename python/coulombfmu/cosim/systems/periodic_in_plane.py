@@ -78,6 +78,8 @@ def system(catalog: dict, spec: Spec = SPEC) -> System:
         b.connect_vector("coulomb", f"{body}.F", f"craft{k}", "F")
         b.connect("control", f"V_cmd[{k}]", "coulomb", f"{body}.V")
     b.connect("env", "lambda_D", "coulomb", "lambda_D")
+    for k in (1, 2):
+        b.pose(f"craft{k}", f"craft{k}.r", angle=f"craft{k}.theta")
     return b.system
 
 

@@ -58,6 +58,7 @@ def system(catalog: dict, spec: Spec = SPEC) -> System:
         body = f"body[{k + 1}]"
         b.connect_vector(f"craft{k}", "r", "coulomb", f"{body}.r").connect_vector("coulomb", f"{body}.F", f"craft{k}", "F")
         b.connect("control", f"V_cmd[{k + 1}]", "coulomb", f"{body}.V")
+        b.pose(f"craft{k}", f"craft{k}.r", angle=f"craft{k}.theta")
     return b.system
 
 

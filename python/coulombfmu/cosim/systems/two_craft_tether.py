@@ -58,6 +58,8 @@ def system(catalog: dict, spec: Spec = SPEC) -> System:
         for s in ENV_SIGNALS:
             b.connect("env", s, f"chg{k}", s)
     b.connect("craft1", "theta", "coulomb", "theta")
+    for k in (1, 2):
+        b.pose(f"craft{k}", f"craft{k}.r", angle=f"craft{k}.theta", attitude=f"att{k}.q")
     b.connect("env", "lambda_D", "coulomb", "lambda_D").connect("env", "lambda_D", "control", "lambda_D")
     return b.system
 
