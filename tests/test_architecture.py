@@ -13,7 +13,7 @@ from coulombfmu.packaging.fmus import PACKAGE_DIR, RUNTIME
 
 RUNTIME_PARTS = {Path(e).stem for e in RUNTIME} - {"__init__"}
 #: the order of the data path: a part may import only parts before it (README, "Layout")
-LAYERS = ["constants", "library", "physics", "control", "fmi", "analysis", "cosim", "packaging", "reports", "demo",
+LAYERS = ["constants", "library", "physics", "control", "fmi", "analysis", "cosim", "packaging", "reports", "sweep", "demo",
           "cli"]
 
 

@@ -17,6 +17,7 @@ The tooling, which no FMU contains:
   the MCAP recorder and results;
 - ``packaging/`` ``coulombfmu build``: FMUs, modelDescription.xml, generated docs, the SSP stage;
 - ``reports/``   ``coulombfmu reproduce``: compute and render per seed;
+- ``sweep/``     ``coulombfmu sweep``: sweeps and Monte Carlo on Dask distributed;
 - ``cli``, ``demo``: the command line.
 
 Every import inside this package is relative, so that ``coulombfmu build`` can

@@ -1,4 +1,4 @@
-"""Command line: ``coulombfmu build | run | plot | recover | info | validate | docs | analyze | demo``."""
+"""Command line: ``coulombfmu build | run | plot | recover | info | validate | docs | analyze | reproduce | sweep | sweep-plot | demo``."""
 
 from __future__ import annotations
 
@@ -249,6 +249,36 @@ def cmd_reproduce(args) -> int:
     return 0
 
 
+def cmd_sweep(args) -> int:
+    """Exit 0 when every run is ok, 3 when some failed, 1 when the sweep could not run, 2 for usage."""
+    from .sweep.engine import SweepError, run_sweep
+    from .sweep.spec import SpecError, parse_spec
+    if args.workers is not None and args.workers < 1:
+        return fail(f"--workers {args.workers} is invalid: valid range is whole numbers >= 1", USAGE)
+    try:
+        spec = parse_spec(Path(args.spec))
+    except SpecError as exc:
+        return fail(str(exc), USAGE)
+    try:
+        res = run_sweep(spec, Path(args.out), args.workers, args.scheduler)
+    except (SweepError, OSError) as exc:
+        return fail(str(exc))
+    print(f"sweep: {res.total} runs ({res.reused} reused), {res.ok} ok, {res.failed} failed, {res.wall_s:.1f} s; "
+          f"results in {Path(args.out) / 'results.parquet'}, summary in {Path(args.out) / 'summary.md'}")
+    return res.exit_status
+
+
+def cmd_sweep_plot(args) -> int:
+    from .sweep.engine import SweepError
+    from .sweep.plots import plot_sweep
+    try:
+        for png in plot_sweep(Path(args.out)):
+            print(f"wrote {png}")
+    except SweepError as exc:
+        return fail(str(exc), USAGE)
+    return 0
+
+
 def cmd_demo(args) -> int:
     from .demo import run_demo
     run_demo(out_dir=Path(args.out), stop=args.stop)
@@ -328,6 +358,16 @@ def _add_reports(sub) -> None:
     p.add_argument("--only", nargs="*", help="result ids or id prefixes (e.g. 001.table4 004)")
     p.add_argument("--quick", action="store_true", help="cheaper settings (about a minute)")
     p.set_defaults(func=cmd_reproduce)
+    p = sub.add_parser("sweep", help="parameter sweep or Monte Carlo of a system (or an analysis) on Dask")
+    p.add_argument("spec", help="the sweep spec (TOML)")
+    p.add_argument("--out", required=True, help="results folder (rerun into it to resume)")
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--workers", type=int, help="local worker processes (default: the core count)")
+    group.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786")
+    p.set_defaults(func=cmd_sweep)
+    p = sub.add_parser("sweep-plot", help="plots of a sweep folder (histograms, scatter, stability map)")
+    p.add_argument("out")
+    p.set_defaults(func=cmd_sweep_plot)
     p = sub.add_parser("demo", help="run the default simulation and write out/demo.png")
     p.add_argument("--out", default="out")
     p.add_argument("--stop", type=float, help="stop time [s] (default: the system's, one day)")

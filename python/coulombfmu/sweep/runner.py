@@ -1,0 +1,90 @@
+"""One run of a sweep, as a worker process executes it: never raises, returns the row.
+
+A system run is exactly ``coulombfmu run SYSTEM --set name=value ...`` (the same master, the same
+overrides, the values formatted so that they parse back bit for bit), so a row equals the direct
+run of its parameters. Outputs: ``final`` values named as the variable (``chg1.V``), ``max_abs`` and
+``mean`` over the recorded steps named ``max_abs(chg1.V)`` and ``mean(chg1.V)``.
+"""
+
+from __future__ import annotations
+
+import math
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .draws import parameters
+from .spec import SweepSpec
+
+
+def override(name: str, value) -> str:
+    """``--set`` text whose value parses back to the same number (repr of a float is exact)."""
+    if isinstance(value, bool):
+        return f"{name}={'true' if value else 'false'}"
+    return f"{name}={value!r}" if isinstance(value, float) else f"{name}={value}"
+
+
+def run_point(spec: SweepSpec, k: int, out_dir: str) -> dict:
+    t0 = time.perf_counter()
+    params = parameters(spec, k)
+    row = {"run": k, "status": "ok", "message": "", **params}
+    try:
+        row.update(_periodic(params) if spec.analysis == "periodic" else _system_run(spec, k, params, Path(out_dir)))
+    except Exception as exc:              # the run failed: a row that says why, the sweep goes on
+        row.update(status="failed", message=f"{type(exc).__name__}: {exc}"[:2000])
+    row["wall_s"] = time.perf_counter() - t0
+    return row
+
+
+def _matching(patterns, names) -> list[str]:
+    from ..cosim.master import select_outputs
+    if not patterns:
+        return []
+    comps = {}
+    for n in names:
+        comp, var = n.split(".", 1)
+        comps.setdefault(comp, []).append(var)
+    chosen = select_outputs(comps, list(patterns))
+    return [f"{c}.{v}" for c, vs in chosen.items() for v in vs]
+
+
+def _system_run(spec: SweepSpec, k: int, params: dict, out_dir: Path) -> dict:
+    from ..cosim.master import run_system
+    from ..cosim.results import load
+    sets = [override(n, v) for n, v in params.items()]
+    patterns = list(spec.final) + list(spec.max_abs) + list(spec.mean)
+    with tempfile.TemporaryDirectory(prefix="coulombfmu_sweep_") as tmp:
+        mcap = out_dir / "runs" / f"run_{k:06d}.mcap" if spec.record else Path(tmp) / "run.mcap"
+        mcap.parent.mkdir(parents=True, exist_ok=True)
+        res = run_system(Path(spec.system), spec.stop, spec.step, spec.algorithm, sets, mcap, progress=False,
+                         record=None if spec.record else patterns, coupling=spec.coupling, force=True)
+        data = load(mcap)
+    out = {}
+    names = [n for n in data if n != "time"]
+    for n in _matching(spec.final, names):
+        comp, var = n.split(".", 1)
+        out[n] = float(res.final[comp][var])
+    for n in _matching(spec.max_abs, names):
+        out[f"max_abs({n})"] = float(np.max(np.abs(data[n])))
+    for n in _matching(spec.mean, names):
+        out[f"mean({n})"] = float(np.mean(data[n]))
+    if res.terminated:
+        out["message"] = res.terminated
+    return out
+
+
+def _periodic(params: dict) -> dict:
+    """Seed 004 §5.4: the periodic orbit of (case, Ax[, Az, Bz] or period), its period and Floquet
+    multipliers' largest modulus (failures, e.g. an inadmissible orbit, become failed rows)."""
+    from ..physics.periodic_orbits import full_state_orbit, in_plane_orbit
+    case = str(params.get("case", "B"))
+    Ax = float(params["Ax"])
+    if float(params.get("Az", 0.0)) > 0:
+        orbit = full_state_orbit(case, Ax, float(params["Az"]), float(params.get("Bz", 2.0)))
+    else:
+        orbit = in_plane_orbit(case, Ax, float(params["period"]))
+    fl = orbit.floquet()
+    return {"period_s": float(orbit.period_s), "theta": float(orbit.theta), "floquet_max": float(fl["max_modulus"]),
+            "stable": bool(fl["max_modulus"] <= 1.0 + 1e-6 and math.isfinite(fl["max_modulus"]))}
