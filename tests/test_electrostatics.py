@@ -392,3 +392,26 @@ def test_radial_field_is_the_point_charge_limit_of_msm():
         errs.append((np.linalg.norm(Fa - F[1]) / np.linalg.norm(F[1]), np.linalg.norm(La - L[1]) / np.linalg.norm(L[1])))
     assert errs[0][0] < 1e-3 and errs[0][1] < 0.05
     assert errs[0][0] / errs[1][0] > 6 and errs[0][1] / errs[1][1] > 3
+
+
+@pytest.mark.parametrize("exact", [True, False])
+@pytest.mark.parametrize("lam", [np.inf, 15.0])
+def test_two_one_sphere_bodies_fast_path_is_the_general_msm(exact, lam):
+    """The two-craft MSM hot path (one sphere per body, on floats) against the general N-body path
+    (assembled elastance, pair sums) with spheres off the CM and arbitrary attitudes: equal to round-off."""
+    from coulombfmu.physics import msm as msm_mod
+    from coulombfmu.physics.body_models import BodyModel
+    a = BodyModel("a", np.array([[0.3, -0.2, 0.1]]), np.array([1.0]))
+    b = BodyModel("b", np.array([[-0.1, 0.4, 0.0]]), np.array([0.7]))
+    pos = np.array([[0.0, 0.0, 0.0], [7.0, 2.0, -1.0]])
+    C = [dcm_from_quaternion(np.array([0.9, 0.1, 0.3, -0.2])), dcm_from_quaternion(np.array([0.5, -0.5, 0.2, 0.1]))]
+    V = np.array([2e4, -1e4])
+    model = MsmModel([a, b], exact=exact)
+    fast = model.evaluate(pos, C, V, lam)
+    model.blocks.debye_length = lam
+    centres = model.blocks.sphere_centres(pos, C)
+    q = model.blocks.charges(centres, V, exact=exact, method="direct")
+    F, L_W = msm_mod.body_forces_torques(centres, q, model.body_of_sphere, pos, lam, model.law)
+    L_B = np.array([C[k] @ L_W[k] for k in range(2)])
+    assert np.allclose(fast.F_W, F, rtol=1e-13, atol=0) and np.allclose(fast.L_B, L_B, rtol=1e-13, atol=1e-30)
+    assert np.allclose(fast.Q, q, rtol=1e-14, atol=0)

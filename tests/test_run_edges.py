@@ -193,3 +193,17 @@ def test_analyze_equilibrium_json_and_table():
     header = next(line for line in table if "charge [C]" in line)
     rows = [line for line in table if line.strip()[:1].isdigit()]
     assert len({len(r) for r in rows + [header]}) == 1          # every row as wide as the header
+
+
+def test_the_recorder_s_encoding_is_protobuf_s():
+    """The recorder writes its double-field messages directly (its hot path): protobuf must decode
+    them to the values, fields past 15 (two-byte tags) and zeros included."""
+    from coulombfmu.cosim.recorder import component_message, encode_doubles, field_tags, message_class
+    names = [f"body[{i}].F[1]" for i in range(1, 41)]
+    fds, full = component_message("coulomb", names)
+    cls = message_class(fds.SerializeToString(), full)
+    values = [12.5] + [(-1.0) ** i * 10.0 ** (i - 20) if i % 7 else 0.0 for i in range(40)]
+    msg = cls.FromString(encode_doubles(field_tags(41), values))
+    assert [getattr(msg, f.name) for f in cls.DESCRIPTOR.fields] == values
+    from coulombfmu.cosim.recorder import DoublesEncoder
+    assert DoublesEncoder(41).encode(values) == encode_doubles(field_tags(41), values)   # the strided writer

@@ -80,6 +80,9 @@ class Attitude(Fmi2Slave):
         R_N = self.vec("R_N", 3)
         if self.gravity_gradient and not np.linalg.norm(R_N) > 0.0:
             self.fail("R_N = [0, 0, 0] m is invalid with gravity_gradient: valid range is any non-zero vector")
+        if not self.gravity_gradient and not L_B.any() and not self.state[4:7].any():
+            self._publish()    # at rest with no torque: q' = 0 and omega' = 0 exactly (seed 002 Eq. 4.22-4.23)
+            return
         x = self.integrate(self._rhs, t, h, self.state, (L_B, R_N), self.rtol, self.atol)
         drift = abs(float(np.linalg.norm(x[0:4])) - 1.0)
         if drift > QUATERNION_NORM_DRIFT_LIMIT:

@@ -96,15 +96,16 @@ class ElectrostaticForce(Fmi2Slave):
         self.shielding = bool(p["debye_shielding"]) and kind != 3
         self.bodies = models
 
-    def _dcms(self) -> list:
-        dcms = []
-        frame = hill_dcm_NH(self.values["theta"]) if self.values["attitude_frame"] == 2 else np.eye(3)
-        for b in range(1, self.n + 1):
-            q = self.vec(f"body[{b}].q", 4)
+    def _dcms(self) -> list | None:
+        """[BW] of every body, checking the quaternions; None for point charges, which have no attitude."""
+        quats = [self.vec(f"body[{b}].q", 4) for b in range(1, self.n + 1)]
+        for b, q in enumerate(quats, start=1):
             if not np.linalg.norm(q) > 0.0:
                 raise FmuError(f"body[{b}].q = {q.tolist()} is invalid: valid range is any non-zero quaternion")
-            dcms.append(dcm_from_quaternion(q) @ frame)   # [BW] = [BN][NW]
-        return dcms
+        if isinstance(self.model, PointChargeModel):
+            return None
+        frame = hill_dcm_NH(self.values["theta"]) if self.values["attitude_frame"] == 2 else np.eye(3)
+        return [dcm_from_quaternion(q) @ frame for q in quats]   # [BW] = [BN][NW]
 
     def evaluate(self):
         lam = self.values["lambda_D"]

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import json
 import re
+import struct
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -61,6 +62,49 @@ def component_message(component: str, variables: list[str]):
                       label=descriptor_pb2.FieldDescriptorProto.LABEL_OPTIONAL)
     fds = descriptor_pb2.FileDescriptorSet(file=[fdp])
     return fds, f"coulombfmu.{msg.name}"
+
+
+def field_tags(n: int) -> list[bytes]:
+    """Protobuf wire tags of fields 1..n as 64-bit (wire type 1) fields: the varint of (number << 3) | 1."""
+    tags = []
+    for number in range(1, n + 1):
+        key, out = (number << 3) | 1, bytearray()
+        while key > 0x7F:
+            out.append((key & 0x7F) | 0x80)
+            key >>= 7
+        out.append(key)
+        tags.append(bytes(out))
+    return tags
+
+
+def encode_doubles(tags: list[bytes], values: list[float]) -> bytes:
+    """The protobuf encoding of a message of double fields 1..n (what ``SerializeToString`` writes,
+    zeros included), built directly (a test decodes it with protobuf)."""
+    packed = struct.pack(f"<{len(values)}d", *values)
+    return b"".join(tag + packed[8 * i: 8 * i + 8] for i, tag in enumerate(tags))
+
+
+class DoublesEncoder:
+    """:func:`encode_doubles` for a fixed field count, as the recorder's hot path: the tags are laid
+    into a template once, and each message writes its doubles through two strided views (fields
+    1-15 have one-byte tags, 16-2047 two-byte ones)."""
+
+    def __init__(self, n: int):
+        if n > 2047:
+            raise ValueError("more than 2047 fields")
+        self.n = n
+        self.buffer = bytearray(encode_doubles(field_tags(n), [0.0] * n))
+        k = min(n, 15)
+        self.low = np.ndarray((k,), "<f8", buffer=self.buffer, offset=1, strides=(9,))
+        self.high = np.ndarray((n - k,), "<f8", buffer=self.buffer, offset=9 * k + 2, strides=(10,)) \
+            if n > k else None
+
+    def encode(self, values) -> bytes:
+        k = len(self.low)
+        self.low[:] = values[:k]
+        if self.high is not None:
+            self.high[:] = values[k:]
+        return bytes(self.buffer)
 
 
 def message_class(fds_bytes: bytes, full_name: str):
@@ -149,6 +193,7 @@ class McapRecorder:
         if metadata:
             self.writer.add_metadata("coulombfmu", {k: str(v) for k, v in metadata.items()})
         self.channels = {}
+        self._encoders = {}
         for comp, names in variables.items():
             fds, full = component_message(comp, names)
             schema = self.writer.register_schema(full, "protobuf", fds.SerializeToString())
@@ -157,6 +202,7 @@ class McapRecorder:
             ch = self.writer.register_channel(f"/{comp}", "protobuf", schema,
                                               metadata={"variables": json.dumps(names)})
             self.channels[comp] = (ch, cls, fields)
+            self._encoders[comp] = DoublesEncoder(len(fields))
         self.tf_channel = None
         if self.poses:
             from foxglove_schemas_protobuf.FrameTransform_pb2 import FrameTransform
@@ -175,11 +221,8 @@ class McapRecorder:
         t = t_ns / 1e9
         for comp, (ch, cls, fields) in self.channels.items():
             vals = values[comp]
-            msg = cls()
-            setattr(msg, "time", t)
-            for fname, var in zip(fields[1:], self.variables[comp]):
-                setattr(msg, fname, float(vals[var]))
-            self.writer.add_message(ch, log_time=t_ns, data=msg.SerializeToString(), publish_time=t_ns, sequence=k)
+            data = self._encoders[comp].encode([t] + [float(vals[var]) for var in self.variables[comp]])
+            self.writer.add_message(ch, log_time=t_ns, data=data, publish_time=t_ns, sequence=k)
             self.messages += 1
         for pose in self.poses:
             ft = self._tf()

@@ -45,12 +45,12 @@ import traceback
 from typing import Any, ClassVar
 
 import numpy as np
-from scipy.integrate import solve_ivp
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
 from pythonfmu import Fmi2Slave as _PythonFmuSlave
 from pythonfmu.default_experiment import DefaultExperiment
 from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
+from ..physics.integrators import Dop853, IntegrationError
 from .exit_guard import guard_library
 from .variables import Variable
 
@@ -90,6 +90,7 @@ class Fmi2Slave(_PythonFmuSlave):
             self._register(var)
         self._parameters = [v for v in cls.variables if v.causality == "parameter"]
         self._real_inputs = [v.name for v in cls.variables if v.causality == "input" and v.type == "Real"]
+        self._real_outputs = [v.name for v in cls.variables if v.causality == "output" and v.type == "Real"]
         self.state: np.ndarray | None = None
         self.start_time = 0.0
         self._initialized = False
@@ -99,6 +100,13 @@ class Fmi2Slave(_PythonFmuSlave):
         self._init_dirty = True
         self._held: list[str] = []
         self._terminated = False
+        # value reference -> name per base type (FMI 2.0 scopes references per type), for bulk get/set
+        self._names_by_kind = {k: {} for k in _CAST}
+        for vr, var in self.vars.items():
+            self._names_by_kind[type(var).__name__][vr] = var.name
+        self._fixed_vrs = {vr for vr, var in self.vars.items()
+                           if self._by_name[var.name].causality == "parameter"
+                           and self._by_name[var.name].fmi_variability == "fixed"}
         self._next_time: float | None = None     # where the last step ended (FMI: the next must start there)
 
     # -- registration ---------------------------------------------------------
@@ -148,14 +156,18 @@ class Fmi2Slave(_PythonFmuSlave):
                   atol) -> np.ndarray:
         """Integrate ``y' = rhs(t, y, *args)`` over [t, t + h] with DOP853 and error control.
 
-        The one embedded Runge-Kutta used inside the FMUs (exact
-        discretization where it exists, otherwise an error-controlled method
-        inside each doStep, so that results do not depend on the communication step).
+        The one embedded Runge-Kutta used inside the FMUs (exact discretization where it exists,
+        otherwise an error-controlled method inside each doStep, so that results do not depend on
+        the communication step): :class:`~coulombfmu.physics.integrators.Dop853`, whose step size
+        is carried from one communication step to the next (one integrator per instance).
         """
-        sol = solve_ivp(rhs, (t, t + h), y0, method="DOP853", rtol=rtol, atol=atol, args=args)
-        if not sol.success:
-            self.fail(f"integrator failed: {sol.message}")
-        return sol.y[:, -1]
+        key = (rtol, tuple(np.atleast_1d(atol)))
+        if getattr(self, "_integrator_key", None) != key:
+            self._integrator, self._integrator_key = Dop853(rtol, atol), key
+        try:
+            return self._integrator.integrate(rhs, t, y0, t + h, args)
+        except IntegrationError as exc:
+            self.fail(f"integrator failed: {exc}")
 
     def fail(self, message: str) -> None:
         """Abort the current call with ``message`` (used for cross-parameter checks)."""
@@ -243,61 +255,59 @@ class Fmi2Slave(_PythonFmuSlave):
         if self._in_init:
             self._init_dirty = True
 
-    def _settable(self, vrs, values, kind: str):
-        """The (vr, value) pairs FMI 2.0 allows to set now; the others are reported and left unchanged:
-        a fixed parameter only before fmi2ExitInitializationMode, nothing after fmi2Terminate."""
-        keep_r, keep_v = [], []
-        for vr, value in zip(vrs, values):
-            var = self.vars.get(vr)
-            name = var.name if var is not None else None
-            table = self._by_name.get(name)
-            if var is None or type(var).__name__ != kind:
-                raise FmuError(f"{self.label}: set{kind}: value reference {vr} is not a {kind} variable of this FMU")
-            if self._terminated or (self._initialized and table is not None and table.causality == "parameter"
-                                    and table.fmi_variability == "fixed"):
-                why = "after fmi2Terminate" if self._terminated else \
-                    "after initialization: a fixed parameter is set before fmi2ExitInitializationMode"
-                self.log(f"{self.label}: {name} is a fixed parameter (or the instance is terminated) and cannot "
-                         f"be set {why}; the value {value!r} was ignored", Fmi2Status.error)
-                continue
-            keep_r.append(vr)
-            keep_v.append(value)
-        return keep_r, keep_v
+    def _lookup(self, vrs, kind: str, call: str) -> list[str]:
+        """The variable names of ``vrs`` (all of base type ``kind``), or an FmuError naming the bad one."""
+        names = self._names_by_kind[kind]
+        try:
+            return [names[vr] for vr in vrs]
+        except KeyError as exc:
+            raise FmuError(f"{self.label}: {call}{kind}: value reference {exc.args[0]} is not a {kind} variable "
+                           "of this FMU (see modelDescription.xml)") from None
+
+    def _set(self, vrs, values, kind: str) -> None:
+        """Bulk write into ``self.values`` (pythonfmu would call one Python setter per variable), within
+        what FMI 2.0 allows now: a fixed parameter only before fmi2ExitInitializationMode, nothing after
+        fmi2Terminate; a refused value is reported at error level and left unchanged."""
+        names = self._lookup(vrs, kind, "set")
+        cast, target = _CAST[kind], self.values
+        if self._terminated or (self._initialized and not self._fixed_vrs.isdisjoint(vrs)):
+            for vr, name, value in zip(vrs, names, values):
+                if self._terminated or vr in self._fixed_vrs:
+                    why = "after fmi2Terminate" if self._terminated else \
+                        "after initialization: a fixed parameter is set before fmi2ExitInitializationMode"
+                    self.log(f"{self.label}: {name} is a fixed parameter (or the instance is terminated) and "
+                             f"cannot be set {why}; the value {value!r} was ignored", Fmi2Status.error)
+                else:
+                    target[name] = cast(value)
+        else:
+            for name, value in zip(names, values):
+                target[name] = cast(value)
+        self._changed()
 
     def set_real(self, vrs, values):
-        super().set_real(*self._settable(vrs, values, "Real"))
-        self._changed()
+        self._set(vrs, values, "Real")
 
     def set_integer(self, vrs, values):
-        super().set_integer(*self._settable(vrs, values, "Integer"))
-        self._changed()
+        self._set(vrs, values, "Integer")
 
     def set_boolean(self, vrs, values):
-        super().set_boolean(*self._settable(vrs, values, "Boolean"))
-        self._changed()
+        self._set(vrs, values, "Boolean")
 
     def set_string(self, vrs, values):
-        super().set_string(*self._settable(vrs, values, "String"))
-        self._changed()
+        self._set(vrs, values, "String")
 
-    def _known(self, vrs, kind: str) -> None:
-        for vr in vrs:
-            var = self.vars.get(vr)
-            if var is None or type(var).__name__ != kind:
-                raise FmuError(f"{self.label}: get{kind}: value reference {vr} is not a {kind} variable of this "
-                               f"FMU (see modelDescription.xml)")
+    def _get(self, vrs, kind: str) -> list:
+        values = self.values
+        return [values[n] for n in self._lookup(vrs, kind, "get")]
 
     def get_integer(self, vrs):
-        self._known(vrs, "Integer")
-        return super().get_integer(vrs)
+        return self._get(vrs, "Integer")
 
     def get_boolean(self, vrs):
-        self._known(vrs, "Boolean")
-        return super().get_boolean(vrs)
+        return self._get(vrs, "Boolean")
 
     def get_string(self, vrs):
-        self._known(vrs, "String")
-        return super().get_string(vrs)
+        return self._get(vrs, "String")
 
     def _provisional_outputs(self) -> None:
         """Initialization mode: outputs from the parameters and inputs set so far (errors come at exit)."""
@@ -324,16 +334,15 @@ class Fmi2Slave(_PythonFmuSlave):
             self._provisional = False
 
     def get_real(self, vrs):
-        self._known(vrs, "Real")
         if self._in_init and not self._initialized:
             self._provisional_outputs()
         elif self.direct_feedthrough and self._initialized and self._inputs_changed:
             self._refresh_outputs()
-        return super().get_real(vrs)
+        return self._get(vrs, "Real")
 
     def _refresh_outputs(self, level=Fmi2Status.error, when: str = "") -> bool:
         """Recompute algebraic outputs; on failure log it (at ``level``) and keep the last valid outputs."""
-        bad = [f"{n} = {self.values[n]!r}" for n in self._real_inputs if not math.isfinite(self.values[n])]
+        bad = self._non_finite(self._real_inputs)
         saved = dict(self.values)
         try:
             if bad:
@@ -375,7 +384,7 @@ class Fmi2Slave(_PythonFmuSlave):
         if problem:
             self.log(f"{self.label}: {problem}", Fmi2Status.error)
             return False
-        bad = [f"{n} = {self.values[n]!r}" for n in self._real_inputs if not math.isfinite(self.values[n])]
+        bad = self._non_finite(self._real_inputs)
         if bad:
             self.log(f"{self.label}: at t = {current_time:.9g} s, non-finite input: {', '.join(bad)} "
                      f"(valid range: finite); the step was rejected and the state kept", Fmi2Status.error)
@@ -398,8 +407,14 @@ class Fmi2Slave(_PythonFmuSlave):
             return False
         return True
 
+    def _non_finite(self, names: list[str]) -> list[str]:
+        """``name = value`` of the non-finite ones among ``names`` (one fast pass when all are finite)."""
+        v = self.values
+        if all(map(math.isfinite, [v[n] for n in names])):
+            return []
+        return [f"{n} = {v[n]!r}" for n in names if not math.isfinite(v[n])]
+
     def _check_outputs(self, where: str) -> None:
-        bad = [f"{v.name} = {self.values[v.name]!r}" for v in type(self).variables
-               if v.causality == "output" and v.type == "Real" and not math.isfinite(self.values[v.name])]
+        bad = self._non_finite(self._real_outputs)
         if bad:
             raise FmuError(f"{self.label}: {where} produced non-finite outputs: {', '.join(bad)}")

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import json
 import math
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -65,7 +66,7 @@ class BodyModel:
             bad = float(r[np.argmin(r)])
             raise ValueError(f"body model {self.name!r}: sphere radius = {bad!r} m is invalid: valid range is (0, inf)")
 
-    @property
+    @functools.cached_property
     def bounding_radius(self) -> float:
         """Radius [m] of the smallest CM-centred sphere that contains every sphere."""
         return float(np.max(np.linalg.norm(self.positions, axis=1) + self.radii))

@@ -102,6 +102,8 @@ def charging_rhs(V: float, env: Environment, col: Collector, C: float, em: Emitt
 
 #: points of the exponential path checked against the emitter limits before taking it
 EXPONENTIAL_PATH_SAMPLES = 24
+#: a path shorter than this [V] is checked at its ends and middle only
+SHORT_PATH_V = 100.0
 
 
 def _exponential_step(V0: float, h: float, env, col, C, em, V_cmd, sunlit, debye) -> float | None:
@@ -113,7 +115,11 @@ def _exponential_step(V0: float, h: float, env, col, C, em, V_cmd, sunlit, debye
     """
     decay = math.exp(-h / em.response_time)
     V_end = V_cmd + (V0 - V_cmd) * decay
-    for s in np.linspace(0.0, 1.0, EXPONENTIAL_PATH_SAMPLES):
+    # holding the command the path is a point (to round-off), tracking a slowly moving command a
+    # few volts: its end, middle and start stand for it; a transient gets the full sampling
+    span = abs(V_end - V0)
+    samples = 1 if span <= 1e-12 * max(1.0, abs(V0)) else (3 if span <= SHORT_PATH_V else EXPONENTIAL_PATH_SAMPLES)
+    for s in np.linspace(1.0, 0.0, samples):
         V = V0 + s * (V_end - V0)
         wanted = -plasma_current(V, env, col, sunlit, debye) + C * (V_cmd - V) / em.response_time
         if abs(wanted) > beam_limit(V, em) * (1.0 - 1e-9):

@@ -89,10 +89,25 @@ class PointChargeModel:
         return msm.solve_charges(S, V)
 
     def evaluate(self, positions, dcms_BW, V, debye_length) -> Interaction:
+        n = len(self.models)
+        if n == 2 and not self.mutual:
+            return self._evaluate_two(positions, V, debye_length)
         Q = self.charges(positions, V, debye_length)
         F = es.point_charge_forces(positions, Q, debye_length, self.law)
-        n = len(Q)
         return Interaction(F, np.zeros((n, 3)), Q, np.zeros((n, 3)))
+
+    def _evaluate_two(self, positions, V, debye_length) -> Interaction:
+        """The N = 2 case on plain floats (two-craft systems' hot path): the same equations,
+        q = C_S V and :func:`electrostatics.pair_force_weight`."""
+        (x1, y1, z1), (x2, y2, z2) = positions[0].tolist(), positions[1].tolist()
+        q1, q2 = float(self.C_S[0]) * float(V[0]), float(self.C_S[1]) * float(V[1])
+        rx, ry, rz = x2 - x1, y2 - y1, z2 - z1
+        d = math.sqrt(rx * rx + ry * ry + rz * rz)
+        if not d > 0.0:
+            raise ValueError("two point charges at the same position: the force is singular")
+        w = es.pair_force_weight(q1, q2, d, float(debye_length), self.law)
+        F = np.array([[-w * rx, -w * ry, -w * rz], [w * rx, w * ry, w * rz]])
+        return Interaction(F, np.zeros((2, 3)), np.array([q1, q2]), np.zeros((2, 3)))
 
 
 class MsmModel:
@@ -108,6 +123,8 @@ class MsmModel:
     def evaluate(self, positions, dcms_BW, V, debye_length, exact: bool | None = None,
                  method: str = "direct") -> Interaction:
         lam = debye_length if self.shielding else np.inf
+        if len(self.models) == 2 and len(self.models[0].radii) == 1 == len(self.models[1].radii):
+            return self._evaluate_two_spheres(positions, dcms_BW, V, lam, self.exact if exact is None else exact)
         self.blocks.debye_length = lam
         centres = self.blocks.sphere_centres(positions, dcms_BW)
         q = self.blocks.charges(centres, V, exact=self.exact if exact is None else exact, method=method)
@@ -117,6 +134,34 @@ class MsmModel:
         L_B = np.array([dcms_BW[b] @ L_W[b] for b in range(n)])
         dip = np.array([self.models[b].positions.T @ q[self.blocks.slices[b]] for b in range(n)])
         return Interaction(F, L_B, Q, dip)
+
+
+    def _evaluate_two_spheres(self, positions, dcms_BW, V, lam, exact: bool) -> Interaction:
+        """Two one-sphere bodies on plain floats (the hot path of two-craft MSM systems): the same
+        equations, the 2 x 2 elastance of seed 000 Eq. 32 (diagonal 1/C of each sphere, mutual term
+        :func:`electrostatics.shielded_elastance`) solved in closed form (or to first order, Eq. 35),
+        and the force of :func:`electrostatics.pair_force_weight` acting at the sphere centres."""
+        (m1, m2), lam = self.models, float(lam)
+        p = [m.positions[0] @ np.asarray(C) for m, C in zip((m1, m2), dcms_BW)]      # offsets in W
+        c1, c2 = np.asarray(positions[0], float) + p[0], np.asarray(positions[1], float) + p[1]
+        r = c2 - c1
+        d = math.sqrt(float(r @ r))
+        if not d > 0.0:
+            raise ValueError("spheres of bodies 1 and 2 coincide: the force is singular")
+        C1, C2 = es.sphere_capacitance(float(m1.radii[0])), es.sphere_capacitance(float(m2.radii[0]))
+        S12 = float(es.shielded_elastance(d, lam))
+        V1, V2 = float(V[0]), float(V[1])
+        if exact:
+            det = 1.0 / (C1 * C2) - S12 * S12
+            q1, q2 = (V1 / C2 - S12 * V2) / det, (V2 / C1 - S12 * V1) / det
+        else:
+            q1, q2 = C1 * (V1 - S12 * C2 * V2), C2 * (V2 - S12 * C1 * V1)
+        F2 = es.pair_force_weight(q1, q2, d, lam, self.law) * r
+        F = np.array([-F2, F2])
+        L_W = np.array([np.cross(p[0], -F2), np.cross(p[1], F2)])
+        L_B = np.array([np.asarray(dcms_BW[b]) @ L_W[b] for b in range(2)])
+        dip = np.array([m1.positions[0] * q1, m2.positions[0] * q2])
+        return Interaction(F, L_B, np.array([q1, q2]), dip)
 
 
 class AfmModel:

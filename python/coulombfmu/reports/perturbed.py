@@ -74,7 +74,7 @@ def _note(step: float, wall: float) -> str:
 def compute(cfg: Config):
     """(rows, runs): the Tables 3-5 rows and (table, case, ours, published) per run, for the figure."""
     ssp = project_root() / "build" / "ssp" / "PeriodicInPlane.ssp"
-    step, step5 = (30.0, 30.0) if cfg.quick else (10.0, 30.0)
+    step, step5 = (30.0, 30.0) if cfg.quick else (10.0, 10.0)
     rows, runs = [], []
     for table, case, Ax, tp, tf, pub, debye in [r for r in TABLES_3_4 if not cfg.quick or r[0] == "4"]:
         o = po.in_plane_orbit(case, float(Ax), tp * 3600)
