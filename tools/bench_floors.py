@@ -5,7 +5,8 @@
 The floor is one setReal + doStep + getReal cycle of PlasmaEnvironment with a constant
 environment (no physics). Every representative case (issue 12's list) is timed the same way
 (median of 300 steps after 20 warm-up steps) and printed as a multiple of the floor measured in
-this run. ``--day`` also runs one simulated day of TwoCraftTether at 10 s steps recorded to MCAP
+this run (it replaces the earlier bench_fmus.py, whose absolute microseconds said nothing
+about the pythonfmu/FMPy cost every FMU pays). ``--day`` also runs one simulated day of TwoCraftTether at 10 s steps recorded to MCAP
 and prints its wall time, floors per FMU step and the master's share (wall time outside FMU calls).
 """
 
