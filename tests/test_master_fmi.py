@@ -95,11 +95,17 @@ def test_output_without_dependencies_is_feedthrough(tmp_path):
 
 class _Slave:
     """An FMU slave whose Real and Integer outputs share value reference 1 (legal in FMI 2.0)."""
-    def getReal(self, vrs):
-        return [2.5 for _ in vrs]
+    component = None
 
-    def getInteger(self, vrs):
-        return [7 for _ in vrs]
+    def fmi2GetReal(self, component, vrs, n, buf):
+        for i in range(n):
+            buf[i] = 2.5
+
+    def fmi2GetInteger(self, component, vrs, n, buf):
+        for i in range(n):
+            buf[i] = 7
+
+    fmi2SetReal = fmi2SetInteger = None
 
 
 def test_values_are_keyed_by_type_and_value_reference():
@@ -110,6 +116,7 @@ def test_values_are_keyed_by_type_and_value_reference():
     rt = ComponentRuntime("c", fmu, False, outputs={"Real": [1], "Integer": [1]},
                           output_names={"Real": ["y"], "Integer": ["n"]})
     master.components = {"c": rt}
+    master._prepare_batches()
     master._get_outputs(rt)
     assert master.snapshot() == {"c": {"y": 2.5, "n": 7}}
 

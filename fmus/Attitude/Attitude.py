@@ -11,7 +11,7 @@ import numpy as np
 from coulombfmu.constants import MU_EARTH, R_GEO
 from coulombfmu.fmi import Fmi2Slave, Variable, matrix, vector
 from coulombfmu.physics import rigid_body as rb
-from coulombfmu.physics.rotations import dcm_from_quaternion
+from coulombfmu.physics.rotations import dcm_from_quaternion, dcm_from_quaternion_list
 
 #: Allowed drift of |q| within one communication step before renormalization;
 #: more means the integrator tolerance is too loose for the motion.
@@ -53,6 +53,7 @@ class Attitude(Fmi2Slave):
             self.fail(f"J = {J.tolist()} kg.m2 is invalid: the inertia tensor {why} "
                       "(valid range: symmetric positive definite with triangle inequality)")
         self.J, self.J_inv = J, np.linalg.inv(J)
+        self._J, self._J_inv = J.tolist(), self.J_inv.tolist()
         q0 = self.vec("q0", 4)
         norm = float(np.linalg.norm(q0))
         if not (norm > 0.0 and math.isfinite(norm)):
@@ -67,13 +68,15 @@ class Attitude(Fmi2Slave):
         self.state = np.concatenate((q0 / norm, self.vec("omega0", 3)))
         self._publish()
 
-    def _rhs(self, t, x, L_B, R_N):
-        q, w = x[0:4], x[4:7]
+    def _rhs(self, t, y, L_B, R_N):
+        """On plain floats (the integrator's hot loop): seed 002 Eq. 4.22-4.23 with the Eq. 4.44 torque."""
         torque = L_B
         if self.gravity_gradient:
-            R_B = dcm_from_quaternion(q) @ R_N
-            torque = torque + rb.gravity_gradient_torque(rb.gravity_gradient_tensor(R_B, self.mu), self.J)
-        return rb.attitude_rhs(q, w, self.J, self.J_inv, torque)
+            C = dcm_from_quaternion_list(y[0:4])
+            R_B = [C[i][0] * R_N[0] + C[i][1] * R_N[1] + C[i][2] * R_N[2] for i in range(3)]
+            gg = rb.gravity_gradient_torque_list(rb.gravity_gradient_tensor_list(R_B, self.mu), self._J)
+            torque = [L_B[0] + gg[0], L_B[1] + gg[1], L_B[2] + gg[2]]
+        return rb.attitude_rhs_list(y, self._J, self._J_inv, torque)
 
     def step(self, t, h):
         L_B = self.vec("L", 3)
@@ -83,7 +86,8 @@ class Attitude(Fmi2Slave):
         if not self.gravity_gradient and not L_B.any() and not self.state[4:7].any():
             self._publish()    # at rest with no torque: q' = 0 and omega' = 0 exactly (seed 002 Eq. 4.22-4.23)
             return
-        x = self.integrate(self._rhs, t, h, self.state, (L_B, R_N), self.rtol, self.atol)
+        x = np.array(self.integrate(self._rhs, t, h, self.state.tolist(), (L_B.tolist(), R_N.tolist()),
+                                    self.rtol, self.atol, floats=True))
         drift = abs(float(np.linalg.norm(x[0:4])) - 1.0)
         if drift > QUATERNION_NORM_DRIFT_LIMIT:
             self.fail(f"quaternion norm drifted by {drift:.3g} in one step (limit "

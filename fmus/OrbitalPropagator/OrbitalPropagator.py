@@ -95,14 +95,18 @@ class OrbitalPropagator(Fmi2Slave):
         if self.model == 1:
             self.state = cw.propagate(self.state, self.n, h, a_H)
         elif self.model in (2, 3):
-            self.state = self.integrate(rm.rotating_frame_rhs, t, h, self.state, (self.chief, a_H),
-                                        self.rtol, self.atol)
+            self.state = np.array(self.integrate(rm.rotating_frame_rhs_list, t, h, self.state.tolist(),
+                                                 (self.chief, a_H.tolist()), self.rtol, self.atol, floats=True))
         else:
-            def accel_N(tau):
-                return rm.hill_dcm_NH(self.chief.M0 + self.n * tau) @ a_H + self.srp_accel_N
-            self.state = self.integrate(rm.encke_rhs, t, h, self.state,
-                                        (self.chief.mu, self.radius, self.n, self.chief.M0, accel_N),
-                                        self.rtol, self.atol)
+            ax, ay, az = a_H.tolist()
+            srp = self.srp_accel_N.tolist()
+
+            def accel_N(tau):      # [NH] a_H (a rotation about N z by the reference angle) + SRP
+                c, s = math.cos(self.chief.M0 + self.n * tau), math.sin(self.chief.M0 + self.n * tau)
+                return [c * ax - s * ay + srp[0], s * ax + c * ay + srp[1], az + srp[2]]
+            self.state = np.array(self.integrate(rm.encke_rhs_list, t, h, self.state.tolist(),
+                                                 (self.chief.mu, self.radius, self.n, self.chief.M0, accel_N),
+                                                 self.rtol, self.atol, floats=True))
         self._publish(t + h)
 
     def _publish(self, t):

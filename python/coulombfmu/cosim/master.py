@@ -52,7 +52,8 @@ from graphlib import CycleError, TopologicalSorter
 from pathlib import Path
 
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import fmi2LastSuccessfulTime, fmi2Terminated
+from fmpy.fmi2 import (fmi2Boolean, fmi2Integer, fmi2LastSuccessfulTime, fmi2Real, fmi2Terminated,
+                       fmi2ValueReference)
 
 from .fmu import LoadedFmu, unpack_root
 from .recorder import MCAP_MAGIC, McapRecorder, Pose
@@ -75,6 +76,35 @@ class SimulationTerminated(Exception):
 COUPLINGS = ("zoh", "extrapolate")
 
 
+class Batch:
+    """One prepared get or set of a base type (FMPy's ``efficient_loops`` pattern): the value
+    reference array and the value buffer are built once; each step only fills or reads the buffer
+    and calls the FMU's fmi2Get/fmi2SetXXX (through FMPy's status-checking wrapper)."""
+
+    CTYPES = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean}
+
+    def __init__(self, slave, kind: str, vrs: list[int]):
+        self.kind, self.slave, self.n = kind, slave, len(vrs)
+        self.vrs_list = list(vrs)
+        self.fast = kind in self.CTYPES
+        if self.fast:
+            self.vrs = (fmi2ValueReference * self.n)(*vrs)
+            self.buf = (self.CTYPES[kind] * self.n)()
+            self._get, self._set = getattr(slave, f"fmi2Get{kind}"), getattr(slave, f"fmi2Set{kind}")
+
+    def get(self) -> list:
+        if not self.fast:
+            return getattr(self.slave, f"get{self.kind}")(self.vrs_list)
+        self._get(self.slave.component, self.vrs, self.n, self.buf)
+        return self.buf[:]
+
+    def set(self, values) -> None:
+        if not self.fast:
+            return getattr(self.slave, f"set{self.kind}")(self.vrs_list, values)
+        self.buf[:] = values
+        self._set(self.slave.component, self.vrs, self.n, self.buf)
+
+
 @dataclass
 class ComponentRuntime:
     name: str
@@ -88,6 +118,9 @@ class ComponentRuntime:
     tag: int = 0                 # time index k of ``values`` (t_k = t0 + k h)
     next_tag: int = 0            # time index of the outputs the next read returns
     history: dict[int, dict[tuple[str, int], object]] = field(default_factory=dict)   # tag -> outputs then
+    getters: list[tuple["Batch", list]] = field(default_factory=list)          # (batch, keys) per type
+    setters: list[tuple[str, "Batch", list]] = field(default_factory=list)     # (type, batch, [(src, key)])
+    snapshot_keys: list[tuple[str, tuple]] = field(default_factory=list)       # (name, key) of every output
 
 
 #: decimal prefixes an .ssv unit may put before the FMU's unit (``km`` for ``m``, ``kV`` for ``V``)
@@ -136,6 +169,7 @@ class Master:
             self.close()
             raise
         self.order = self._order()
+        self._prepare_batches()
 
     # -- set-up -----------------------------------------------------------------------------------
     def _load(self) -> None:
@@ -186,6 +220,17 @@ class Master:
         """{component: names} of the numeric outputs the recorder can store (Integer and Boolean as doubles)."""
         return {name: rt.output_names["Real"] + rt.output_names["Integer"] + rt.output_names["Boolean"]
                 for name, rt in self.components.items()}
+
+    def _prepare_batches(self) -> None:
+        """The per-step gets and sets, prepared once (value references, buffers, source keys)."""
+        for rt in self.components.values():
+            slave = rt.fmu.slave
+            rt.getters = [(Batch(slave, t, vrs), [(t, vr) for vr in vrs]) for t, vrs in rt.outputs.items() if vrs]
+            rt.setters = [(t, Batch(slave, t, [vr for vr, _, _ in items]),
+                           [(self.components[src], (t, svr)) for _, src, svr in items])
+                          for t, items in rt.inputs.items() if items]
+            rt.snapshot_keys = [(n, (t, vr)) for t, names in rt.output_names.items()
+                                for n, vr in zip(names, rt.outputs.get(t, []))]
 
     def _order(self) -> list[str]:
         graph = {name: set() for name in self.components}
@@ -251,27 +296,29 @@ class Master:
 
     # -- stepping ---------------------------------------------------------------------------------
     def _set_inputs(self, rt: ComponentRuntime, stepping: bool = True) -> None:
-        sources = [self.components[src].tag for items in rt.inputs.values() for _, src, _ in items]
+        if not rt.setters:
+            return
         extrapolate = stepping and self.coupling == "extrapolate"
         if not extrapolate:
             when = None
         elif rt.feedthrough:
-            when = max(sources, default=self.time_index)    # every input brought to the newest source's time
+            # every input brought to the newest source's time
+            when = max(src.tag for _, _, pairs in rt.setters for src, _ in pairs)
         else:
             when = self.time_index + 0.5                     # the step's midpoint
-        for t, items in rt.inputs.items():
-            vrs = [vr for vr, _, _ in items]
+        for t, batch, pairs in rt.setters:
             if when is not None and t == "Real":
-                vals = [self._at(self.components[src], svr, when) for _, src, svr in items]
+                vals = [self._at(src, key[1], when) for src, key in pairs]
             else:
-                vals = [self.components[src].values[(t, svr)] for _, src, svr in items]
+                vals = [src.values[key] for src, key in pairs]
             t0 = time.perf_counter()
-            getattr(rt.fmu.slave, f"set{t}")(vrs, vals)
+            batch.set(vals)
             self.fmu_time += time.perf_counter() - t0
-        if rt.feedthrough and rt.inputs:
+        if rt.feedthrough:
             # the time of the outputs read next (Jacobi reads them after stepping everything, so the
             # tag changes with that read, not now): as old as the inputs
-            rt.next_tag = when if when is not None else min(sources)
+            rt.next_tag = when if when is not None else min(src.tag for _, _, pairs in rt.setters
+                                                            for src, _ in pairs)
 
     @staticmethod
     def _at(src: ComponentRuntime, vr: int, when: float) -> float:
@@ -283,12 +330,11 @@ class Master:
         return now[key] + (when - src.tag) * (now[key] - before[key])
 
     def _get_outputs(self, rt: ComponentRuntime) -> None:
-        for t, vrs in rt.outputs.items():
-            if vrs:
-                t0 = time.perf_counter()
-                got = getattr(rt.fmu.slave, f"get{t}")(vrs)
-                self.fmu_time += time.perf_counter() - t0
-                rt.values.update(zip(((t, vr) for vr in vrs), got))
+        for batch, keys in rt.getters:
+            t0 = time.perf_counter()
+            got = batch.get()
+            self.fmu_time += time.perf_counter() - t0
+            rt.values.update(zip(keys, got))
         rt.tag = rt.next_tag
         if self.coupling == "extrapolate":
             rt.history[rt.tag] = dict(rt.values)
@@ -373,14 +419,7 @@ class Master:
         return f"component {name!r} failed at t = {t:.9g} s in {call} with {exc}: {msgs}"
 
     def snapshot(self) -> dict[str, dict[str, float]]:
-        out = {}
-        for name, rt in self.components.items():
-            d = {}
-            for t, names in rt.output_names.items():
-                for n, vr in zip(names, rt.outputs.get(t, [])):
-                    d[n] = rt.values[(t, vr)]
-            out[name] = d
-        return out
+        return {name: {n: rt.values[key] for n, key in rt.snapshot_keys} for name, rt in self.components.items()}
 
     def close(self) -> None:
         for rt in self.components.values():

@@ -50,7 +50,7 @@ from pythonfmu import Fmi2Slave as _PythonFmuSlave
 from pythonfmu.default_experiment import DefaultExperiment
 from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
-from ..physics.integrators import Dop853, IntegrationError
+from ..physics.integrators import Dop853, Dop853Floats, IntegrationError
 from .exit_guard import guard_library
 from .variables import Variable
 
@@ -153,17 +153,18 @@ class Fmi2Slave(_PythonFmuSlave):
                 self.values[f"{name}[{i},{j}]"] = float(x)
 
     def integrate(self, rhs, t: float, h: float, y0: np.ndarray, args: tuple, rtol: float,
-                  atol) -> np.ndarray:
+                  atol, floats: bool = False):
         """Integrate ``y' = rhs(t, y, *args)`` over [t, t + h] with DOP853 and error control.
 
         The one embedded Runge-Kutta used inside the FMUs (exact discretization where it exists,
         otherwise an error-controlled method inside each doStep, so that results do not depend on
         the communication step): :class:`~coulombfmu.physics.integrators.Dop853`, whose step size
-        is carried from one communication step to the next (one integrator per instance).
+        is carried from one communication step to the next (one integrator per instance);
+        ``floats``: ``rhs`` takes and returns lists of floats (:class:`Dop853Floats`).
         """
-        key = (rtol, tuple(np.atleast_1d(atol)))
+        key = (rtol, tuple(np.atleast_1d(atol)), floats)
         if getattr(self, "_integrator_key", None) != key:
-            self._integrator, self._integrator_key = Dop853(rtol, atol), key
+            self._integrator, self._integrator_key = (Dop853Floats if floats else Dop853)(rtol, atol), key
         try:
             return self._integrator.integrate(rhs, t, y0, t + h, args)
         except IntegrationError as exc:

@@ -104,3 +104,79 @@ class Dop853:
                 return y_new, f_new, h, h * factor
             h *= max(MIN_FACTOR, SAFETY * norm ** EXPONENT)
             rejected = True
+
+
+class Dop853Floats(Dop853):
+    """The same method and step control on lists of Python floats, for small systems whose
+    right-hand side is written on floats (the attitude: 7 states): numpy's per-call overhead
+    there costs more than the arithmetic. ``fun(t, y, *args)`` takes and returns lists."""
+
+    _stages = [[(j, float(a)) for j, a in enumerate(_A_ROWS[s]) if a != 0.0] for s in range(_N)]
+    _b = [(j, float(b)) for j, b in enumerate(_B) if b != 0.0]
+    _e5 = [(j, float(e)) for j, e in enumerate(_E5) if e != 0.0]
+    _e3 = [(j, float(e)) for j, e in enumerate(_E3) if e != 0.0]
+    _c = [float(c) for c in _C]
+
+    def integrate(self, fun, t0: float, y0, t1: float, args: tuple = ()) -> list[float]:
+        y = [float(x) for x in y0]
+        t = float(t0)
+        f = fun(t, y, *args)
+        self.evaluations += 1
+        if self.h is None:
+            self.h = self._initial_step(lambda tt, yy, *a: np.array(fun(tt, list(yy), *a)), t, np.array(y),
+                                        np.array(f), args, t1 - t)
+        self._atol = self.atol.tolist() if self.atol.ndim else [float(self.atol)] * len(y)
+        while t < t1:
+            proposed = self.h
+            h = min(proposed, self.max_step)
+            last = h >= t1 - t
+            if last:
+                h = t1 - t
+            y, f, h_used, h_next = self._advance_floats(fun, t, y, f, h, args)
+            rejected = h_used < h
+            last = last and not rejected
+            t = t1 if last else t + h_used
+            h = h_used
+            self.h = max(h_next, proposed) if last and h < proposed and not rejected else h_next
+        return y
+
+    def _combine(self, y, h, K, pairs):
+        n = len(y)
+        acc = [0.0] * n
+        for j, a in pairs:
+            k = K[j]
+            for i in range(n):
+                acc[i] += a * k[i]
+        return [y[i] + h * acc[i] for i in range(n)]
+
+    def _advance_floats(self, fun, t, y, f, h, args):
+        n, rtol, atol = len(y), self.rtol, self._atol
+        rejected = False
+        while True:
+            if h < 10 * abs(math.nextafter(t, math.inf) - t):
+                raise IntegrationError(f"the step size fell to {h:.3g} s at t = {t:.9g} s")
+            K = [f]
+            for s in range(1, _N):
+                K.append(fun(t + self._c[s] * h, self._combine(y, h, K, self._stages[s]), *args))
+            y_new = self._combine(y, h, K, self._b)
+            f_new = fun(t + h, y_new, *args)
+            K.append(f_new)
+            self.evaluations += _N
+            e5 = e3 = 0.0
+            for i in range(n):
+                scale = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
+                a5 = sum(e * K[j][i] for j, e in self._e5) / scale
+                a3 = sum(e * K[j][i] for j, e in self._e3) / scale
+                e5 += a5 * a5
+                e3 += a3 * a3
+            norm = 0.0 if e5 == 0 and e3 == 0 else h * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+            if not math.isfinite(norm):
+                raise IntegrationError(f"non-finite derivative at t = {t:.9g} s")
+            if norm < 1.0:
+                factor = MAX_FACTOR if norm == 0 else min(MAX_FACTOR, SAFETY * norm ** EXPONENT)
+                if rejected:
+                    factor = min(1.0, factor)
+                self.steps += 1
+                return y_new, f_new, h, h * factor
+            h *= max(MIN_FACTOR, SAFETY * norm ** EXPONENT)
+            rejected = True

@@ -36,19 +36,25 @@ import numpy as np
 from . import kepler
 
 
-def differential_gravity(r: np.ndarray, d: np.ndarray, mu: float) -> np.ndarray:
-    """Gravity at ``d + r`` minus gravity at ``d`` [m/s^2] for a point mass mu [m^3/s^2].
+def differential_gravity_list(r, d, mu: float) -> list[float]:
+    """Gravity at ``d + r`` minus gravity at ``d`` [m/s^2] for a point mass mu [m^3/s^2], on floats.
 
     ``-mu (d + r)/|d + r|^3 + mu d/|d|^3`` written, with
     ``q = r.(r + 2 d)/|d|^2`` and Battin's ``f(q) = q (3 + 3q + q^2)/(1 + (1 + q)^1.5)``
     (= (1+q)^1.5 - 1), as ``-mu/|d|^3 (r - f/(1+q)^1.5 (d + r))``, which has no
     cancellation when |r| << |d|.
     """
-    d2 = float(d @ d)
-    q = float(r @ (r + 2.0 * d)) / d2
+    d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
+    q = (r[0] * (r[0] + 2.0 * d[0]) + r[1] * (r[1] + 2.0 * d[1]) + r[2] * (r[2] + 2.0 * d[2])) / d2
     s = (1.0 + q) ** 1.5
-    f = q * (3.0 + 3.0 * q + q * q) / (1.0 + s)
-    return -mu / (d2 * math.sqrt(d2)) * (r - (f / s) * (d + r))
+    g = (q * (3.0 + 3.0 * q + q * q) / (1.0 + s)) / s
+    k = -mu / (d2 * math.sqrt(d2))
+    return [k * (r[i] - g * (d[i] + r[i])) for i in range(3)]
+
+
+def differential_gravity(r: np.ndarray, d: np.ndarray, mu: float) -> np.ndarray:
+    """:func:`differential_gravity_list` on arrays."""
+    return np.array(differential_gravity_list(np.asarray(r, float).tolist(), np.asarray(d, float).tolist(), mu))
 
 
 @dataclass(frozen=True)
@@ -99,26 +105,38 @@ class ChiefOrbit:
         return R, V
 
 
-def rotating_frame_acceleration(t: float, r_H: np.ndarray, v_H: np.ndarray,
-                                chief: ChiefOrbit, accel_H: np.ndarray) -> np.ndarray:
-    """Acceleration of the deputy relative to the chief's Hill frame, in H [m/s^2].
+def rotating_frame_acceleration_list(t: float, r_H, v_H, chief: ChiefOrbit, accel_H) -> list[float]:
+    """Acceleration of the deputy relative to the chief's Hill frame, in H [m/s^2], on floats.
 
     Seed 002 Eq. 4.16-4.18 with the exact differential gravity (see module docstring).
     """
     _, d, w, w_dot = chief.anomaly_rates(t)
-    dg = differential_gravity(r_H, np.array([d, 0.0, 0.0]), chief.mu)
-    x, y, _ = r_H
-    vx, vy, _ = v_H
+    dg = differential_gravity_list(r_H, (d, 0.0, 0.0), chief.mu)
+    x, y = r_H[0], r_H[1]
+    vx, vy = v_H[0], v_H[1]
     # -2 W x v - W x (W x r) - W' x r with W = (0, 0, w):
-    frame = np.array([2.0 * w * vy + w * w * x + w_dot * y,
-                      -2.0 * w * vx + w * w * y - w_dot * x,
-                      0.0])
-    return accel_H + dg + frame
+    return [accel_H[0] + dg[0] + 2.0 * w * vy + w * w * x + w_dot * y,
+            accel_H[1] + dg[1] - 2.0 * w * vx + w * w * y - w_dot * x,
+            accel_H[2] + dg[2]]
+
+
+def rotating_frame_acceleration(t: float, r_H: np.ndarray, v_H: np.ndarray,
+                                chief: ChiefOrbit, accel_H: np.ndarray) -> np.ndarray:
+    """:func:`rotating_frame_acceleration_list` on arrays."""
+    return np.array(rotating_frame_acceleration_list(t, np.asarray(r_H, float).tolist(),
+                                                     np.asarray(v_H, float).tolist(), chief,
+                                                     np.asarray(accel_H, float).tolist()))
+
+
+def rotating_frame_rhs_list(t: float, X, chief: ChiefOrbit, accel_H) -> list[float]:
+    """ODE right-hand side for the state X = [r_H, v_H] (models 2 and 3 of OrbitalPropagator), on floats."""
+    return X[3:6] + rotating_frame_acceleration_list(t, X[0:3], X[3:6], chief, accel_H)
 
 
 def rotating_frame_rhs(t: float, X: np.ndarray, chief: ChiefOrbit, accel_H: np.ndarray) -> np.ndarray:
-    """ODE right-hand side for the state X = [r_H, v_H] (models 2 and 3 of OrbitalPropagator)."""
-    return np.concatenate((X[3:6], rotating_frame_acceleration(t, X[0:3], X[3:6], chief, accel_H)))
+    """:func:`rotating_frame_rhs_list` on arrays."""
+    return np.array(rotating_frame_rhs_list(t, np.asarray(X, float).tolist(), chief,
+                                            np.asarray(accel_H, float).tolist()))
 
 
 def hill_dcm_NH(theta: float) -> np.ndarray:
@@ -157,6 +175,14 @@ def encke_rhs(t: float, Y: np.ndarray, mu: float, radius: float, omega: float, t
     th = theta0 + omega * t
     R_ref = radius * np.array([math.cos(th), math.sin(th), 0.0])
     return np.concatenate((Y[3:6], differential_gravity(Y[0:3], R_ref, mu) + accel_N_fn(t)))
+
+
+def encke_rhs_list(t: float, Y, mu: float, radius: float, omega: float, theta0: float, accel_N_fn) -> list[float]:
+    """:func:`encke_rhs` on floats: ``accel_N_fn(t)`` returns a list."""
+    th = theta0 + omega * t
+    dg = differential_gravity_list(Y[0:3], (radius * math.cos(th), radius * math.sin(th), 0.0), mu)
+    a = accel_N_fn(t)
+    return Y[3:6] + [dg[0] + a[0], dg[1] + a[1], dg[2] + a[2]]
 
 
 def reference_state_N(t: float, mu: float, radius: float, theta0: float = 0.0) -> tuple[np.ndarray, np.ndarray]:

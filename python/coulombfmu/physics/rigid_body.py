@@ -16,39 +16,72 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from .rotations import quaternion_rate
+from .rotations import quaternion_rate_list
+
+
+def _matvec(M, v) -> list[float]:
+    return [M[0][0] * v[0] + M[0][1] * v[1] + M[0][2] * v[2], M[1][0] * v[0] + M[1][1] * v[1] + M[1][2] * v[2],
+            M[2][0] * v[0] + M[2][1] * v[1] + M[2][2] * v[2]]
+
+
+def angular_acceleration_list(J, J_inv, w, torque) -> list[float]:
+    """w' [rad/s^2] from Euler's equation ``J w' = L - w x J w`` (seed 002 Eq. 4.22), on plain
+    floats (J, J_inv as nested lists): the equation's one home, also behind the array form."""
+    h = _matvec(J, w)
+    rhs = [torque[0] - (w[1] * h[2] - w[2] * h[1]), torque[1] - (w[2] * h[0] - w[0] * h[2]),
+           torque[2] - (w[0] * h[1] - w[1] * h[0])]
+    return _matvec(J_inv, rhs)
 
 
 def angular_acceleration(J: np.ndarray, J_inv: np.ndarray, omega: np.ndarray, torque: np.ndarray) -> np.ndarray:
-    """w' [rad/s^2] from Euler's equation (seed 002 Eq. 4.22)."""
-    h = J @ omega
-    w = omega
-    # w x (J w), written out: numpy.cross costs ~50x more on 3-vectors and this runs in the RHS
-    gyro = np.array([w[1] * h[2] - w[2] * h[1], w[2] * h[0] - w[0] * h[2], w[0] * h[1] - w[1] * h[0]])
-    return J_inv @ (torque - gyro)
+    """:func:`angular_acceleration_list` on arrays."""
+    return np.array(angular_acceleration_list(np.asarray(J).tolist(), np.asarray(J_inv).tolist(),
+                                              np.asarray(omega, float).tolist(), np.asarray(torque, float).tolist()))
+
+
+def attitude_rhs_list(y, J, J_inv, torque) -> list[float]:
+    """Derivative of the attitude state y = [q_BN, w_BN_B] (seed 002 Eq. 4.22-4.23), on plain floats."""
+    return quaternion_rate_list(y[0:4], y[4:7]) + angular_acceleration_list(J, J_inv, y[4:7], torque)
 
 
 def attitude_rhs(q: np.ndarray, omega: np.ndarray, J: np.ndarray, J_inv: np.ndarray,
                  torque: np.ndarray) -> np.ndarray:
-    """Derivative of the attitude state [q_BN, w_BN_B] (seed 002 Eq. 4.22-4.23)."""
-    return np.concatenate((quaternion_rate(q, omega), angular_acceleration(J, J_inv, omega, torque)))
+    """:func:`attitude_rhs_list` on arrays."""
+    y = np.concatenate((q, omega)).tolist()
+    return np.array(attitude_rhs_list(y, np.asarray(J).tolist(), np.asarray(J_inv).tolist(),
+                                      np.asarray(torque, float).tolist()))
+
+
+def gravity_gradient_tensor_list(R_B, mu: float) -> list[list[float]]:
+    """Gradient of the point-mass gravity field at R (from the attracting centre), in B [1/s^2],
+    ``G = mu/R^3 (3 u u^T - I)``, on plain floats."""
+    r = math.sqrt(R_B[0] * R_B[0] + R_B[1] * R_B[1] + R_B[2] * R_B[2])
+    u = [R_B[0] / r, R_B[1] / r, R_B[2] / r]
+    k = mu / (r * r * r)
+    return [[k * (3.0 * u[i] * u[j] - (1.0 if i == j else 0.0)) for j in range(3)] for i in range(3)]
 
 
 def gravity_gradient_tensor(R_B: np.ndarray, mu: float) -> np.ndarray:
-    """Gradient of the point-mass gravity field at R (from the attracting centre), in B [1/s^2]."""
-    R = np.asarray(R_B, dtype=float)
-    r = float(np.linalg.norm(R))
-    u = R / r
-    return mu / r**3 * (3.0 * np.outer(u, u) - np.eye(3))
+    """:func:`gravity_gradient_tensor_list` as an array."""
+    return np.array(gravity_gradient_tensor_list(np.asarray(R_B, float).tolist(), mu))
+
+
+def gravity_gradient_torque_list(G, J) -> list[float]:
+    """Torque about the centre of mass [N m] from gravity gradient G and inertia J (seed 002
+    Eq. 4.44): ``T_i = eps_ijk (G P)_kj`` with ``P = tr(J)/2 I - J``, on plain floats."""
+    half_tr = 0.5 * (J[0][0] + J[1][1] + J[2][2])
+    P = [[(half_tr if i == j else 0.0) - J[i][j] for j in range(3)] for i in range(3)]
+    M = [[G[i][0] * P[0][j] + G[i][1] * P[1][j] + G[i][2] * P[2][j] for j in range(3)] for i in range(3)]
+    return [M[2][1] - M[1][2], M[0][2] - M[2][0], M[1][0] - M[0][1]]
 
 
 def gravity_gradient_torque(G: np.ndarray, J: np.ndarray) -> np.ndarray:
-    """Torque about the centre of mass [N m] from gravity gradient G and inertia J (seed 002 Eq. 4.44)."""
-    P = 0.5 * np.trace(J) * np.eye(3) - J
-    M = G @ P
-    return np.array([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]])
+    """:func:`gravity_gradient_torque_list` as an array."""
+    return np.array(gravity_gradient_torque_list(np.asarray(G).tolist(), np.asarray(J).tolist()))
 
 
 def validate_inertia(J: np.ndarray) -> str | None:

@@ -16,14 +16,20 @@ import math
 import numpy as np
 
 
-def dcm_from_quaternion(q: np.ndarray) -> np.ndarray:
-    """[BN] from q_BN (scalar first, need not be exactly unit: it is normalized)."""
-    q0, q1, q2, q3 = np.asarray(q, dtype=float) / np.linalg.norm(q)
-    return np.array([
+def dcm_from_quaternion_list(q) -> list[list[float]]:
+    """[BN] from q_BN (scalar first, need not be exactly unit: it is normalized), on plain floats."""
+    n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    q0, q1, q2, q3 = q[0] / n, q[1] / n, q[2] / n, q[3] / n
+    return [
         [q0*q0 + q1*q1 - q2*q2 - q3*q3, 2*(q1*q2 + q0*q3), 2*(q1*q3 - q0*q2)],
         [2*(q1*q2 - q0*q3), q0*q0 - q1*q1 + q2*q2 - q3*q3, 2*(q2*q3 + q0*q1)],
         [2*(q1*q3 + q0*q2), 2*(q2*q3 - q0*q1), q0*q0 - q1*q1 - q2*q2 + q3*q3],
-    ])
+    ]
+
+
+def dcm_from_quaternion(q: np.ndarray) -> np.ndarray:
+    """:func:`dcm_from_quaternion_list` as an array."""
+    return np.array(dcm_from_quaternion_list(np.asarray(q, dtype=float).tolist()))
 
 
 def quaternion_from_dcm(C: np.ndarray) -> np.ndarray:
@@ -52,16 +58,19 @@ def quaternion_from_axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:
     return np.concatenate(([math.cos(0.5 * angle)], math.sin(0.5 * angle) * a))
 
 
-def quaternion_rate(q: np.ndarray, omega_B: np.ndarray) -> np.ndarray:
-    """q_BN' for body rate w_BN in B [rad/s] (seed 002 Eq. 4.23 / A1.5)."""
+def quaternion_rate_list(q, omega_B) -> list[float]:
+    """q_BN' for body rate w_BN in B [rad/s] (seed 002 Eq. 4.23 / A1.5), on plain floats."""
     q0, q1, q2, q3 = q
     w1, w2, w3 = omega_B
-    return 0.5 * np.array([
-        -q1*w1 - q2*w2 - q3*w3,
-        q0*w1 - q3*w2 + q2*w3,
-        q3*w1 + q0*w2 - q1*w3,
-        -q2*w1 + q1*w2 + q0*w3,
-    ])
+    return [0.5 * (-q1*w1 - q2*w2 - q3*w3),
+            0.5 * (q0*w1 - q3*w2 + q2*w3),
+            0.5 * (q3*w1 + q0*w2 - q1*w3),
+            0.5 * (-q2*w1 + q1*w2 + q0*w3)]
+
+
+def quaternion_rate(q: np.ndarray, omega_B: np.ndarray) -> np.ndarray:
+    """:func:`quaternion_rate_list` as an array."""
+    return np.array(quaternion_rate_list(np.asarray(q, float).tolist(), np.asarray(omega_B, float).tolist()))
 
 
 def quaternion_multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
