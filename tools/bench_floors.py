@@ -8,12 +8,16 @@ environment (no physics). Every representative case (issue 12's list) is timed t
 this run (it replaces the earlier bench_fmus.py, whose absolute microseconds said nothing
 about the pythonfmu/FMPy cost every FMU pays). ``--day`` also runs one simulated day of TwoCraftTether at 10 s steps recorded to MCAP
 and prints its wall time, floors per FMU step and the master's share (wall time outside FMU calls).
+``--rss`` runs the demo for 1 and for 10 days in fresh processes and prints their peak resident
+memory (it must not grow with the length of a run).
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -68,6 +72,7 @@ def median_step(path, start, h, inputs, n=300) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--day", action="store_true", help="also time one simulated day of the demo")
+    ap.add_argument("--rss", action="store_true", help="peak memory of 1-day and 10-day demo runs")
     args = ap.parse_args()
     paths = {p.stem: p for p in build_all(ROOT, log=lambda *_: None)}
     floor = median_step(paths["PlasmaEnvironment"], {}, 10.0, {})
@@ -84,6 +89,16 @@ def main() -> None:
         print(f"TwoCraftTether, one day at 10 s recorded to MCAP: {res.wall_time:.2f} s wall, "
               f"{res.wall_time / fmu_steps / floor:.1f} floors per FMU step, master and recorder "
               f"{100 * (1 - res.fmu_time / res.wall_time):.0f} % of the wall time")
+    if args.rss:
+        ssp = {p.stem: p for p in build_systems(ROOT, log=lambda *_: None)}["TwoCraftTether"]
+        for days in (1, 10):
+            with tempfile.TemporaryDirectory() as tmp:
+                code = ("import resource, sys; from pathlib import Path; from coulombfmu.cosim.master import run_system;"
+                        f"run_system(Path(sys.argv[1]), stop={days * 86400.0}, out=Path(sys.argv[2]), progress=False);"
+                        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+                out = subprocess.run([sys.executable, "-c", code, str(ssp), str(Path(tmp) / "r.mcap")],
+                                     capture_output=True, text=True, check=True).stdout
+            print(f"TwoCraftTether, {days:>2d} day(s) recorded: peak RSS {int(out.split()[-1]) / 1024:.0f} MB")
 
 
 if __name__ == "__main__":

@@ -142,10 +142,13 @@ class MsmModel:
         :func:`electrostatics.shielded_elastance`) solved in closed form (or to first order, Eq. 35),
         and the force of :func:`electrostatics.pair_force_weight` acting at the sphere centres."""
         (m1, m2), lam = self.models, float(lam)
-        p = [m.positions[0] @ np.asarray(C) for m, C in zip((m1, m2), dcms_BW)]      # offsets in W
-        c1, c2 = np.asarray(positions[0], float) + p[0], np.asarray(positions[1], float) + p[1]
-        r = c2 - c1
-        d = math.sqrt(float(r @ r))
+        A = [np.asarray(C).tolist() for C in dcms_BW]                                  # [BW]
+        b_off = [m1.positions[0].tolist(), m2.positions[0].tolist()]                   # sphere offsets in B
+        p = [[A[k][0][i] * b_off[k][0] + A[k][1][i] * b_off[k][1] + A[k][2][i] * b_off[k][2] for i in range(3)]
+             for k in range(2)]                                                        # in W: [BW]^T p_B
+        x1, x2 = positions[0].tolist(), positions[1].tolist()
+        r = [x2[i] + p[1][i] - x1[i] - p[0][i] for i in range(3)]
+        d = math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
         if not d > 0.0:
             raise ValueError("spheres of bodies 1 and 2 coincide: the force is singular")
         C1, C2 = es.sphere_capacitance(float(m1.radii[0])), es.sphere_capacitance(float(m2.radii[0]))
@@ -156,12 +159,16 @@ class MsmModel:
             q1, q2 = (V1 / C2 - S12 * V2) / det, (V2 / C1 - S12 * V1) / det
         else:
             q1, q2 = C1 * (V1 - S12 * C2 * V2), C2 * (V2 - S12 * C1 * V1)
-        F2 = es.pair_force_weight(q1, q2, d, lam, self.law) * r
-        F = np.array([-F2, F2])
-        L_W = np.array([np.cross(p[0], -F2), np.cross(p[1], F2)])
-        L_B = np.array([np.asarray(dcms_BW[b]) @ L_W[b] for b in range(2)])
-        dip = np.array([m1.positions[0] * q1, m2.positions[0] * q2])
-        return Interaction(F, L_B, np.array([q1, q2]), dip)
+        w = es.pair_force_weight(q1, q2, d, lam, self.law)
+        F2 = [w * r[0], w * r[1], w * r[2]]
+        F1 = [-F2[0], -F2[1], -F2[2]]
+
+        def torque_B(k, f):           # (c - r_b) x f, in W, then [BW] into B
+            o = p[k]
+            t = [o[1] * f[2] - o[2] * f[1], o[2] * f[0] - o[0] * f[2], o[0] * f[1] - o[1] * f[0]]
+            return [A[k][i][0] * t[0] + A[k][i][1] * t[1] + A[k][i][2] * t[2] for i in range(3)]
+        return Interaction(np.array([F1, F2]), np.array([torque_B(0, F1), torque_B(1, F2)]), np.array([q1, q2]),
+                           np.array([[q1 * x for x in b_off[0]], [q2 * x for x in b_off[1]]]))
 
 
 class AfmModel:
