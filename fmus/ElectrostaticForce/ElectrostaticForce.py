@@ -104,8 +104,10 @@ class ElectrostaticForce(Fmi2Slave):
                 raise FmuError(f"body[{b}].q = {q.tolist()} is invalid: valid range is any non-zero quaternion")
         if isinstance(self.model, PointChargeModel):
             return None
-        frame = hill_dcm_NH(self.values["theta"]) if self.values["attitude_frame"] == 2 else np.eye(3)
-        return [dcm_from_quaternion(q) @ frame for q in quats]   # [BW] = [BN][NW]
+        if self.values["attitude_frame"] == 2:
+            frame = hill_dcm_NH(self.values["theta"])
+            return [dcm_from_quaternion(q) @ frame for q in quats]   # [BW] = [BN][NW]
+        return [dcm_from_quaternion(q) for q in quats]              # W = N
 
     def evaluate(self):
         lam = self.values["lambda_D"]

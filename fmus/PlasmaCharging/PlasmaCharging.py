@@ -13,6 +13,8 @@ from coulombfmu.physics.plasma import COLLECTION_MODELS
 
 AVERAGE = plasma.load_environment("geo_average")
 
+ENV_INPUTS = [f"{q}[{k}]" for q in ("n_e", "T_e", "n_i", "T_i") for k in (1, 2)] + ["j_ph", "T_ph", "lambda_D"]
+
 #: a given capacitance [F]: a femtofarad (far below any spacecraft) to a farad (far above); outside
 #: it the circuit's time constant under- or overflows the step arithmetic
 CAPACITANCE_RANGE = (1e-15, 1.0)
@@ -98,7 +100,11 @@ class PlasmaCharging(Fmi2Slave):
             self._publish(charging.ChargingStep(p["V0"], 0.0, 0.0, False))
 
     def _environment(self) -> plasma.Environment:
+        """The ambient plasma from the inputs (rebuilt only when they change: usually never)."""
         p = self.values
+        key = tuple(p[n] for n in ENV_INPUTS)
+        if key == getattr(self, "_env_key", None):
+            return self._env
         try:
             pops = lambda key, mass, z: tuple(plasma.Population(p[f"n_{key}[{k}]"], p[f"T_{key}[{k}]"], mass, z)
                                               for k in (1, 2))
@@ -110,6 +116,7 @@ class PlasmaCharging(Fmi2Slave):
             self.fail(f"lambda_D = {p['lambda_D']!r} m is invalid: valid range is (0, inf)")
         if p["j_ph"] < 0 or not p["T_ph"] > 0:
             self.fail(f"j_ph = {p['j_ph']!r} A/m2, T_ph = {p['T_ph']!r} eV are invalid: valid ranges are [0, inf), (0, inf)")
+        self._env_key, self._env = key, env
         return env
 
     def _capacitance(self) -> float:

@@ -23,6 +23,7 @@
 from __future__ import annotations
 
 import json
+import math
 import re
 import struct
 import time
@@ -33,8 +34,7 @@ import numpy as np
 from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
 from mcap.writer import CompressionType, Writer
 
-from ..physics.relative_motion import hill_dcm_NH
-from ..physics.rotations import dcm_from_quaternion, quaternion_from_dcm
+from ..physics.rotations import dcm_from_quaternion_list, quaternion_from_dcm
 
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
@@ -167,11 +167,14 @@ class Pose:
         if self.attitude is None:
             return 1.0, 0.0, 0.0, 0.0
         comp, names = self.attitude
-        C_BN = dcm_from_quaternion(np.array([values[comp][n] for n in names], dtype=float))
-        C_NH = hill_dcm_NH(values[self.angle[0]][self.angle[1]]) if self.angle else np.eye(3)
+        B = dcm_from_quaternion_list([values[comp][n] for n in names])
+        th = values[self.angle[0]][self.angle[1]] if self.angle else 0.0
+        c, s = math.cos(th), math.sin(th)
         # FrameTransform.rotation is the active rotation taking body components to H ones, [HB]; the
         # quaternion whose (passive) DCM is [HB]^T = [BH] = [BN][NH] is exactly that rotation
-        return tuple(float(x) for x in quaternion_from_dcm(C_BN @ C_NH))
+        # ([NH] = R3(-theta): columns (c, s, 0), (-s, c, 0), (0, 0, 1))
+        BH = [[row[0] * c + row[1] * s, -row[0] * s + row[1] * c, row[2]] for row in B]
+        return tuple(float(x) for x in quaternion_from_dcm(np.array(BH)))
 
 
 class McapRecorder:

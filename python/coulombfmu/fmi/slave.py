@@ -91,6 +91,7 @@ class Fmi2Slave(_PythonFmuSlave):
         self._parameters = [v for v in cls.variables if v.causality == "parameter"]
         self._real_inputs = [v.name for v in cls.variables if v.causality == "input" and v.type == "Real"]
         self._real_outputs = [v.name for v in cls.variables if v.causality == "output" and v.type == "Real"]
+        self._outputs = [v.name for v in cls.variables if v.causality == "output"]
         self.state: np.ndarray | None = None
         self.start_time = 0.0
         self._initialized = False
@@ -395,13 +396,16 @@ class Fmi2Slave(_PythonFmuSlave):
                      "valid range is (0, inf)", Fmi2Status.error)
             return False
         saved_state = None if self.state is None else self.state.copy()
-        saved_values = dict(self.values)
+        # a step changes the state and the outputs only (slaves write nothing else into values)
+        values = self.values
+        saved_outputs = [values[n] for n in self._outputs]
         try:
             self.step(current_time - self.start_time, step_size)
             self._check_outputs(f"the step from t = {current_time:.9g} s")
             self._inputs_changed = False  # outputs now match the inputs
         except Exception as exc:
-            self.state, self.values = saved_state, saved_values
+            self.state = saved_state
+            values.update(zip(self._outputs, saved_outputs))
             detail = str(exc) if isinstance(exc, FmuError) else f"{type(exc).__name__}: {exc}"
             self.log(f"{self.label}: step from t = {current_time:.9g} s by {step_size:.9g} s failed: "
                      f"{detail}; the state was kept at its last valid value", Fmi2Status.error)

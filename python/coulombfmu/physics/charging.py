@@ -106,8 +106,9 @@ EXPONENTIAL_PATH_SAMPLES = 24
 SHORT_PATH_V = 100.0
 
 
-def _exponential_step(V0: float, h: float, env, col, C, em, V_cmd, sunlit, debye) -> float | None:
-    """Exact step of the unsaturated potential loop, or None if the emitter would saturate on the way.
+def _exponential_step(V0: float, h: float, env, col, C, em, V_cmd, sunlit, debye) -> tuple[float, float] | None:
+    """Exact step of the unsaturated potential loop, (V, I_plasma(V)) at its end, or None if the
+    emitter would saturate on the way.
 
     Unsaturated, ``I_beam = -I_plasma + C (V_cmd - V)/tau`` makes ``dV/dt = (V_cmd - V)/tau``:
     ``V(h) = V_cmd + (V0 - V_cmd) exp(-h/tau)``. The path runs monotonically from V0 toward
@@ -119,12 +120,16 @@ def _exponential_step(V0: float, h: float, env, col, C, em, V_cmd, sunlit, debye
     # few volts: its end, middle and start stand for it; a transient gets the full sampling
     span = abs(V_end - V0)
     samples = 1 if span <= 1e-12 * max(1.0, abs(V0)) else (3 if span <= SHORT_PATH_V else EXPONENTIAL_PATH_SAMPLES)
-    for s in np.linspace(1.0, 0.0, samples):
-        V = V0 + s * (V_end - V0)
-        wanted = -plasma_current(V, env, col, sunlit, debye) + C * (V_cmd - V) / em.response_time
+    I_end = None
+    for s in np.linspace(1.0, 0.0, samples):           # the end first: its plasma current is returned
+        V = V_end if s == 1.0 else V0 + s * (V_end - V0)
+        Ip = plasma_current(V, env, col, sunlit, debye)
+        wanted = -Ip + C * (V_cmd - V) / em.response_time
         if abs(wanted) > beam_limit(V, em) * (1.0 - 1e-9):
             return None
-    return V_end
+        if I_end is None:
+            I_end = Ip
+    return V_end, I_end
 
 
 def propagate_potential(V0: float, h: float, env: Environment, col: Collector, C: float, em: Emitter,
@@ -136,10 +141,11 @@ def propagate_potential(V0: float, h: float, env: Environment, col: Collector, C
     (exponential); everything else with the implicit, error-controlled Radau method.
     """
     if mode == 2:
-        V = _exponential_step(V0, h, env, col, C, em, command, sunlit, debye)
-        if V is not None:
-            _, Ib, sat = charging_rhs(V, env, col, C, em, mode, command, sunlit, debye)
-            return ChargingStep(V, plasma_current(V, env, col, sunlit, debye), Ib, sat)
+        exact = _exponential_step(V0, h, env, col, C, em, command, sunlit, debye)
+        if exact is not None:
+            V, Ip = exact
+            Ib, sat = potential_control_beam(command, V, Ip, C, em)      # charging_rhs's mode 2, Ip known
+            return ChargingStep(V, Ip, Ib, sat)
     fun = lambda t, y: [charging_rhs(y[0], env, col, C, em, mode, command, sunlit, debye)[0]]
     sol = solve_ivp(fun, (0.0, h), [V0], method="Radau", rtol=rtol, atol=atol)
     if not sol.success:
