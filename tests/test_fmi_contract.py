@@ -162,3 +162,18 @@ def test_results_do_not_depend_on_the_blas_thread_count(fmu_paths, tmp_path):
         assert res.returncode == 0, res.stderr
         runs.append(load(out))
     assert all(np.array_equal(runs[0][k], runs[1][k]) for k in runs[0])
+
+
+@pytest.mark.parametrize("x2, ok", [(2.5, True), (1.9, False)])
+def test_msm_refuses_touching_spheres_only(load, x2, ok):
+    """Two 1 m spheres (one per body, MSM): 2.5 m apart they are valid, 1.9 m apart they overlap."""
+    fmu = load("ElectrostaticForce", "msm2")
+    fmu.initialize({"model": 2, "body[1].V": 1e4, "body[2].V": 1e4})
+    fmu.set({"body[2].r[1]": x2})
+    if ok:
+        fmu.step(0.0, 1.0)
+        assert fmu.get(["body[2].F[1]"])[0] > 0.0                     # like charges repel
+    else:
+        with pytest.raises(FMICallException) as info:
+            fmu.step(0.0, 1.0)
+        assert info.value.status == DISCARD and "overlap: their surfaces are -0.1 m apart" in fmu.messages(ERROR)

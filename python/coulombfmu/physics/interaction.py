@@ -59,9 +59,23 @@ def check_separation(models: list[BodyModel], positions: np.ndarray, reason: str
                                                                                          else ": they overlap"))
 
 
+def _check_two_spheres(models, positions, dcms_BW) -> None:
+    """:func:`check_sphere_overlap` for two one-sphere bodies, on floats (the two-craft hot path)."""
+    c = []
+    for m, r, C in zip(models, positions, dcms_BW):
+        p, A, x = m.positions[0].tolist(), np.asarray(C).tolist(), np.asarray(r, float).tolist()
+        c.append([x[i] + A[0][i] * p[0] + A[1][i] * p[1] + A[2][i] * p[2] for i in range(3)])
+    gap = math.dist(c[0], c[1]) - float(models[0].radii[0]) - float(models[1].radii[0])
+    if not gap > 0.0:
+        raise GeometryError(f"sphere 1 of body 1 and sphere 1 of body 2 overlap: their surfaces are {gap:.6g} m "
+                            "apart (valid range: > 0)")
+
+
 def check_sphere_overlap(models: list[BodyModel], positions: np.ndarray, dcms_BW: list[np.ndarray]) -> None:
     """Raise GeometryError if a sphere of one body touches or overlaps a sphere of another: the MSM
     condition (bounding spheres may overlap, e.g. a servicer beside a long solar array)."""
+    if len(models) == 2 and len(models[0].radii) == 1 == len(models[1].radii):
+        return _check_two_spheres(models, positions, dcms_BW)
     centres = [np.asarray(r, float) + m.positions @ np.asarray(C) for m, r, C in zip(models, positions, dcms_BW)]
     for i in range(len(models)):
         for j in range(i + 1, len(models)):
