@@ -96,3 +96,15 @@ def test_changing_the_craft_mass_moves_table_4_as_eq_6_says(tmp_path):
     assert math.isclose(heavy["001.table4.3z.V0r0"].ours / base["001.table4.3z.V0r0"].ours, 2.0, rel_tol=1e-9)
     assert math.isclose(heavy["001.table4.3x.V0r0"].ours, base["001.table4.3x.V0r0"].ours, rel_tol=1e-9)
     assert heavy["001.table4.3z.V0r0"].status == "differs" and base["001.table4.3z.V0r0"].status == "agrees"
+
+
+def test_perturbed_runs_take_stop_times_that_are_not_whole_steps(fmu_paths):
+    """Seed 004 Table 5 runs for revs x period, not a multiple of the step: the run rounds to whole
+    steps (the master refuses a stop between steps) and X_err stays finite."""
+    from coulombfmu.packaging.systems import build_systems
+    from coulombfmu.physics import periodic_orbits as po
+    from coulombfmu.reports import perturbed
+    ssp = {p.stem: p for p in build_systems(ROOT, log=lambda *_: None)}["PeriodicInPlane"]
+    orbit = po.in_plane_orbit("B", 20.0, 2.4 * 3600)
+    err, note, wall = perturbed.deviation_run(ssp, 1234.5, 60.0, [], orbit)
+    assert math.isfinite(err) and err < 1.0 and note == ""

@@ -37,6 +37,7 @@ def deviation_run(ssp, stop, step, sets, orbit) -> tuple[float, str, float]:
     collapsed, a note saying so, wall time [s])."""
     w = po.TABLE2["omega"]
     t0 = time.perf_counter()
+    stop = round(stop / step) * step          # the master runs whole steps (X_err is taken at the run's end)
     with tempfile.TemporaryDirectory() as tmp:
         out, note = Path(tmp) / "run.mcap", ""
         try:
