@@ -202,3 +202,15 @@ Az = {grid = [30.0, 45.0]}
     assert (best["Bz"], best["Ax"], best["Az"]) == (2, 10.0, 45.0) and best["floquet_max"] == pytest.approx(1.8, rel=0.1)
     res = subprocess.run([str(EXE), "sweep-plot", str(tmp_path / "o")], capture_output=True, text=True, timeout=300)
     assert res.returncode == 0 and (tmp_path / "o" / "stability_map.png").stat().st_size > 10_000
+
+
+def test_a_worker_that_dies_is_a_failed_row(ssp, tmp_path, monkeypatch):
+    """Run 1's worker process exits hard (fault injection, as a segfault would): Dask retries it on
+    fresh workers, gives up, and the sweep records a failed row and finishes the others."""
+    from coulombfmu.sweep.runner import KILL_RUN_VARIABLE
+    monkeypatch.setenv(KILL_RUN_VARIABLE, "1")
+    f = charging_spec(ssp, tmp_path / "spec")
+    res = run_sweep(parse_spec(f), tmp_path / "out", workers=2, log=lambda *_: None)
+    rows = {r["run"]: r for r in table_rows(load(tmp_path / "out"))}
+    assert res.failed == 1 and rows[1]["status"] == "failed" and "worker failed" in rows[1]["message"]
+    assert all(rows[k]["status"] == "ok" for k in (0, 2))

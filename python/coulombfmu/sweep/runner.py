@@ -9,6 +9,7 @@ run of its parameters. Outputs: ``final`` values named as the variable (``chg1.V
 from __future__ import annotations
 
 import math
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -26,7 +27,13 @@ def override(name: str, value) -> str:
     return f"{name}={value!r}" if isinstance(value, float) else f"{name}={value}"
 
 
+#: fault injection for the tests of failure isolation: the worker running this run number exits hard
+KILL_RUN_VARIABLE = "COULOMBFMU_SWEEP_KILL_RUN"
+
+
 def run_point(spec: SweepSpec, k: int, out_dir: str) -> dict:
+    if os.environ.get(KILL_RUN_VARIABLE) == str(k):
+        os._exit(70)                       # as a segfault or the OOM killer would end the worker
     t0 = time.perf_counter()
     params = parameters(spec, k)
     row = {"run": k, "status": "ok", "message": "", **params}
