@@ -122,3 +122,10 @@ def test_law_3_holds_a_25_m_tether_in_closed_loop(load):
     assert np.max(np.abs(sep - 25.0)) <= 0.0100001          # never beyond the initial 1 cm
     assert np.max(np.abs(sep[-500:] - 25.0)) < 1e-3          # and settled after a day
     assert np.max(np.abs(volts)) < 50e3 and volts[-1][0] * volts[-1][1] < 0   # attraction holds the tether
+
+
+def test_the_measured_separation_is_an_output(load):
+    fmu = load("ChargeController")
+    fmu.initialize({"law": 3, **states([-12.5, 0, 0], [0, 0, 0], [12.6, 3.0, 0], [0, 0, 0])})
+    fmu.step(0.0, 10.0)
+    assert fmu.get(["separation"])[0] == pytest.approx(math.hypot(25.1, 3.0), rel=1e-15)

@@ -51,6 +51,7 @@ VARIABLES = [
     Variable("lambda_D", "input", unit="m", start=180.0, description="law 3: measured Debye length"),
     *vector("V_cmd", MAX_CRAFT, "output", "commanded potential of craft b", "V"),
     Variable("Q12", "output", unit="C2", description="laws 2, 3: commanded charge product q1 q2"),
+    Variable("separation", "output", unit="m", description="laws 2, 3: measured separation |r2 - r1| of craft 1 and 2"),
     Variable("saturated", "output", "Boolean", description="a limit clipped the command"),
 ]
 
@@ -102,6 +103,7 @@ class ChargeController(Fmi2Slave):
             V = self.vec("V_const", MAX_CRAFT)
         else:
             V[0], V[1], Q12, sat = self._two_craft_command()
+            self.values["separation"] = float(np.linalg.norm(self.vec("body[2].r", 3) - self.vec("body[1].r", 3)))
         self.set_vec("V_cmd", V)
         self.values["Q12"] = float(Q12)
         self.values["saturated"] = bool(sat)
