@@ -11,9 +11,6 @@ in issue 12 (Basilisk is not installed here); ours is measured in this one run.
 
 from __future__ import annotations
 
-import statistics
-import time
-
 import numpy as np
 
 from coulombfmu.analysis.electrostatic_accuracy import random_dcm
@@ -21,17 +18,10 @@ from coulombfmu.physics import body_models as bm
 from coulombfmu.physics import electrostatics as es
 from coulombfmu.physics.interaction import MsmModel
 
+from bench_electrostatics import median_time          # tools/ is the script's folder
+
 #: spheres per craft -> Basilisk msmForceTorque time per update [s] (bsk 2.12.1, issue 12)
 BASILISK = {1: 0.44e-6, 10: 4.3e-6, 50: 122e-6, 200: 2.87e-3}
-
-
-def median_time(fn, repeats=200, budget=2.0) -> float:
-    times, t_end = [], time.perf_counter() + budget
-    while len(times) < 5 or (time.perf_counter() < t_end and len(times) < repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def main() -> None:
@@ -44,7 +34,7 @@ def main() -> None:
         body = bm.BodyModel("sphere", [[0, 0, 0]], [1.0]) if n == 1 else \
             bm.smsm_model(f"s{n}", bm.fibonacci_sphere(n, 1.0), es.sphere_capacitance(1.0))
         model = MsmModel([body, body], shielding=False)
-        t = median_time(lambda: model.evaluate(positions, dcms, V, np.inf))
+        t = median_time(lambda: model.evaluate(positions, dcms, V, np.inf), budget=2.0)
         print(f"{n:>13d} {t * 1e6:>13.2f}us {BASILISK[n] * 1e6:>20.2f}us {t / BASILISK[n]:>7.2f}")
 
 

@@ -52,21 +52,20 @@ class Dop853:
         h1 = max(1e-6, h0 * 1e-3) if d1 <= 1e-15 and d2 <= 1e-15 else (0.01 / max(d1, d2)) ** (1.0 / 8.0)
         return min(100 * h0, h1, span)
 
-    def integrate(self, fun, t0: float, y0: np.ndarray, t1: float, args: tuple = ()) -> np.ndarray:
-        y = np.asarray(y0, dtype=float)
+    def integrate(self, fun, t0: float, y0, t1: float, args: tuple = ()):
+        y = self._state(y0)
         t = float(t0)
         f = fun(t, y, *args)
         self.evaluations += 1
         if self.h is None:
-            self.h = self._initial_step(fun, t, y, f, args, t1 - t)
-        K = np.empty((_N + 1, len(y)))
+            self.h = self._first_step(fun, t, y, f, args, t1 - t)
         while t < t1:
             proposed = self.h
             h = min(proposed, self.max_step)
             last = h >= t1 - t
             if last:
                 h = t1 - t
-            y, f, h_used, h_next = self._advance(fun, t, y, f, h, args, K)
+            y, f, h_used, h_next = self._advance(fun, t, y, f, h, args)
             rejected = h_used < h
             last = last and not rejected          # a rejected last step falls short of t1: go on
             t = t1 if last else t + h_used
@@ -75,24 +74,21 @@ class Dop853:
             self.h = max(h_next, proposed) if last and h < proposed and not rejected else h_next
         return y
 
-    def _advance(self, fun, t, y, f, h, args, K):
+    def _state(self, y0):
+        return np.asarray(y0, dtype=float)
+
+    def _first_step(self, fun, t, y, f, args, span) -> float:
+        return self._initial_step(fun, t, y, f, args, span)
+
+    def _advance(self, fun, t, y, f, h, args):
         """One accepted step from (t, y), trying h first and smaller after rejections:
         (y, f, the step taken, the step proposed next)."""
         rejected = False
         while True:
             if h < 10 * abs(math.nextafter(t, math.inf) - t):
                 raise IntegrationError(f"the step size fell to {h:.3g} s at t = {t:.9g} s")
-            K[0] = f
-            for s in range(1, _N):
-                K[s] = fun(t + _C[s] * h, y + h * (_A_ROWS[s] @ K[:s]), *args)
-            y_new = y + h * (_B @ K[:_N])
-            f_new = fun(t + h, y_new, *args)
-            K[_N] = f_new
+            y_new, f_new, e5, e3 = self._try(fun, t, y, f, h, args)
             self.evaluations += _N
-            scale = self.atol + np.maximum(np.abs(y), np.abs(y_new)) * self.rtol
-            err5 = (_E5 @ K) / scale
-            err3 = (_E3 @ K) / scale
-            e5, e3 = float(err5 @ err5), float(err3 @ err3)
             norm = 0.0 if e5 == 0 and e3 == 0 else h * e5 / math.sqrt((e5 + 0.01 * e3) * len(y))
             if not math.isfinite(norm):
                 raise IntegrationError(f"non-finite derivative at t = {t:.9g} s")
@@ -104,6 +100,20 @@ class Dop853:
                 return y_new, f_new, h, h * factor
             h *= max(MIN_FACTOR, SAFETY * norm ** EXPONENT)
             rejected = True
+
+    def _try(self, fun, t, y, f, h, args):
+        """The 12 stages of one step of size h: (y(t + h), y'(t + h), |err5|^2, |err3|^2) scaled."""
+        K = np.empty((_N + 1, len(y)))
+        K[0] = f
+        for s in range(1, _N):
+            K[s] = fun(t + _C[s] * h, y + h * (_A_ROWS[s] @ K[:s]), *args)
+        y_new = y + h * (_B @ K[:_N])
+        f_new = fun(t + h, y_new, *args)
+        K[_N] = f_new
+        scale = self.atol + np.maximum(np.abs(y), np.abs(y_new)) * self.rtol
+        err5 = (_E5 @ K) / scale
+        err3 = (_E3 @ K) / scale
+        return y_new, f_new, float(err5 @ err5), float(err3 @ err3)
 
 
 class Dop853Floats(Dop853):
@@ -117,28 +127,13 @@ class Dop853Floats(Dop853):
     _e3 = [(j, float(e)) for j, e in enumerate(_E3) if e != 0.0]
     _c = [float(c) for c in _C]
 
-    def integrate(self, fun, t0: float, y0, t1: float, args: tuple = ()) -> list[float]:
-        y = [float(x) for x in y0]
-        t = float(t0)
-        f = fun(t, y, *args)
-        self.evaluations += 1
-        if self.h is None:
-            self.h = self._initial_step(lambda tt, yy, *a: np.array(fun(tt, list(yy), *a)), t, np.array(y),
-                                        np.array(f), args, t1 - t)
-        self._atol = self.atol.tolist() if self.atol.ndim else [float(self.atol)] * len(y)
-        while t < t1:
-            proposed = self.h
-            h = min(proposed, self.max_step)
-            last = h >= t1 - t
-            if last:
-                h = t1 - t
-            y, f, h_used, h_next = self._advance_floats(fun, t, y, f, h, args)
-            rejected = h_used < h
-            last = last and not rejected
-            t = t1 if last else t + h_used
-            h = h_used
-            self.h = max(h_next, proposed) if last and h < proposed and not rejected else h_next
-        return y
+    def _state(self, y0):
+        self._atol = self.atol.tolist() if self.atol.ndim else [float(self.atol)] * len(y0)
+        return [float(x) for x in y0]
+
+    def _first_step(self, fun, t, y, f, args, span) -> float:
+        return self._initial_step(lambda tt, yy, *a: np.array(fun(tt, list(yy), *a)), t, np.array(y),
+                                  np.array(f), args, span)
 
     def _combine(self, y, h, K, pairs):
         n = len(y)
@@ -149,34 +144,19 @@ class Dop853Floats(Dop853):
                 acc[i] += a * k[i]
         return [y[i] + h * acc[i] for i in range(n)]
 
-    def _advance_floats(self, fun, t, y, f, h, args):
+    def _try(self, fun, t, y, f, h, args):
         n, rtol, atol = len(y), self.rtol, self._atol
-        rejected = False
-        while True:
-            if h < 10 * abs(math.nextafter(t, math.inf) - t):
-                raise IntegrationError(f"the step size fell to {h:.3g} s at t = {t:.9g} s")
-            K = [f]
-            for s in range(1, _N):
-                K.append(fun(t + self._c[s] * h, self._combine(y, h, K, self._stages[s]), *args))
-            y_new = self._combine(y, h, K, self._b)
-            f_new = fun(t + h, y_new, *args)
-            K.append(f_new)
-            self.evaluations += _N
-            e5 = e3 = 0.0
-            for i in range(n):
-                scale = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
-                a5 = sum(e * K[j][i] for j, e in self._e5) / scale
-                a3 = sum(e * K[j][i] for j, e in self._e3) / scale
-                e5 += a5 * a5
-                e3 += a3 * a3
-            norm = 0.0 if e5 == 0 and e3 == 0 else h * e5 / math.sqrt((e5 + 0.01 * e3) * n)
-            if not math.isfinite(norm):
-                raise IntegrationError(f"non-finite derivative at t = {t:.9g} s")
-            if norm < 1.0:
-                factor = MAX_FACTOR if norm == 0 else min(MAX_FACTOR, SAFETY * norm ** EXPONENT)
-                if rejected:
-                    factor = min(1.0, factor)
-                self.steps += 1
-                return y_new, f_new, h, h * factor
-            h *= max(MIN_FACTOR, SAFETY * norm ** EXPONENT)
-            rejected = True
+        K = [f]
+        for s in range(1, _N):
+            K.append(fun(t + self._c[s] * h, self._combine(y, h, K, self._stages[s]), *args))
+        y_new = self._combine(y, h, K, self._b)
+        f_new = fun(t + h, y_new, *args)
+        K.append(f_new)
+        e5 = e3 = 0.0
+        for i in range(n):
+            scale = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
+            a5 = sum(e * K[j][i] for j, e in self._e5) / scale
+            a3 = sum(e * K[j][i] for j, e in self._e3) / scale
+            e5 += a5 * a5
+            e3 += a3 * a3
+        return y_new, f_new, e5, e3
