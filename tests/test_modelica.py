@@ -95,7 +95,6 @@ FMU_ONLY = {
     "tolerance": "the tool's solver tolerance applies",
     "environment": "a data-file name: the populations are parameters (env_n_e, ...)",
     "distance_au": "only the solar_wind data file uses it",
-    "afm_order": "AFM (model 3) is FMU only",
     "mutual_capacitance": "FMU only",
     "msm_solver": "the direct solve (the FMU's default) is what Modelica does",
     "geometry": "a data-file name: the spheres are parameter arrays (sphere_position, ...)",
@@ -104,14 +103,20 @@ FMU_ONLY = {
 MODELICA_ONLY = {"env_n_e", "env_T_e", "env_n_i", "env_T_i", "env_j_ph", "env_T_ph",
                  "n_spheres", "sphere_body", "sphere_position", "sphere_radius"}
 
+#: ElectrostaticForce's interface is checked with 3 of its up to 8 bodies: the arrays have n_bodies
+#: elements, and rumoca's compile time grows steeply with n_bodies (8 bodies: about 6 minutes)
+INTERFACE_BODIES = 3
+
+
 def interface_model(mo, component):
     fmu = FmuVariables.read(component)
-    params = {"n_bodies": 8} if component == "ElectrostaticForce" else {}
-    src = harness_source(component, f"Interface{component}", fmu, params, {})
+    params, extra = {}, ""
     if component == "ElectrostaticForce":
-        src = src.replace("c(n_bodies=8)", "c(n_bodies=8, n_spheres=8, sphere_body={1, 2, 3, 4, 5, 6, 7, 8}, "
-                                           "sphere_position=[0.0, 0, 0; 10, 0, 0; 20, 0, 0; 30, 0, 0; 40, 0, 0; "
-                                           "50, 0, 0; 60, 0, 0; 70, 0, 0], sphere_radius=fill(1.0, 8))")
+        params = {"n_bodies": INTERFACE_BODIES}
+        extra = "sphere_position=[0.0, 0, 0; 10, 0, 0; 20, 0, 0]"      # apart, with the body inputs all at 0
+        fmu.groups = {b: g for b, g in fmu.groups.items()
+                      if not re.match(r"body\[(\d+)\]", b) or int(b[5:b.index("]")]) <= INTERFACE_BODIES}
+    src = harness_source(component, f"Interface{component}", fmu, params, {}, modelica_only=extra)
     return fmu, mo.loads(src, model=f"Interface{component}")
 
 
@@ -188,6 +193,7 @@ def test_functions_equal_the_python_physics(mo):
   Real ch[3] = F.egliderCharges({1e-3, 2e-3, 1e-4}, {10.0, 5.0}, 0.3, {1.0, 0.5}, [0.01, 0.002; 0.003, 0.02], 1.0, 0.1, 1.0, 1e-6, 1e-3, 1e-3, 1.0);
   Real x[3] = F.solveLinear([0.0, 1, 0; 1, 3, 1; 2, 1, 4], {1.0, 2, 3});
   Real FL[2, 6] = F.msmForceTorque([0.0, 0, 0; 0, 1, 0; 10, 0, 0.5], {1e-6, 2e-6, -1e-6}, {1, 1, 2}, [0.0, 0.5, 0; 10, 0, 0], 100.0, 1, true);
+  Real Acw[6, 6] = F.cwSystemMatrix(7.2921e-5);
   Real S[3, 3] = F.msmElastance([0.0, 0, 0; 0, 1, 0; 10, 0, 0.5], {0.5, 0.5, 1.0}, {1, 1, 2}, 100.0, true);
 end F;"""
     r = mo.loads(src, model="F").simulate(t=(0.0, 1.0), dt=1.0)
@@ -238,6 +244,9 @@ end F;"""
     FL = np.array([[got(f"FL[{b},{k}]") for k in range(1, 7)] for b in (1, 2)])
     assert np.allclose(FL[:, :3], F, rtol=1e-12, atol=1e-12 * np.abs(F).max())
     assert np.allclose(FL[:, 3:], L, rtol=1e-12, atol=1e-12 * np.abs(L).max())
+    from coulombfmu.physics import cw
+    assert np.allclose([[got(f"Acw[{i},{j}]") for j in range(1, 7)] for i in range(1, 7)],
+                       cw.system_matrices(7.2921e-5)[0], rtol=1e-15, atol=0)   # n^2 against n*n
     S = msm.elastance_matrix(centres, np.array([0.5, 0.5, 1.0]), 100.0)
     S[0, 1] = S[1, 0] = msm.elastance_matrix(centres[:2], np.array([0.5, 0.5]))[0, 1]   # self block unshielded
     assert np.allclose([[got(f"S[{i},{j}]") for j in (1, 2, 3)] for i in (1, 2, 3)], S, rtol=1e-13, atol=0)
@@ -303,6 +312,13 @@ COMPONENT_CASES = [
     ("ef_msm_vmsm3", "ElectrostaticForce", {"model": 2, "attitude_frame": 2, "body[2].geometry": "cylinder_3x1_vmsm3"},
      TWO_BODIES, 1.0, 1, ("body[1].F", "body[2].F", "body[1].L", "body[2].L", "body[1].Q", "body[2].Q",
                           "body[2].dipole"), 1e-11, 1e-20, "rk-like"),
+    ("ef_afm2_vmsm3", "ElectrostaticForce", {"model": 3, "attitude_frame": 2, "body[2].geometry": "cylinder_3x1_vmsm3"},
+     TWO_BODIES, 1.0, 1, ("body[1].F", "body[2].F", "body[1].L", "body[2].L", "body[1].Q", "body[2].Q",
+                          "body[2].dipole"), 1e-11, 1e-20, "rk-like"),
+    ("ef_afm1_three", "ElectrostaticForce", {"model": 3, "afm_order": 1, "n_bodies": 3,
+                                             "body[2].geometry": "cylinder_3x1_vmsm3"},
+     {**TWO_BODIES, **vector("body[3].r", (0.0, 9.0, -2.0)), "body[3].V": 5e3}, 1.0, 1,
+     ("body[1].F", "body[2].F", "body[3].F", "body[2].L", "body[3].Q", "body[2].dipole"), 1e-11, 1e-20, "rk-like"),
     ("env_local_time_eclipse", "PlasmaEnvironment", {"debye_model": 1, "Kp": 2.0, "M0": 0.7, "mean_motion": 1e-3,
                                                       "eclipse_start": 100.0, "eclipse_duration": 50.0,
                                                       "eclipse_period": 300.0}, {}, 7.0, 80,
@@ -353,10 +369,14 @@ def test_component_agrees_with_its_fmu(mo, load, case):
 def fly_modelica_case(mo, component, params, inputs, h, n, outputs, label, solver, geometry=None):
     spheres = ""
     if geometry is not None:
-        # body 1 the default sphere_r1m, body 2 a library body model: its spheres from CoulombFMU.BodyModels
-        spheres = (f"n_spheres=4, sphere_body=cat(1, fill(1, 1), fill(2, 3)), "
-                   f"sphere_position=cat(1, zeros(1, 3), CoulombFMU.BodyModels.{geometry}.position), "
-                   f"sphere_radius=cat(1, {{1.0}}, CoulombFMU.BodyModels.{geometry}.radius)")
+        # body 2 a three-sphere library body model (its spheres from CoulombFMU.BodyModels), the others
+        # the default sphere_r1m
+        others = list(range(3, int(params.get("n_bodies", 2)) + 1))
+        ones = "".join(", {1.0}" for _ in others)
+        spheres = (f"n_spheres={4 + len(others)}, sphere_body={{{', '.join(map(str, [1, 2, 2, 2] + others))}}}, "
+                   f"sphere_position=cat(1, zeros(1, 3), CoulombFMU.BodyModels.{geometry}.position"
+                   f"{''.join(', zeros(1, 3)' for _ in others)}), "
+                   f"sphere_radius=cat(1, {{1.0}}, CoulombFMU.BodyModels.{geometry}.radius{ones})")
     name = f"H_{label}"
     src = harness_source(component, name, FmuVariables.read(component), params, inputs, modelica_only=spheres)
     r = simulate(mo, src, name, n * h, h, solver)

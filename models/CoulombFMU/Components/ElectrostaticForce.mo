@@ -2,8 +2,9 @@ within CoulombFMU.Components;
 model ElectrostaticForce "Electrostatic forces, torques and charges of 2 to 8 charged bodies: Debye-shielded point charges or the Multi-Sphere Method"
   import SI = Modelica.Units.SI;
   import CoulombFMU.Functions;
-  parameter Integer 'model'(min=1, max=3) = 1 "fidelity level (1 point charges, 2 Multi-Sphere Method; 3 AFM is FMU only)";
+  parameter Integer 'model'(min=1, max=3) = 1 "fidelity level (1 point charges, 2 Multi-Sphere Method, 3 Appropriate Fidelity Measures)";
   parameter Integer n_bodies(min=2, max=8) = 2 "number of bodies";
+  parameter Integer afm_order(min=0, max=2) = 2 "truncation order of the AFM force and torque (model 3) (0 zeroth, 1 first, 2 second)";
   parameter Integer point_law(min=1, max=2) = 1
     "shielded force law for point charges and MSM sphere pairs (1 gradient of the Debye potential (seed 004 Eq. 5), 2 seed 001 Eq. 1)";
   parameter Boolean debye_shielding = true "Debye-shield the inter-body interaction";
@@ -32,8 +33,10 @@ protected
   Real FL[n_bodies, 6] "force and torque in W (model 2)";
   Real moments[n_bodies, 4] "charge and dipole of each body (model 2)";
   SI.Force Fp[n_bodies, 3] "point-charge forces (model 1)";
+  parameter Real sus[n_bodies, 13] = Functions.afmSusceptibilities(sphere_position, sphere_radius, sphere_body, n_bodies)
+    "AFM self susceptibilities of each body model (model 3)";
+  Real afm[n_bodies, 10] "AFM force, torque, charge and dipole (model 3)";
 equation
-  assert('model' <> 3, "model = 3 (AFM) is not in the Modelica library: use the ElectrostaticForce FMU");
   for b in 1:n_bodies loop
     A[b, :, :] = if attitude_frame == 2 then Functions.quaternionToDCM(body[b].q)*Functions.hillDCM(theta)
       else Functions.quaternionToDCM(body[b].q);
@@ -44,6 +47,12 @@ equation
     centre[s, :] = body[sphere_body[s]].r + transpose(A[sphere_body[s], :, :])*sphere_position[s, :];
     Vs[s] = body[sphere_body[s]].V;
   end for;
+  if 'model' == 3 then
+    // Appropriate Fidelity Measures (seed 000 Eq. 17, 24, 38-53): vacuum theory, no Debye shielding
+    afm = Functions.afmForceTorque(rb, Vb, A, sus, afm_order);
+  else
+    afm = zeros(n_bodies, 10);
+  end if;
   if 'model' == 1 then
     // point charges Q = C_S V (seed 004 Eq. 1), pairwise shielded forces (seed 004 Eq. 5 / seed 001 Eq. 1)
     q = zeros(M);
@@ -55,6 +64,17 @@ equation
       body[b].F = Fp[b, :];
       body[b].L = zeros(3);
       body[b].dipole = zeros(3);
+    end for;
+  elseif 'model' == 3 then
+    q = zeros(M);
+    FL = zeros(n_bodies, 6);
+    moments = zeros(n_bodies, 4);
+    Fp = zeros(n_bodies, 3);
+    for b in 1:n_bodies loop
+      body[b].F = afm[b, 1:3];
+      body[b].L = afm[b, 4:6];
+      body[b].Q = afm[b, 7];
+      body[b].dipole = afm[b, 8:10];
     end for;
   else
     // Multi-Sphere Method (seed 000 Eq. 31-35): S q = V on all spheres, each body an equipotential
@@ -70,8 +90,7 @@ equation
     end for;
   end if;
   annotation (Documentation(info="<html>
-<p>Mirror of the ElectrostaticForce FMU (<code>fmus/ElectrostaticForce/README.md</code>) for its
-models 1 and 2.</p>
+<p>Mirror of the ElectrostaticForce FMU (<code>fmus/ElectrostaticForce/README.md</code>).</p>
 <ul>
 <li><b>Model 1</b>, point charges: <code>Q_b = C_S,b V_b</code> with the self-capacitance of the
 body model (for one sphere <code>R V/k_c</code>, seed 004 Eq. 1) and the pairwise force of
@@ -80,13 +99,17 @@ body model (for one sphere <code>R V/k_c</code>, seed 004 Eq. 1) and the pairwis
 Eq. 31-32, inter-body terms Debye-shielded when <code>debye_shielding</code>, seed 001 Eq. 3), solved
 for the sphere charges with every body at its potential (Eq. 33), forces and torques as sums over
 inter-body sphere pairs.</li>
+<li><b>Model 3</b>, Appropriate Fidelity Measures: charge, dipole and charge tensor of each body from its
+self susceptibilities (computed once from its spheres) and the first-order mutual coupling, force and torque
+to order <code>afm_order</code> (seed 000 Eq. 17, 24, 40-53;
+<a href=\"modelica://CoulombFMU.Functions.afmForceTorque\">afmForceTorque</a>); vacuum theory.</li>
 </ul>
 <p>Frames: positions and forces in the common frame W; torques and dipoles in each body frame B;
 <code>attitude_frame = 2</code> forms <code>[BW] = [BN][NH](theta)</code>.</p>
 <p>Differences from the FMU: the body models are given as parameter arrays
 (<code>n_spheres</code>, <code>sphere_body</code>, <code>sphere_position</code>, <code>sphere_radius</code>, the content of
 the FMU's body-model JSON files; <code>python -m coulombfmu.cli</code> does not write them, see
-<code>models/README.md</code>) instead of the string <code>body[b].geometry</code>; AFM (model 3),
+<code>models/README.md</code>) instead of the string <code>body[b].geometry</code>;
 <code>mutual_capacitance</code> and the iterative <code>msm_solver</code> options are FMU only (the
 direct solve is what the FMU's default does); geometry checks (bodies inside each other) are not
 made. Every model here is direct feedthrough, as the FMU.</p>

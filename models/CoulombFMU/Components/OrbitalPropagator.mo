@@ -26,6 +26,7 @@ protected
   parameter SI.Acceleration a_srp[3] = -(srp_reflectivity*srp_area*solar_flux/(Modelica.Constants.c*mass))
     *sun_dir/sqrt(sun_dir*sun_dir) "SRP acceleration in N (seed 004 Eq. 36)";
   parameter Real C0[3, 3] = Functions.hillDCM(M0) "[NH] at t = 0 (model 4)";
+  parameter Real A_cw[6, 6] = Functions.cwSystemMatrix(mean_motion) "CW system matrix (model 1)";
   Real X[6](start=cat(1, r0, v0), each fixed=false)
     "state: r, v in H (models 1-3), the deviation dR, dV from the circular reference orbit in N (model 4)";
   SI.Angle nu(start=M0, fixed=false) "chief true anomaly (a state for model 3)";
@@ -58,7 +59,7 @@ equation
   der(X[1:3]) = X[4:6];
   if 'model' == 1 then
     // Clohessy-Wiltshire (seed 004 Eq. 5 without the Coulomb term, seed 002 Eq. 4.10)
-    der(X[4:6]) = {3*mean_motion^2*X[1] + 2*mean_motion*X[5], -2*mean_motion*X[4], -mean_motion^2*X[3]} + a_H;
+    der(X[4:6]) = A_cw[4:6, :]*X + a_H;
   elseif 'model' == 4 then
     // inertial two-body motion (seed 004 Eq. 34) as an Encke deviation from the circular reference orbit
     der(X[4:6]) = Functions.differentialGravity(X[1:3], a*{cos(nu), sin(nu), 0.0}, mu) + C*a_H + a_srp;

@@ -95,6 +95,25 @@ Python: <code>physics.electrostatics.pair_force_weight</code>.</p></html>"));
     annotation (Documentation(info="<html><p>Python: <code>physics.rotations.quaternion_rate</code>.</p></html>"));
   end quaternionRate;
 
+  function cwSystemMatrix "A of the Clohessy-Wiltshire equations X' = A X + B a, X = (r, v) in H (seed 004 Eq. 5, seed 002 Eq. 4.10)"
+    extends Modelica.Icons.Function;
+    input SI.AngularVelocity n "mean motion of the circular reference orbit";
+    output Real A[6, 6];
+  algorithm
+    A := zeros(6, 6);
+    A[1, 4] := 1;
+    A[2, 5] := 1;
+    A[3, 6] := 1;
+    A[4, 1] := 3*n^2;
+    A[4, 5] := 2*n;
+    A[5, 4] := -2*n;
+    A[6, 3] := -n^2;
+    annotation (Documentation(info="<html><p><code>x'' = 3 n^2 x + 2 n y' + a_x</code>,
+<code>y'' = -2 n x' + a_y</code>, <code>z'' = -n^2 z + a_z</code>; B = [0; I]. Python:
+<code>physics.cw.system_matrices</code> (the FMU propagates the closed-form transition matrix
+<code>physics.cw.stm</code>).</p></html>"));
+  end cwSystemMatrix;
+
   function hillDCM "[NH] for the Hill frame at angle theta about N z"
     extends Modelica.Icons.Function;
     input SI.Angle theta;
@@ -674,6 +693,156 @@ Python: <code>physics.periodic_orbits.full_state_theta</code> (brentq after the 
       else -(theta^2 + 3 + (-3 + (if pp_case == 1 then 1 else -1)*sqrt(9 + 16*theta^2))/2)/coulombPsi(r, m1, m2, lambda_D);
     annotation (Documentation(info="<html><p>Python: <code>physics.periodic_orbits.PeriodicOrbit.Q_of_r</code>.</p></html>"));
   end feedForwardQ;
+
+  function afmSusceptibilities "Self susceptibilities of each body model: C_S, chi_S, psi_S at 1 V (seed 000 Eq. 6, 42, 47, 52)"
+    extends Modelica.Icons.Function;
+    input SI.Position position[:, 3] "sphere centres in the body frames";
+    input SI.Length radius[size(position, 1)];
+    input Integer body[size(position, 1)];
+    input Integer n_bodies;
+    output Real sus[n_bodies, 13] "C_S [F] (column 1), chi_S [C.m/V] (2-4), psi_S [C.m2/V] row by row (5-13), in B";
+  protected
+    Integer n = size(position, 1);
+    Real c[size(position, 1)] = solveLinear(msmElastance(position, radius, body, 1.0, false, true), ones(size(position, 1)))
+      "sphere charges of each body alone at 1 V";
+    Integer b;
+  algorithm
+    sus := zeros(n_bodies, 13);
+    for s in 1:n loop
+      b := body[s];
+      sus[b, 1] := sus[b, 1] + c[s];
+      sus[b, 2:4] := sus[b, 2:4] + c[s]*position[s, :];
+      for i in 1:3 loop
+        for j in 1:3 loop
+          // charge tensor -[r~][r~] = r^2 I - r r^T (Eq. 6)
+          sus[b, 4 + 3*(i - 1) + j] := sus[b, 4 + 3*(i - 1) + j]
+            + c[s]*((if i == j then position[s, :]*position[s, :] else 0.0) - position[s, i]*position[s, j]);
+        end for;
+      end for;
+    end for;
+    annotation (Documentation(info="<html><p>The measures of the charges of each body alone at 1 V.
+Python: <code>physics.afm.susceptibilities</code>.</p></html>"));
+  end afmSusceptibilities;
+
+  function afmForce "Force on body 2 from body 1 from their charge measures (seed 000 Eq. 17, Table 1), order 0-2"
+    extends Modelica.Icons.Function;
+    input SI.Position R[3] "from the CM of body 1 to the CM of body 2";
+    input SI.ElectricCharge Q1;
+    input Real q1[3](each unit="C.m");
+    input Real T1R[3](each unit="C.m3") "[Q_1] R";
+    input Real tr1(unit="C.m2") "tr [Q_1]";
+    input SI.ElectricCharge Q2;
+    input Real q2[3](each unit="C.m");
+    input Real T2R[3](each unit="C.m3");
+    input Real tr2(unit="C.m2");
+    input Integer order;
+    output SI.Force F[3];
+  protected
+    Real R2 = R*R;
+    Real Rq1 = R*q1;
+    Real Rq2 = R*q2;
+    Real cR;
+    Real cq1 = 0;
+    Real cq2 = 0;
+    Real cT1 = 0;
+    Real cT2 = 0;
+  algorithm
+    cR := Q1*Q2;
+    if order >= 1 then
+      cR := cR + 3*(Q2*Rq1 - Q1*Rq2)/R2;
+      cq1 := -Q2;
+      cq2 := Q1;
+    end if;
+    if order >= 2 then
+      cR := cR + 1.5*(Q2*tr1 + Q1*tr2)/R2 - 7.5*(Q2*(R*T1R) + Q1*(R*T2R))/R2^2 + 3*(q1*q2)/R2 - 15*Rq1*Rq2/R2^2;
+      cq1 := cq1 + 3*Rq2/R2;
+      cq2 := cq2 + 3*Rq1/R2;
+      cT1 := 3*Q2/R2;
+      cT2 := 3*Q1/R2;
+    end if;
+    F := k_c/R2^1.5*(cR*R + cq1*q1 + cq2*q2 + cT1*T1R + cT2*T2R);
+    annotation (Documentation(info="<html><p>All vectors in one frame. Python: <code>physics.afm.force_terms</code>.</p></html>"));
+  end afmForce;
+
+  function afmTorque "Torque on body 2 about its CM from body 1 (seed 000 Eq. 24, Table 2), order 0-2"
+    extends Modelica.Icons.Function;
+    input SI.Position R[3] "from the CM of body 1 to the CM of body 2";
+    input SI.ElectricCharge Q1;
+    input Real q1[3](each unit="C.m");
+    input Real q2[3](each unit="C.m");
+    input Real T2R[3](each unit="C.m3") "[Q_2] R";
+    input Integer order;
+    output SI.Torque L[3];
+  protected
+    Real R2 = R*R;
+    Real k = k_c/R2^1.5;
+  algorithm
+    if order < 1 then
+      L := zeros(3);
+    elseif order == 1 then
+      L := k*Q1*cross(q2, R);
+    else
+      L := k*((Q1 + 3*(R*q1)/R2)*cross(q2, R) + cross(q1, q2) - 3*Q1/R2*cross(R, T2R));
+    end if;
+    annotation (Documentation(info="<html><p><code>L = (Q_1 + 3 (R.q_1)/R^2) q_2 x R + q_1 x q_2 - 3 Q_1/R^2 R x [Q_2]R</code>.
+Python: <code>physics.afm.torque_terms</code>.</p></html>"));
+  end afmTorque;
+
+  function afmForceTorque "AFM forces, torques, charges and dipoles of N bodies from their potentials and attitudes (seed 000 Eq. 17, 24, 38-53)"
+    extends Modelica.Icons.Function;
+    input SI.Position r[:, 3] "body CMs in W";
+    input SI.Voltage V[size(r, 1)];
+    input Real A[size(r, 1), 3, 3] "[BW] of each body";
+    input Real sus[size(r, 1), 13] "afmSusceptibilities";
+    input Integer order;
+    output Real out[size(r, 1), 10] "F [N] in W (1-3), L [N.m] in B (4-6), Q [C] (7), dipole [C.m] in B (8-10)";
+  protected
+    Integer n = size(r, 1);
+    Real Veff[size(r, 1)];
+    Real qW[size(r, 1), 3];
+    Real TW[size(r, 1), 3, 3];
+    Real LW[size(r, 1), 3];
+    Real f[3];
+    Real Rc[3];
+  algorithm
+    // first-order mutual coupling: V_eff,b = V_b - sum_c k_c C_S,c V_c / R_bc (Eq. 38-41)
+    for b in 1:n loop
+      Veff[b] := V[b];
+      for c in 1:n loop
+        if c <> b then
+          Veff[b] := Veff[b] - k_c*sus[c, 1]*V[c]/sqrt((r[b, :] - r[c, :])*(r[b, :] - r[c, :]));
+        end if;
+      end for;
+      qW[b, :] := transpose(A[b, :, :])*(sus[b, 2:4]*Veff[b]);
+      TW[b, :, :] := transpose(A[b, :, :])*([sus[b, 5], sus[b, 6], sus[b, 7]; sus[b, 8], sus[b, 9], sus[b, 10];
+        sus[b, 11], sus[b, 12], sus[b, 13]]*Veff[b])*A[b, :, :];
+    end for;
+    out := zeros(n, 10);
+    LW := zeros(n, 3);
+    for i in 1:n loop
+      for j in 1:n loop
+        if j > i then
+          Rc := r[j, :] - r[i, :];
+          f := afmForce(Rc, sus[i, 1]*Veff[i], qW[i, :], TW[i, :, :]*Rc, TW[i, 1, 1] + TW[i, 2, 2] + TW[i, 3, 3],
+            sus[j, 1]*Veff[j], qW[j, :], TW[j, :, :]*Rc, TW[j, 1, 1] + TW[j, 2, 2] + TW[j, 3, 3], order);
+          out[j, 1:3] := out[j, 1:3] + f;
+          out[i, 1:3] := out[i, 1:3] - f;
+          LW[j, :] := LW[j, :] + afmTorque(Rc, sus[i, 1]*Veff[i], qW[i, :], qW[j, :], TW[j, :, :]*Rc, order);
+          LW[i, :] := LW[i, :] + afmTorque(-Rc, sus[j, 1]*Veff[j], qW[j, :], qW[i, :], -TW[i, :, :]*Rc, order);
+        end if;
+      end for;
+    end for;
+    for b in 1:n loop
+      out[b, 4:6] := A[b, :, :]*LW[b, :];
+      out[b, 7] := sus[b, 1]*Veff[b];
+      out[b, 8:10] := sus[b, 2:4]*Veff[b];
+    end for;
+    annotation (Documentation(info="<html><p>Each body's measures are its self susceptibilities times its
+effective potential (for two bodies exactly Eq. 41, 46, 51), rotated into W; the pair force and torques of
+<a href=\"modelica://CoulombFMU.Functions.afmForce\">afmForce</a> and
+<a href=\"modelica://CoulombFMU.Functions.afmTorque\">afmTorque</a> are summed over all pairs. Vacuum theory:
+no Debye shielding. Python: <code>physics.interaction.AfmModel</code>.</p></html>"));
+  end afmForceTorque;
   annotation (Documentation(info="<html>
 <p>Each function is the Modelica twin of one function in <code>python/coulombfmu/physics/</code> or
 <code>control/</code> (named in its documentation); the tests evaluate both on the same arguments.</p>
