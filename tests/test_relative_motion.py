@@ -46,3 +46,21 @@ def test_chief_state_matches_vis_viva():
         R, V = chief.state_N(t)
         a = chief.semi_major_axis
         assert math.isclose(V @ V, MU_EARTH * (2 / np.linalg.norm(R) - 1 / a), rel_tol=1e-12)
+
+
+def test_anomaly_as_state_gives_the_kepler_dynamics():
+    # OrbitalPropagator model 3 integrates nu' = h/d^2 (seed 002 Eq. 4.13) beside r, v instead of
+    # solving Kepler per evaluation: the right-hand side at the Kepler anomaly is the same, and the
+    # integrated anomaly after a quarter orbit equals Kepler's to the integration tolerance
+    chief = rm.ChiefOrbit(MU_EARTH, math.sqrt(MU_EARTH / R_GEO**3), eccentricity=0.3, M0=0.4)
+    X = [12.0, -7.0, 3.0, 2e-3, -1.5e-3, 5e-4]
+    a = [1e-6, -2e-6, 5e-7]
+    for t in (0.0, 5000.0, 31000.0):
+        nu = chief.anomaly_rates(t)[0]
+        with_state = rm.rotating_frame_anomaly_rhs_list(t, X + [nu], chief, a)
+        assert with_state[:6] == pytest.approx(rm.rotating_frame_rhs_list(t, X, chief, a), rel=1e-14, abs=1e-20)
+        assert with_state[6] == pytest.approx(chief.anomaly_rates(t)[2], rel=1e-14)
+    T = 0.25 * 2 * math.pi / chief.mean_motion
+    sol = solve_ivp(lambda t, y: rm.rotating_frame_anomaly_rhs_list(t, list(y), chief, a), (0, T),
+                    X + [chief.anomaly_rates(0.0)[0]], method="DOP853", rtol=1e-12, atol=1e-12)
+    assert sol.y[6, -1] == pytest.approx(chief.anomaly_rates(T)[0], abs=1e-9)

@@ -83,6 +83,7 @@ class OrbitalPropagator(Fmi2Slave):
         tol = p["tolerance"]
         self.rtol = tol
         self.atol = np.concatenate((np.full(3, tol * scale), np.full(3, tol * scale * self.n)))
+        self.atol_anomaly = np.concatenate((self.atol, [tol]))   # model 3: the anomaly [rad] as a 7th state
         if self.model == 4:
             dR, dV = rm.hill_to_inertial(r0, v0, p["M0"], self.n)
             self.state = np.concatenate((dR, dV))
@@ -94,9 +95,15 @@ class OrbitalPropagator(Fmi2Slave):
         a_H = self.vec("F", 3) / self.mass
         if self.model == 1:
             self.state = cw.propagate(self.state, self.n, h, a_H)
-        elif self.model in (2, 3):
+        elif self.model == 2:
             self.state = np.array(self.integrate(rm.rotating_frame_rhs_list, t, h, self.state.tolist(),
                                                  (self.chief, a_H.tolist()), self.rtol, self.atol, floats=True))
+        elif self.model == 3:
+            # the chief's true anomaly rides along as a state, started from the exact (Kepler) value
+            # that the last output used: one Kepler solve per step instead of one per evaluation
+            X = self.integrate(rm.rotating_frame_anomaly_rhs_list, t, h, self.state.tolist() + [self.theta],
+                               (self.chief, a_H.tolist()), self.rtol, self.atol_anomaly, floats=True)
+            self.state = np.array(X[0:6])
         else:
             ax, ay, az = a_H.tolist()
             srp = self.srp_accel_N.tolist()
@@ -125,4 +132,4 @@ class OrbitalPropagator(Fmi2Slave):
         self.set_vec("v", v)
         self.set_vec("R_N", R_N)
         self.set_vec("V_N", V_N)
-        self.values["theta"] = float(theta)
+        self.values["theta"] = self.theta = float(theta)

@@ -28,6 +28,7 @@ Equations:
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -84,12 +85,22 @@ class ChiefOrbit:
         if e == 0.0:
             return self.M0 + self.mean_motion * t, self.semi_major_axis, self.mean_motion, 0.0
         nu = kepler.true_anomaly(self.M0 + self.mean_motion * t, e)
-        p = self.semilatus_rectum
-        h = math.sqrt(self.mu * p)
-        d = p / (1.0 + e * math.cos(nu))                                   # Eq. 4.12
+        return (nu, *self.rates_from_anomaly(nu))
+
+    def rates_from_anomaly(self, nu: float) -> tuple[float, float, float]:
+        """(d, nu', nu'') at true anomaly nu (seed 002 Eq. 4.12-4.14), without solving Kepler's equation."""
+        e = self.eccentricity
+        p, h = self._p_h
+        c = 1.0 + e * math.cos(nu)
+        d = p / c                                                          # Eq. 4.12
         nu_dot = h / (d * d)                                               # Eq. 4.13
-        nu_ddot = -2.0 * e * math.sin(nu) / (1.0 + e * math.cos(nu)) * nu_dot**2  # Eq. 4.14
-        return nu, d, nu_dot, nu_ddot
+        return d, nu_dot, -2.0 * e * math.sin(nu) / c * nu_dot * nu_dot   # Eq. 4.14
+
+    @functools.cached_property
+    def _p_h(self) -> tuple[float, float]:
+        """Semilatus rectum and specific angular momentum (computed once: a^(1/3) is not free)."""
+        p = self.semilatus_rectum
+        return p, math.sqrt(self.mu * p)
 
     def state_N(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Chief position [m] and velocity [m/s] in N at time t."""
@@ -111,7 +122,11 @@ def rotating_frame_acceleration_list(t: float, r_H, v_H, chief: ChiefOrbit, acce
     Seed 002 Eq. 4.16-4.18 with the exact differential gravity (see module docstring).
     """
     _, d, w, w_dot = chief.anomaly_rates(t)
-    dg = differential_gravity_list(r_H, (d, 0.0, 0.0), chief.mu)
+    return _rotating_frame_acceleration(r_H, v_H, d, w, w_dot, chief.mu, accel_H)
+
+
+def _rotating_frame_acceleration(r_H, v_H, d: float, w: float, w_dot: float, mu: float, accel_H) -> list[float]:
+    dg = differential_gravity_list(r_H, (d, 0.0, 0.0), mu)
     x, y = r_H[0], r_H[1]
     vx, vy = v_H[0], v_H[1]
     # -2 W x v - W x (W x r) - W' x r with W = (0, 0, w):
@@ -131,6 +146,14 @@ def rotating_frame_acceleration(t: float, r_H: np.ndarray, v_H: np.ndarray,
 def rotating_frame_rhs_list(t: float, X, chief: ChiefOrbit, accel_H) -> list[float]:
     """ODE right-hand side for the state X = [r_H, v_H] (models 2 and 3 of OrbitalPropagator), on floats."""
     return X[3:6] + rotating_frame_acceleration_list(t, X[0:3], X[3:6], chief, accel_H)
+
+
+def rotating_frame_anomaly_rhs_list(t: float, X, chief: ChiefOrbit, accel_H) -> list[float]:
+    """The same ODE for X = [r_H, v_H, nu] with the chief's true anomaly as a state, ``nu' = h/d^2``
+    (seed 002 Eq. 4.13): an eccentric chief then costs no Kepler solve per evaluation, only one per
+    communication step to start from the exact anomaly (OrbitalPropagator model 3)."""
+    d, w, w_dot = chief.rates_from_anomaly(X[6])
+    return X[3:6] + _rotating_frame_acceleration(X[0:3], X[3:6], d, w, w_dot, chief.mu, accel_H) + [w]
 
 
 def rotating_frame_rhs(t: float, X: np.ndarray, chief: ChiefOrbit, accel_H: np.ndarray) -> np.ndarray:
