@@ -1,0 +1,59 @@
+"""Force and torque on an extended charged body in an external electric field (seed 002 §4.6, Eq. 4.55-4.63).
+
+The body is a set of charged parts (the spheres of its MSM model, each with the charge the MSM
+gives it), positions ``p_k`` in the body frame B about the centre of mass. The field is given in a
+frame W (the field's: AirlessBody's body-centred frame), the body's attitude by ``[BW]``.
+
+- **Charge moments** (Eq. 4.58, 4.61-4.62): total charge ``Q = sum q_k``, first moment
+  ``S_q = sum q_k p_k`` and second moment ``I_q = sum q_k (|p|^2 I - p p^T)`` (the inertia tensor
+  with charge for mass, as the seed says; :func:`afm.measures` computes the same three, seed 000
+  Eq. 6, so they are taken from there).
+- **Method 1, moments** (linear field about the CM, Eq. 4.57): ``F = Q E + G_e S_q`` (Eq. 4.58) and
+  ``L = S_q x E + T_eG`` (Eq. 4.61), ``T_eG = int dr x (G_e dr) dq`` (Eq. 4.62), which for the
+  symmetric gradient of an electrostatic field is the gravity-gradient torque of seed 002 Eq. 4.44
+  with I_q for the inertia (:func:`rigid_body.gravity_gradient_torque`, one home for that sum).
+- **Method 2, part by part** (Eq. 4.59, 4.63): ``F = sum q_k E(r_k)``, ``L = sum dr_k x E(r_k) q_k``
+  with the field evaluated at each part. In a field that is linear over the body the two are
+  equal; otherwise they differ by the field's curvature times the body size squared.
+
+Frames: F in W; L, S_q and I_q in B, torque about the CM.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from . import afm
+from . import rigid_body as rb
+
+
+def charge_moments(positions_B: np.ndarray, charges: np.ndarray) -> afm.Measures:
+    """Q [C], S_q [C m] and I_q [C m^2] of the parts about the CM, in B (seed 002 Eq. 4.58, 4.62)."""
+    return afm.measures(positions_B, charges)
+
+
+def moments_force_torque(m: afm.Measures, E_W: np.ndarray, G_W: np.ndarray,
+                         C_BW: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Method 1: (F in W [N], L about the CM in B [N m]) from the field E [V/m] and its gradient
+    G_e [V/m^2] at the CM, both in W (seed 002 Eq. 4.58, 4.61-4.62)."""
+    C = np.asarray(C_BW, dtype=float)
+    E, G = np.asarray(E_W, dtype=float), np.asarray(G_W, dtype=float)
+    F = m.Q * E + G @ (C.T @ m.q)                       # Eq. 4.58 with S_q rotated into W
+    E_B, G_B = C @ E, C @ G @ C.T
+    L = np.cross(m.q, E_B) + rb.gravity_gradient_torque(G_B, m.QT)   # Eq. 4.61, T_eG of Eq. 4.62
+    return F, L
+
+
+def parts_force_torque(positions_B: np.ndarray, charges: np.ndarray, r_W: np.ndarray, C_BW: np.ndarray,
+                       field: Callable[[np.ndarray], np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Method 2: (F in W, L about the CM in B) with the field evaluated at every part,
+    ``field(points_W) -> E_W`` for an (n x 3) array of positions in W (seed 002 Eq. 4.59, 4.63)."""
+    C = np.asarray(C_BW, dtype=float)
+    q = np.asarray(charges, dtype=float)
+    dr_W = np.asarray(positions_B, dtype=float) @ C     # rows: [BW]^T p_k
+    E = np.asarray(field(np.asarray(r_W, dtype=float) + dr_W), dtype=float)
+    F = q @ E                                           # Eq. 4.59
+    L_W = (q[:, None] * np.cross(dr_W, E)).sum(axis=0)  # Eq. 4.63
+    return F, C @ L_W
