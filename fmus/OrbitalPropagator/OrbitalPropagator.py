@@ -123,11 +123,11 @@ class OrbitalPropagator(Fmi2Slave):
             R_ref, V_ref = rm.reference_state_N(t, self.chief.mu, self.radius, self.chief.M0)
             R_N, V_N = R_ref + self.state[0:3], V_ref + self.state[3:6]
         else:
-            r, v = self.state[0:3], self.state[3:6]
+            r, v = self.state[0:3].tolist(), self.state[3:6].tolist()
             theta, d, w, _ = self.chief.anomaly_rates(t)  # one Kepler solve per output
-            R_c, V_c = self.chief.state_from_anomaly(theta, d, w)
-            dR, dV = rm.hill_to_inertial(r, v, theta, w)
-            R_N, V_N = R_c + dR, V_c + dV
+            R_c, V_c = self.chief.state_from_anomaly_list(theta, d, w)
+            dR, dV = rm.hill_to_inertial_list(r, v, theta, w)
+            R_N, V_N = [R_c[i] + dR[i] for i in range(3)], [V_c[i] + dV[i] for i in range(3)]
         self.set_vec("r", r)
         self.set_vec("v", v)
         self.set_vec("R_N", R_N)

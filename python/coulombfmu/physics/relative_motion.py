@@ -90,17 +90,11 @@ class ChiefOrbit:
     def rates_from_anomaly(self, nu: float) -> tuple[float, float, float]:
         """(d, nu', nu'') at true anomaly nu (seed 002 Eq. 4.12-4.14), without solving Kepler's equation."""
         e = self.eccentricity
-        p, h = self._p_h
+        p, h, _ = self._p_h
         c = 1.0 + e * math.cos(nu)
         d = p / c                                                          # Eq. 4.12
         nu_dot = h / (d * d)                                               # Eq. 4.13
         return d, nu_dot, -2.0 * e * math.sin(nu) / c * nu_dot * nu_dot   # Eq. 4.14
-
-    @functools.cached_property
-    def _p_h(self) -> tuple[float, float]:
-        """Semilatus rectum and specific angular momentum (computed once: a^(1/3) is not free)."""
-        p = self.semilatus_rectum
-        return p, math.sqrt(self.mu * p)
 
     def state_N(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Chief position [m] and velocity [m/s] in N at time t."""
@@ -109,11 +103,22 @@ class ChiefOrbit:
 
     def state_from_anomaly(self, nu: float, d: float, nu_dot: float) -> tuple[np.ndarray, np.ndarray]:
         """Chief position and velocity in N from (nu, d, nu') of :meth:`anomaly_rates`."""
+        R, V = self.state_from_anomaly_list(nu, d, nu_dot)
+        return np.array(R), np.array(V)
+
+    def state_from_anomaly_list(self, nu: float, d: float, nu_dot: float) -> tuple[list, list]:
+        """:meth:`state_from_anomaly` on floats: ``R = d (c, s, 0)``, ``V = r' (c, s, 0) + d nu' (-s, c, 0)``
+        with ``r' = sqrt(mu/p) e sin nu``."""
         c, s = math.cos(nu), math.sin(nu)
-        r_dot = math.sqrt(self.mu / self.semilatus_rectum) * self.eccentricity * s
-        R = d * np.array([c, s, 0.0])
-        V = r_dot * np.array([c, s, 0.0]) + d * nu_dot * np.array([-s, c, 0.0])
-        return R, V
+        r_dot = self._p_h[2] * self.eccentricity * s
+        return [d * c, d * s, 0.0], [r_dot * c - d * nu_dot * s, r_dot * s + d * nu_dot * c, 0.0]
+
+    @functools.cached_property
+    def _p_h(self) -> tuple[float, float, float]:
+        """Semilatus rectum p, specific angular momentum sqrt(mu p) and sqrt(mu/p), computed once
+        (a^(1/3) is not free)."""
+        p = self.semilatus_rectum
+        return p, math.sqrt(self.mu * p), math.sqrt(self.mu / p)
 
 
 def rotating_frame_acceleration_list(t: float, r_H, v_H, chief: ChiefOrbit, accel_H) -> list[float]:
@@ -173,9 +178,16 @@ def hill_to_inertial(r_H: np.ndarray, v_H: np.ndarray, theta: float, omega: floa
 
     Seed 004 Eq. 35: ``dR = [NH] r``, ``dV = [NH] (r' + w x r)`` with w = omega z.
     """
-    C = hill_dcm_NH(theta)
-    w_cross_r = np.array([-omega * r_H[1], omega * r_H[0], 0.0])
-    return C @ r_H, C @ (v_H + w_cross_r)
+    dR, dV = hill_to_inertial_list([float(x) for x in r_H], [float(x) for x in v_H], theta, omega)
+    return np.array(dR), np.array(dV)
+
+
+def hill_to_inertial_list(r_H, v_H, theta: float, omega: float) -> tuple[list, list]:
+    """:func:`hill_to_inertial` on floats (seed 004 Eq. 35): ``[NH] r`` and ``[NH] (r' + w x r)``."""
+    c, s = math.cos(theta), math.sin(theta)
+    ux, uy = v_H[0] - omega * r_H[1], v_H[1] + omega * r_H[0]
+    return ([c * r_H[0] - s * r_H[1], s * r_H[0] + c * r_H[1], r_H[2]],
+            [c * ux - s * uy, s * ux + c * uy, v_H[2]])
 
 
 def inertial_to_hill(dR_N: np.ndarray, dV_N: np.ndarray, theta: float, omega: float) -> tuple[np.ndarray, np.ndarray]:
