@@ -37,6 +37,8 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import RectBivariateSpline
 
+from .. import library
+
 
 class FieldGridError(ValueError):
     """A field file that is not a complete axisymmetric grid, with the file and the reason."""
@@ -149,12 +151,20 @@ def parse_field_grid(text: str, source: str = "<text>", decay_length: float = 10
     return FieldGrid(xs, rs, *cols, decay_length=decay_length, source=source)
 
 
-def load_field_grid(path: str | Path, decay_length: float = 100.0) -> FieldGrid:
-    path = Path(path)
+def field_names() -> list[str]:
+    """The field files the package ships (``coulombfmu/data/fields/<name>.txt``)."""
+    return sorted(p.stem for p in library.data_dir("fields").glob("*.txt"))
+
+
+def load_field_grid(name_or_path: str | Path, decay_length: float = 100.0) -> FieldGrid:
+    """A shipped field by name, or the grid file at a path."""
+    lib = library.data_dir("fields") / f"{name_or_path}.txt"
+    path = lib if lib.is_file() else Path(name_or_path)
     try:
         text = path.read_text()
     except OSError as exc:
-        raise FieldGridError(f"{path}: cannot read the field file ({exc.strerror})") from None
+        raise FieldGridError(f"{path}: cannot read the field file ({exc.strerror}); the shipped fields are "
+                             f"{', '.join(field_names())}") from None
     return parse_field_grid(text, str(path), decay_length)
 
 

@@ -1,0 +1,79 @@
+"""The environment of a small airless main body (seed 002 §4.2-4.6): gravity, sunlight and the sheath field.
+
+Frame: the body-centred **RIC** frame of seed 002 §4.2.3: origin at the body's centre of mass,
+X away from the Sun, Y in-track in the heliocentric orbit plane, Z along the orbit's angular
+momentum. The Sun is along -X; the subsolar axis of the plasma data is the -X half-line.
+
+- **Point-mass gravity** (seed 002 Eq. 4.24-4.25): ``g = -mu r/r^3`` and
+  ``G_g = -mu/r^3 (I - 3 r r^T/r^2)``, the same tensor as the gravity gradient of
+  :func:`rigid_body.gravity_gradient_tensor` (one home).
+- **Heliocentric orbit**: Keplerian about the Sun, elements a, e and the mean anomaly at t = 0;
+  the distance ``d = a (1 - e^2)/(1 + e cos nu)`` (Kepler's equation, :mod:`kepler`), the solar flux
+  ``Theta_1AU (1 AU/d)^2`` and the frame's rate and acceleration nu', nu'' (seed 002 Eq. 4.12-4.14,
+  what a dynamics model in this rotating frame needs).
+- **Shadow**: a cylinder of the body's radius behind it (X > 0, sqrt(Y^2 + Z^2) < R): the Sun is
+  far enough for the penumbra to be negligible at the distances of seed 002.
+- **Sheath field**: the axisymmetric grid of :mod:`field_grid`, whose x is along the Sun direction
+  (x = -X, radius sqrt(Y^2 + Z^2)): with D = diag(-1, 1, 1), ``E_RIC = D E_grid``, ``G_RIC = D G D``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..constants import SOLAR_FLUX_1AU
+from . import kepler
+from .field_grid import FieldGrid
+from .rigid_body import gravity_gradient_tensor
+
+#: astronomical unit [m] (IAU 2012, exact)
+AU = 149_597_870_700.0
+#: the Sun's gravitational parameter [m^3/s^2] (IAU 2015 nominal)
+MU_SUN = 1.32712440018e20
+
+_D = np.diag([-1.0, 1.0, 1.0])
+
+
+def point_mass_gravity(r: np.ndarray, mu: float) -> tuple[np.ndarray, np.ndarray]:
+    """(g [m/s^2], G_g [1/s^2]) of a point mass mu [m^3/s^2] at r [m] from it (seed 002 Eq. 4.24-4.25)."""
+    r = np.asarray(r, dtype=float)
+    n = float(np.linalg.norm(r))
+    return -mu * r / n**3, gravity_gradient_tensor(r, mu)
+
+
+@dataclass(frozen=True)
+class HeliocentricOrbit:
+    """Keplerian orbit of the main body about the Sun: semi-major axis [m], eccentricity, mean anomaly at t = 0."""
+
+    a: float = AU
+    e: float = 0.0
+    M0: float = 0.0
+    mu_sun: float = MU_SUN
+
+    def state(self, t: float) -> tuple[float, float, float, float]:
+        """(nu, d [m], nu' [rad/s], nu'' [rad/s^2]) at t [s] (seed 002 Eq. A2.1-A2.3, 4.12-4.14)."""
+        n = math.sqrt(self.mu_sun / self.a**3)
+        nu = kepler.true_anomaly(self.M0 + n * t, self.e)
+        p = self.a * (1.0 - self.e**2)
+        c = 1.0 + self.e * math.cos(nu)
+        d = p / c
+        nu_dot = math.sqrt(self.mu_sun * p) / d**2
+        return nu, d, nu_dot, -2.0 * self.e * math.sin(nu) / c * nu_dot**2
+
+    def solar_flux(self, d: float, flux_1au: float = SOLAR_FLUX_1AU) -> float:
+        """Solar flux [W/m^2] at distance d [m] from the Sun, inverse square from its value at 1 AU."""
+        return flux_1au * (AU / d) ** 2
+
+
+def sunlit(r: np.ndarray, radius: float) -> bool:
+    """False in the body's cylindrical shadow: X > 0 and sqrt(Y^2 + Z^2) < radius (RIC)."""
+    return not (r[0] > 0.0 and math.hypot(r[1], r[2]) < radius)
+
+
+def sheath_field(grid: FieldGrid, r: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+    """(phi [V], E [V/m], G_e [V/m^2]) at r [m] in RIC from the axisymmetric grid (x toward the Sun)."""
+    phi, E, G = grid.evaluate(_D @ np.asarray(r, dtype=float))
+    return phi, _D @ E, _D @ G @ _D
