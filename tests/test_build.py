@@ -24,7 +24,7 @@ FMU_NAMES = [s.name for s in discover(ROOT)]
 
 
 #: the README's FMU catalogue: what `coulombfmu build` must produce
-CATALOGUE = {"AirlessBody", "Attitude", "ChargeController", "EGliderController", "ElectrostaticForce", "OrbitalPropagator",
+CATALOGUE = {"AirlessBody", "Attitude", "ChargeController", "EGliderController", "ElectrostaticForce", "FieldForce", "OrbitalPropagator",
              "PlasmaCharging", "PlasmaEnvironment"}
 
 

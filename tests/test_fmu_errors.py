@@ -19,6 +19,8 @@ FATAL, DISCARD, ERROR = 4, 2, 3
     ("Attitude", {"J[1,2]": 5.0}, "the inertia tensor is not symmetric"),
     ("Attitude", {"q0[1]": 0.0}, "q0 = [0.0, 0.0, 0.0, 0.0] is invalid"),
     ("EGliderController", {"inertia": 0.0}, "inertia = 0.0 kg.m2 is invalid: valid range is (0, inf)"),
+    ("FieldForce", {"geometry": "no_such_body"}, "geometry = 'no_such_body' is invalid"),
+    ("FieldForce", {"method": 3}, "method = 3 is invalid: valid range is {1, 2}"),
     ("AirlessBody", {"mu": 0.0}, "mu = 0.0 m3/s2 is invalid: valid range is (0, inf)"),
     ("AirlessBody", {"orbit_eccentricity": 1.0}, "orbit_eccentricity = 1.0 is invalid: valid range is [0, 0.99]"),
     ("AirlessBody", {"field_file": "no_such_field"}, "field_file = 'no_such_field' is invalid"),
@@ -42,6 +44,7 @@ def test_bad_parameters_fail_initialization_with_a_clear_message(load, name, par
     ("Attitude", {"L[3]": math.inf}),
     ("EGliderController", {"s[2]": math.nan}),
     ("AirlessBody", {"r[3]": math.nan}),
+    ("FieldForce", {"E[1]": math.nan}),
 ])
 def test_non_finite_input_discards_the_step_and_keeps_the_state(load, name, inputs):
     fmu = load(name, "nan")

@@ -31,6 +31,8 @@ pytestmark = pytest.mark.skipif(CC is None or not LIBPYTHON.is_file(),
 
 # Per FMU: start values that make the outputs non-trivial, the step size and the number of steps.
 CASES = {
+    "FieldForce": ({"E[1]": 0.003, "G_e[1,1]": 2e-5, "G_e[2,2]": -1e-5, "G_e[3,3]": -1e-5, "V": -2000.0,
+                    "q[1]": 0.9, "q[4]": 0.3}, 1.0, 3),
     "AirlessBody": ({"r[1]": -1300.0, "r[2]": 500.0, "orbit_eccentricity": 0.1}, 3600.0, 3),
     "OrbitalPropagator": ({"model": 2, "r0[1]": 100.0, "r0[2]": -40.0, "v0[2]": -0.02, "F[1]": 1e-3}, 10.0, 5),
     "Attitude": ({"omega0[1]": 0.01, "omega0[3]": 0.002, "J[1,1]": 100.0, "J[1,2]": 3.0, "J[2,1]": 3.0,

@@ -1,0 +1,88 @@
+"""FieldForce: force and torque on one extended charged body in an external electric field.
+
+Equations, frames and limits: README.md beside this file. The physics lives in
+``coulombfmu.physics.field_force`` (seed 002 Eq. 4.55-4.63), the charge distribution in
+``coulombfmu.physics.msm``; this file maps variables to them.
+"""
+
+import numpy as np
+
+from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, matrix, vector
+from coulombfmu.physics import airless_body as ab
+from coulombfmu.physics import field_force as ff
+from coulombfmu.physics import msm
+from coulombfmu.physics.afm import Measures
+from coulombfmu.physics.body_models import load_body_model
+from coulombfmu.physics.field_grid import FieldGridError, load_field_grid
+from coulombfmu.physics.rotations import dcm_from_quaternion
+
+VARIABLES = [
+    Variable("geometry", "parameter", "String", start="cylinder_3x1_vmsm3",
+             description="body model: a library name (as ElectrostaticForce's body[b].geometry) or a JSON file"),
+    Variable("method", "parameter", "Integer", start=1,
+             choices={1: "charge moments in the linear field (seed 002 Eq. 4.58, 4.61-4.62)",
+                      2: "part by part in the field model (seed 002 Eq. 4.59, 4.63)"},
+             description="force and torque method"),
+    Variable("field_file", "parameter", "String", start="yukawa_sheath_example",
+             description="method 2: the field model, as AirlessBody's field_file (the same file)"),
+    Variable("field_decay_length", "parameter", unit="m", start=300.0, min=0.0, exclusive=True,
+             description="method 2: e-folding length of the field outside the grid, as AirlessBody's"),
+    *vector("E", 3, "input", "method 1: electric field at the CM, in the field's frame W (AirlessBody's RIC)", "V/m"),
+    *matrix("G_e", 3, 3, "input", "method 1: field gradient dE_i/dr_j at the CM, in W", "V/m2",
+            start=[[0.0] * 3 for _ in range(3)]),
+    *vector("r", 3, "input", "method 2: position of the CM in W (AirlessBody's r)", "m", start=[-1500.0, 0.0, 0.0]),
+    *vector("q", 4, "input", "attitude quaternion W->B, scalar first", start=[1.0, 0.0, 0.0, 0.0]),
+    Variable("V", "input", unit="V", start=0.0, description="potential of the body relative to the ambient plasma"),
+    *vector("F", 3, "output", "electrostatic force, in W", "N"),
+    *vector("L", 3, "output", "electrostatic torque about the CM, in B", "N.m"),
+    Variable("Q", "output", unit="C", description="total charge of the body"),
+    *vector("S_q", 3, "output", "first moment of charge about the CM, in B", "C.m"),
+]
+
+
+class FieldForce(Fmi2Slave):
+    variables = VARIABLES
+    summary = ("Force and torque on one extended charged body in an external field: charge moments in the local "
+               "linear field or part by part in the field model, charges from the body's MSM at its potential.")
+    experiment = (0.0, 3600.0, 1.0)
+    direct_feedthrough = True
+
+    def initialize(self):
+        p = self.values
+        try:
+            body = load_body_model(p["geometry"])
+        except ValueError as exc:
+            self.fail(f"geometry = {p['geometry']!r} is invalid: {exc}")
+        self.positions = body.positions
+        # sphere charges at 1 V: the body alone in vacuum (its size << the Debye length, README)
+        self.unit_charges = msm.solve_charges(msm.elastance_matrix(body.positions, body.radii),
+                                              np.ones(len(body.radii)))
+        self.unit_moments = ff.charge_moments(body.positions, self.unit_charges)
+        self.grid = None
+        if p["method"] == 2:
+            try:
+                self.grid = load_field_grid(p["field_file"], p["field_decay_length"])
+            except FieldGridError as exc:
+                self.fail(f"field_file = {p['field_file']!r} is invalid: {exc}")
+
+    def evaluate(self):
+        p = self.values
+        q = self.vec("q", 4)
+        if not np.linalg.norm(q) > 0.0:
+            raise FmuError(f"q = {q.tolist()} is invalid: valid range is any non-zero quaternion")
+        C_BW = dcm_from_quaternion(q)
+        V = p["V"]
+        u = self.unit_moments
+        m = Measures(u.Q * V, u.q * V, u.QT * V)
+        if self.grid is None:
+            F, L = ff.moments_force_torque(m, self.vec("E", 3), self.mat("G_e", 3, 3), C_BW)
+        else:
+            field = lambda pts: np.array([ab.sheath_field(self.grid, x)[1] for x in pts])
+            F, L = ff.parts_force_torque(self.positions, self.unit_charges * V, self.vec("r", 3), C_BW, field)
+        self.set_vec("F", F)
+        self.set_vec("L", L)
+        p["Q"] = float(m.Q)
+        self.set_vec("S_q", m.q)
+
+    def step(self, t, h):
+        self.evaluate()
