@@ -1,12 +1,13 @@
 """FMU step costs as multiples of the pythonfmu/FMPy call floor, and the demo day, from one run.
 
-    .venv/bin/python tools/bench_floors.py [--day]
+    .venv/bin/python tools/bench_floors.py [--day] [--rss] [--rounds N]
 
 The floor is one setReal + doStep + getReal cycle of PlasmaEnvironment with a constant
 environment (no physics). Every representative case (issue 12's list) is timed the same way
-(median of 300 steps after 20 warm-up steps) and printed as a multiple of the floor measured in
-this run (it replaces the earlier bench_fmus.py, whose absolute microseconds said nothing
-about the pythonfmu/FMPy cost every FMU pays). ``--day`` also runs one simulated day of TwoCraftTether at 10 s steps recorded to MCAP
+(median of 300 steps, each instance warmed up by 20) between two floor measurements, and printed
+as a multiple of the floor around it: the floor drifts on this machine by up to 50 % within a
+minute, which a single floor for the whole run turned into ratios off by as much. Each case is
+measured in N rounds (default 3); the median ratio and its range are printed. ``--day`` also runs one simulated day of TwoCraftTether at 10 s steps recorded to MCAP
 and prints its wall time, floors per FMU step and the master's share (wall time outside FMU calls).
 ``--rss`` runs the demo for 1 and for 10 days in fresh processes and prints their peak resident
 memory (it must not grow with the length of a run).
@@ -48,47 +49,82 @@ CASES = [
     ("ChargeController", "law 3 (tether)", {"law": 3, **TETHER}, 10.0, {}),
     ("EGliderController", "2D PID", {"s[1]": 1.0, "s[2]": 2.0, "E[1]": 1.0, "E[2]": 0.1, "G[1,1]": -0.02,
                                      "G[1,2]": 0.01, "G[2,1]": 0.01, "G[2,2]": 0.01}, 1.0, {}),
+    ("AirlessBody", "point mass + grid field", {"r[1]": -1500.0, "r[2]": 200.0}, 1.0, {}),
+    ("FieldForce", "moments (method 1)", {"E[1]": 0.005, "G_e[1,1]": 2e-5, "V": -2000.0}, 1.0, {}),
+    ("FieldForce", "part by part (method 2)", {"method": 2, "V": -2000.0}, 1.0, {}),
 ]
 
 
-def median_step(path, start, h, inputs, n=300) -> float:
-    fmu = LoadedFmu(path, "bench")
-    fmu.initialize(start)
-    real_in = [v for v in fmu.md.modelVariables if v.causality == "input" and v.type == "Real"]
-    vrs = [v.valueReference for v in real_in]
-    vals = [float(inputs.get(v.name, start.get(v.name, v.start or 0.0))) for v in real_in]
-    outs = [v.valueReference for v in fmu.md.modelVariables if v.causality == "output" and v.type == "Real"]
-    samples = []
-    for k in range(n + 20):
-        t0 = time.perf_counter()
-        fmu.slave.setReal(vrs, vals)
-        fmu.slave.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
-        fmu.slave.getReal(outs)
-        samples.append(time.perf_counter() - t0)
-    fmu.close()
-    return statistics.median(samples[20:])
+class Stepper:
+    """One open FMU instance stepped with constant inputs; :meth:`median` times the next n cycles."""
+
+    def __init__(self, path, start, h, inputs):
+        self.fmu = LoadedFmu(path, "bench")
+        self.fmu.initialize(start)
+        md = self.fmu.md
+        real_in = [v for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
+        self.vrs = [v.valueReference for v in real_in]
+        self.vals = [float(inputs.get(v.name, start.get(v.name, v.start or 0.0))) for v in real_in]
+        self.outs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+        self.h, self.k = h, 0
+        self.median(20)                                   # warm-up
+
+    def median(self, n=300) -> float:
+        slave, samples = self.fmu.slave, []
+        for _ in range(n):
+            t0 = time.perf_counter()
+            slave.setReal(self.vrs, self.vals)
+            slave.doStep(currentCommunicationPoint=self.k * self.h, communicationStepSize=self.h)
+            slave.getReal(self.outs)
+            samples.append(time.perf_counter() - t0)
+            self.k += 1
+        return statistics.median(samples)
+
+
+def measure(paths, rounds: int) -> tuple[list[float], list[list[tuple[float, float]]]]:
+    """Per round, every case between two floor measurements (the floor drifts on this machine, by up to
+    50 % within a minute): returns the floors and, per case, (median step [s], floors) of every round."""
+    floor = Stepper(paths["PlasmaEnvironment"], {}, 10.0, {})
+    steppers = [Stepper(paths[name], start, h, inputs) for name, _, start, h, inputs in CASES[1:]]
+    floors, results = [], [[] for _ in steppers]
+    for _ in range(rounds):
+        for i, st in enumerate(steppers):
+            before, m, after = floor.median(), st.median(), floor.median()
+            results[i].append((m, m / (0.5 * (before + after))))
+            floors.append(0.5 * (before + after))
+    for st in steppers + [floor]:
+        st.fmu.close()
+    return floors, results
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--day", action="store_true", help="also time one simulated day of the demo")
     ap.add_argument("--rss", action="store_true", help="peak memory of 1-day and 10-day demo runs")
+    ap.add_argument("--rounds", type=int, default=3, help="rounds over all cases (default 3); the median is printed")
     args = ap.parse_args()
     paths = {p.stem: p for p in build_all(ROOT, log=lambda *_: None)}
-    floor = median_step(paths["PlasmaEnvironment"], {}, 10.0, {})
-    print(f"floor (PlasmaEnvironment, constant environment): {floor * 1e6:.1f} us per set + doStep + get")
-    print(f"{'FMU':<20} {'case':<30} {'median':>9} {'floors':>7}")
-    for name, label, start, h, inputs in CASES[1:]:
-        m = median_step(paths[name], start, h, inputs)
-        print(f"{name:<20} {label:<30} {m * 1e6:>7.1f}us {m / floor:>7.1f}")
+    floors, results = measure(paths, max(1, args.rounds))
+    floor = statistics.median(floors)
+    print(f"floor (PlasmaEnvironment, constant environment): {floor * 1e6:.1f} us per set + doStep + get "
+          f"(median of {len(floors)} measurements, {min(floors) * 1e6:.1f} to {max(floors) * 1e6:.1f} us)")
+    print(f"{'FMU':<20} {'case':<30} {'median':>9} {'floors':>7}  (range over {args.rounds} rounds)")
+    for (name, label, *_), res in zip(CASES[1:], results):
+        m, ratio = statistics.median(r[0] for r in res), statistics.median(r[1] for r in res)
+        lo, hi = min(r[1] for r in res), max(r[1] for r in res)
+        print(f"{name:<20} {label:<30} {m * 1e6:>7.1f}us {ratio:>7.1f}  ({lo:.1f} to {hi:.1f})")
     if args.day:
         ssp = {p.stem: p for p in build_systems(ROOT, log=lambda *_: None)}["TwoCraftTether"]
+        day_floor = Stepper(paths["PlasmaEnvironment"], {}, 10.0, {})
+        before = day_floor.median()
         with tempfile.TemporaryDirectory() as tmp:
             res = run_system(ssp, stop=86400.0, out=Path(tmp) / "day.mcap", progress=False)
+        f = 0.5 * (before + day_floor.median())
+        day_floor.fmu.close()
         fmu_steps = res.steps * 9
         print(f"TwoCraftTether, one day at 10 s recorded to MCAP: {res.wall_time:.2f} s wall, "
-              f"{res.wall_time / fmu_steps / floor:.1f} floors per FMU step, master and recorder "
-              f"{100 * (1 - res.fmu_time / res.wall_time):.0f} % of the wall time")
+              f"{res.wall_time / fmu_steps / f:.1f} floors per FMU step (floor {f * 1e6:.1f} us around it), "
+              f"master and recorder {100 * (1 - res.fmu_time / res.wall_time):.0f} % of the wall time")
     if args.rss:
         ssp = {p.stem: p for p in build_systems(ROOT, log=lambda *_: None)}["TwoCraftTether"]
         for days in (1, 10):
