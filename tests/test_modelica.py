@@ -297,6 +297,11 @@ COMPONENT_CASES = [
      vector("F", (1e-4, 2e-4, -1e-4)), 60.0, 60, ORBIT_OUT[:4], 1e-8, 1e-8, "rk-like"),
     ("op_inertial_srp", "OrbitalPropagator", {"model": 4, "M0": 0.3, "srp_area": math.pi, **X0},
      vector("F", (1e-4, 2e-4, -1e-4)), 60.0, 60, ORBIT_OUT, 1e-8, 1e-8, "rk-like"),
+    ("op_small_body_srp", "OrbitalPropagator", {"model": 5, "mu": 1.32712440018e20, "mean_motion": 1.6e-7,
+                                                "eccentricity": 0.1, "M0": 0.5, "mass": 10.0, "srp_area": 1.0,
+                                                **vector("r0", (-1500.0, 100.0, 50.0)),
+                                                **vector("v0", (0.0, 0.6, 0.05))},
+     vector("F", (1e-7, 0.0, 0.0)), 120.0, 60, ORBIT_OUT[:4], 1e-8, 1e-7, "rk-like"),   # atol: 1e-10 x the 1.5 km orbit
     ("att_tumble_gg", "Attitude", {**{f"J[{i},{j}]": v for (i, j), v in {(1, 1): 60.0, (2, 2): 50.0, (3, 3): 40.0,
                                    (1, 2): 1.0, (2, 1): 1.0, (1, 3): -2.0, (3, 1): -2.0}.items()},
                                    **vector("omega0", (0.01, -0.02, 0.03)), "gravity_gradient": True},

@@ -10,13 +10,13 @@ import math
 import numpy as np
 
 from coulombfmu.constants import MU_EARTH, N_GEO, R_GEO, SOLAR_FLUX_1AU
-from coulombfmu.fmi import Fmi2Slave, Variable, vector
+from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, vector
 from coulombfmu.physics import cw, relative_motion as rm
 from coulombfmu.physics.srp import SUN_DIRECTION_SEED004, srp_force
 
 
 MODELS = {1: "linear CW, exact", 2: "nonlinear, circular chief", 3: "nonlinear, eccentric chief",
-          4: "inertial two-body with SRP"}
+          4: "inertial two-body with SRP", 5: "near a small body on a heliocentric orbit, in its RIC frame, with SRP"}
 
 VARIABLES = [
     Variable("model", "parameter", "Integer", start=1, choices=MODELS,
@@ -28,13 +28,17 @@ VARIABLES = [
     Variable("mu", "parameter", unit="m3/s2", start=MU_EARTH, min=0.0, exclusive=True,
              description="gravitational parameter of the central body (models 2-4)"),
     Variable("eccentricity", "parameter", start=0.0, min=0.0, max=0.99,
-             description="eccentricity of the chief orbit (model 3; models 1, 2, 4 need 0)"),
+             description="eccentricity of the chief orbit (models 3, 5; models 1, 2, 4 need 0)"),
     Variable("M0", "parameter", unit="rad", start=0.0,
              description="mean anomaly of the chief at t = 0, measured from the N x axis (periapsis)"),
     *vector("r0", 3, "parameter", "initial position relative to the reference orbit, in H", "m"),
     *vector("v0", 3, "parameter", "initial velocity relative to the rotating H frame, in H", "m/s"),
+    Variable("body_mu", "parameter", unit="m3/s2", start=6.6743e-11 * 2000.0 * 4.0 / 3.0 * math.pi * 1e9, min=0.0,
+             description="model 5: gravitational parameter of the small body (the chief; default 1 km, 2000 kg/m3)"),
+    Variable("body_radius", "parameter", unit="m", start=1000.0, min=0.0, exclusive=True,
+             description="model 5: radius of the small body (its shadow; positions inside it are refused)"),
     Variable("srp_area", "parameter", unit="m2", start=0.0, min=0.0,
-             description="cannonball SRP cross-section area, 0 disables SRP (model 4 only)"),
+             description="cannonball SRP cross-section area, 0 disables SRP (models 4, 5)"),
     Variable("srp_reflectivity", "parameter", start=1.3, min=0.0, max=2.0,
              description="SRP coefficient of reflectivity C_R (seed 004 Eq. 36 uses 1.3)"),
     Variable("solar_flux", "parameter", unit="W/m2", start=SOLAR_FLUX_1AU, min=0.0,
@@ -66,19 +70,27 @@ class OrbitalPropagator(Fmi2Slave):
         self.n = p["mean_motion"]
         self.chief = rm.ChiefOrbit(mu=p["mu"], mean_motion=self.n, eccentricity=p["eccentricity"], M0=p["M0"])
         self.radius = self.chief.semi_major_axis
-        if self.model != 3 and p["eccentricity"] != 0.0:
+        if self.model not in (3, 5) and p["eccentricity"] != 0.0:
             self.fail(f"eccentricity = {p['eccentricity']!r} is invalid for model {self.model}: "
-                      "valid range is [0, 0] (only model 3 has an eccentric chief)")
-        self.srp_accel_N = np.zeros(3)
-        if p["srp_area"] > 0.0:
+                      "valid range is [0, 0] (only models 3 and 5 have an eccentric chief)")
+        self.srp_accel_N, self.srp_1au = np.zeros(3), 0.0
+        if p["srp_area"] > 0.0 and self.model == 5:
+            # SRP away from the Sun (+x of the body's RIC frame) at 1 AU, scaled by (1 AU/d)^2 in the ODE
+            self.srp_1au = float(srp_force(p["srp_area"], p["srp_reflectivity"], np.array([-1.0, 0.0, 0.0]),
+                                           SOLAR_FLUX_1AU)[0]) / self.mass
+        elif p["srp_area"] > 0.0:
             if self.model != 4:
-                self.warn(f"srp_area = {p['srp_area']} m2 is ignored: SRP is applied by model 4 only")
+                self.warn(f"srp_area = {p['srp_area']} m2 is ignored: SRP is applied by models 4 and 5 only")
             else:
                 sun = self.vec("sun_dir", 3)
                 if not np.linalg.norm(sun) > 0.0:
                     self.fail("sun_dir = [0, 0, 0] is invalid: valid range is any non-zero vector")
                 self.srp_accel_N = srp_force(p["srp_area"], p["srp_reflectivity"], sun, p["solar_flux"]) / self.mass
         r0, v0 = self.vec("r0", 3), self.vec("v0", 3)
+        self.body_mu, self.body_radius = p["body_mu"], p["body_radius"]
+        if self.model == 5 and not np.linalg.norm(r0) > self.body_radius:
+            self.fail(f"r0 = {r0.tolist()} m is inside the body (radius = {self.body_radius:g} m): "
+                      "valid range is |r0| > body_radius")
         scale = max(float(np.linalg.norm(r0)), 1.0)
         tol = p["tolerance"]
         self.rtol = tol
@@ -98,6 +110,14 @@ class OrbitalPropagator(Fmi2Slave):
         elif self.model == 2:
             self.state = np.array(self.integrate(rm.rotating_frame_rhs_list, t, h, self.state.tolist(),
                                                  (self.chief, a_H.tolist()), self.rtol, self.atol, floats=True))
+        elif self.model == 5:
+            X = self.integrate(rm.body_centred_rhs_list, t, h, self.state.tolist() + [self.theta],
+                               (self.chief, a_H.tolist(), self.body_mu, self.body_radius, self.srp_1au),
+                               self.rtol, self.atol_anomaly, floats=True)
+            if not math.dist(X[0:3], (0.0, 0.0, 0.0)) > self.body_radius:
+                raise FmuError(f"r = {X[0:3]} m at t = {t + h:.9g} s is inside the body (radius = "
+                               f"{self.body_radius:g} m): the craft hit its surface")
+            self.state = np.array(X[0:6])
         elif self.model == 3:
             # the chief's true anomaly rides along as a state, started from the exact (Kepler) value
             # that the last output used: one Kepler solve per step instead of one per evaluation

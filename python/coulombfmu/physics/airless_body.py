@@ -37,11 +37,17 @@ MU_SUN = 1.32712440018e20
 _D = np.diag([-1.0, 1.0, 1.0])
 
 
+def point_mass_gravity_list(r, mu: float) -> list[float]:
+    """g = -mu r/r^3 [m/s^2] of a point mass mu [m^3/s^2] at r [m] from it (seed 002 Eq. 4.24), on floats."""
+    n2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2]
+    k = -mu / (n2 * math.sqrt(n2))
+    return [k * r[0], k * r[1], k * r[2]]
+
+
 def point_mass_gravity(r: np.ndarray, mu: float) -> tuple[np.ndarray, np.ndarray]:
     """(g [m/s^2], G_g [1/s^2]) of a point mass mu [m^3/s^2] at r [m] from it (seed 002 Eq. 4.24-4.25)."""
     r = np.asarray(r, dtype=float)
-    n = float(np.linalg.norm(r))
-    return -mu * r / n**3, gravity_gradient_tensor(r, mu)
+    return np.array(point_mass_gravity_list(r.tolist(), mu)), gravity_gradient_tensor(r, mu)
 
 
 @dataclass(frozen=True)
