@@ -144,3 +144,22 @@ def test_user_body_model_file_with_a_bad_radius(load, tmp_path):
     with pytest.raises(FMICallException):
         fmu.initialize({"body[1].geometry": str(f)})
     assert "radius = 0.0 m is invalid: valid range is (0, inf)" in fmu.messages()
+
+
+def test_two_point_charges_check_quaternions_and_separation_like_the_general_path(load):
+    # the two-body point-charge path runs on floats; it must refuse what the general path refuses,
+    # with the same messages (a zero quaternion, bodies inside each other's bounding spheres)
+    fmu = load("ElectrostaticForce", "two")
+    fmu.initialize({"body[2].r[1]": 15.0, "body[1].V": 1e4, "body[2].V": -1e4})
+    fmu.step(0.0, 1.0)
+    F = fmu.get(["body[2].F[1]"])[0]
+    assert F < 0                                               # opposite charges attract
+    fmu.set({f"body[2].q[{i}]": 0.0 for i in (1, 2, 3, 4)})
+    with pytest.raises(FMICallException):
+        fmu.step(1.0, 1.0)
+    assert "body[2].q = [0.0, 0.0, 0.0, 0.0] is invalid: valid range is any non-zero quaternion" in fmu.messages()
+    fmu.set({"body[2].q[1]": 1.0, "body[2].r[1]": 1.5})
+    with pytest.raises(FMICallException):
+        fmu.step(1.0, 1.0)
+    assert "bodies 1 and 2 are 1.5 m apart, which is not more than the sum of their bounding radii (2 m)" in fmu.messages()
+    assert fmu.get(["body[2].F[1]"])[0] == F                   # the last valid outputs are kept

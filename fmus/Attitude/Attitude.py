@@ -79,14 +79,16 @@ class Attitude(Fmi2Slave):
         return rb.attitude_rhs_list(y, self._J, self._J_inv, torque)
 
     def step(self, t, h):
-        L_B = self.vec("L", 3)
-        R_N = self.vec("R_N", 3)
-        if self.gravity_gradient and not np.linalg.norm(R_N) > 0.0:
+        v = self.values
+        L_B = [v["L[1]"], v["L[2]"], v["L[3]"]]
+        R_N = [v["R_N[1]"], v["R_N[2]"], v["R_N[3]"]]
+        if self.gravity_gradient and not any(R_N):
             self.fail("R_N = [0, 0, 0] m is invalid with gravity_gradient: valid range is any non-zero vector")
-        if not self.gravity_gradient and not L_B.any() and not self.state[4:7].any():
-            self._publish()    # at rest with no torque: q' = 0 and omega' = 0 exactly (seed 002 Eq. 4.22-4.23)
+        if not self.gravity_gradient and not any(L_B) and not self.state[4:7].any():
+            # at rest with no torque: q' = 0 and omega' = 0 exactly (seed 002 Eq. 4.22-4.23), and the
+            # outputs, functions of the state alone, stand as published
             return
-        x = np.array(self.integrate(self._rhs, t, h, self.state.tolist(), (L_B.tolist(), R_N.tolist()),
+        x = np.array(self.integrate(self._rhs, t, h, self.state.tolist(), (L_B, R_N),
                                     self.rtol, self.atol, floats=True))
         drift = abs(float(np.linalg.norm(x[0:4])) - 1.0)
         if drift > QUATERNION_NORM_DRIFT_LIMIT:

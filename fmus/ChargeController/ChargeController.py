@@ -6,6 +6,8 @@ Laws, sources and limits: README.md beside this file. The laws live in
 The seed 002 E-Glider controller is its own FMU (EGliderController).
 """
 
+import math
+
 import numpy as np
 
 from coulombfmu.constants import N_GEO
@@ -71,6 +73,8 @@ class ChargeController(Fmi2Slave):
         if self.law == 2:
             self.orbit = self._periodic_orbit(p)
         self.time = 0.0
+        self._r_names = [[f"body[{b}].r[{i}]" for i in (1, 2, 3)] for b in (1, 2)]
+        self._v_names = [[f"body[{b}].v[{i}]" for i in (1, 2, 3)] for b in (1, 2)]
 
     def _periodic_orbit(self, p):
         sysm = TwoCraft(*self.masses, p["pp_lambda_D"], p["mean_motion"], R_sc=self.radii[0])
@@ -84,8 +88,9 @@ class ChargeController(Fmi2Slave):
 
     def _two_craft_command(self):
         p = self.values
-        r1, r2 = self.vec("body[1].r", 3), self.vec("body[2].r", 3)
-        if not np.linalg.norm(r2 - r1) > 0:
+        r1, r2 = [p[n] for n in self._r_names[0]], [p[n] for n in self._r_names[1]]
+        self._separation = math.dist(r1, r2)
+        if not self._separation > 0:
             raise FmuError("body[1].r and body[2].r coincide: the separation is zero (valid range: > 0)")
         if self.law == 2:
             schedule = "separation" if p["pp_schedule"] == 1 else "time"
@@ -93,8 +98,9 @@ class ChargeController(Fmi2Slave):
         if not p["lambda_D"] > 0:
             raise FmuError(f"lambda_D = {p['lambda_D']!r} m is invalid: valid range is (0, inf)")
         gains = cc.TetherGains(p["L_ref"], p["Kp"], p["Kd"])
-        return cc.tether_potentials(r1, self.vec("body[1].v", 3), r2, self.vec("body[2].v", 3), *self.masses,
-                                    *self.radii, p["mean_motion"], p["lambda_D"], gains, p["V_max"])
+        v1, v2 = [p[n] for n in self._v_names[0]], [p[n] for n in self._v_names[1]]
+        return cc.tether_potentials(r1, v1, r2, v2, *self.masses, *self.radii, p["mean_motion"], p["lambda_D"],
+                                    gains, p["V_max"])
 
     def evaluate(self):
         V = np.zeros(MAX_CRAFT)
@@ -103,7 +109,7 @@ class ChargeController(Fmi2Slave):
             V = self.vec("V_const", MAX_CRAFT)
         else:
             V[0], V[1], Q12, sat = self._two_craft_command()
-            self.values["separation"] = float(np.linalg.norm(self.vec("body[2].r", 3) - self.vec("body[1].r", 3)))
+            self.values["separation"] = self._separation
         self.set_vec("V_cmd", V)
         self.values["Q12"] = float(Q12)
         self.values["saturated"] = bool(sat)

@@ -5,6 +5,8 @@ Equations, frames and limits: README.md beside this file. The physics lives in
 only maps variables to.
 """
 
+import math
+
 import numpy as np
 
 from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, vector
@@ -95,6 +97,15 @@ class ElectrostaticForce(Fmi2Slave):
             self.model = AfmModel(models, p["afm_order"])
         self.shielding = bool(p["debye_shielding"]) and kind != 3
         self.bodies = models
+        self._two_points = isinstance(self.model, PointChargeModel) and self.n == 2 and not self.model.mutual
+        if self._two_points:   # variable names of the float path, and the outputs it never changes
+            vec = lambda name, k: [f"{name}[{i}]" for i in range(1, k + 1)]
+            self._two_names = (vec("body[1].r", 3), vec("body[2].r", 3), vec("body[1].q", 4), vec("body[2].q", 4),
+                               vec("body[1].F", 3), vec("body[2].F", 3))
+            self._two_limit = models[0].bounding_radius + models[1].bounding_radius
+            for b in (1, 2):
+                self.set_vec(f"body[{b}].L", (0.0, 0.0, 0.0))
+                self.set_vec(f"body[{b}].dipole", (0.0, 0.0, 0.0))
 
     def _dcms(self) -> list | None:
         """[BW] of every body, checking the quaternions; None for point charges, which have no attitude."""
@@ -109,10 +120,34 @@ class ElectrostaticForce(Fmi2Slave):
             return [dcm_from_quaternion(q) @ frame for q in quats]   # [BW] = [BN][NW]
         return [dcm_from_quaternion(q) for q in quats]              # W = N
 
+    def _evaluate_two_points(self, debye: float) -> None:
+        """Two point charges on plain floats (the two-craft hot path): the same checks and equations
+        as :meth:`evaluate`'s general path (PointChargeModel.two_on_floats)."""
+        v, names = self.values, self._two_names
+        r1, r2 = [v[n] for n in names[0]], [v[n] for n in names[1]]
+        for b, qn in ((1, names[2]), (2, names[3])):
+            q = [v[n] for n in qn]
+            if not q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 0.0:
+                raise FmuError(f"body[{b}].q = {q} is invalid: valid range is any non-zero quaternion")
+        d = math.dist(r1, r2)
+        if not d > self._two_limit:
+            raise FmuError(f"bodies 1 and 2 are {d:.6g} m apart, which is not more than the sum of their bounding "
+                           f"radii ({self._two_limit:.6g} m): the point-charge and AFM models expand each body's "
+                           "charge about its centre, valid only outside its bounding sphere (use model 2, MSM)")
+        F2, q1, q2 = self.model.two_on_floats(r1, r2, v["body[1].V"], v["body[2].V"], debye)
+        for i, n in enumerate(self._two_names[4]):
+            v[n] = -F2[i]
+        for i, n in enumerate(self._two_names[5]):
+            v[n] = F2[i]
+        v["body[1].Q"], v["body[2].Q"] = q1, q2
+
     def evaluate(self):
         lam = self.values["lambda_D"]
         if not lam > 0.0:
             raise FmuError(f"lambda_D = {lam!r} m is invalid: valid range is (0, inf)")
+        if self._two_points:
+            self._evaluate_two_points(lam if self.shielding else math.inf)
+            return
         positions = np.array([self.vec(f"body[{b}].r", 3) for b in range(1, self.n + 1)])
         V = np.array([self.values[f"body[{b}].V"] for b in range(1, self.n + 1)])
         dcms = self._dcms()

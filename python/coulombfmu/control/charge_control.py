@@ -76,9 +76,10 @@ def tether_charge_product(L: float, L_dot: float, m1: float, m2: float, omega: f
 
 
 def tether_potentials(r1, v1, r2, v2, m1, m2, radius1, radius2, omega, debye, g: TetherGains, V_max):
-    d = np.asarray(r2, float) - np.asarray(r1, float)
-    L = float(np.linalg.norm(d))
-    L_dot = float(d @ (np.asarray(v2, float) - np.asarray(v1, float))) / L
+    """Law 3: (V1, V2, Q12, saturated) from the measured states (sequences of 3 floats, in H)."""
+    d = [r2[0] - r1[0], r2[1] - r1[1], r2[2] - r1[2]]
+    L = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+    L_dot = (d[0] * (v2[0] - v1[0]) + d[1] * (v2[1] - v1[1]) + d[2] * (v2[2] - v1[2])) / L
     Q12 = tether_charge_product(L, L_dot, m1, m2, omega, debye, g)
     V1, V2, sat = split_charge_product(Q12, radius1, radius2, V_max)
     return V1, V2, Q12, sat

@@ -19,6 +19,8 @@ keep full relative precision at short steps.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 
@@ -68,11 +70,21 @@ def forced_response(n: float, t: float) -> np.ndarray:
     ])
 
 
+@functools.lru_cache(maxsize=32)
+def step_matrices(n: float, t: float) -> tuple[np.ndarray, np.ndarray]:
+    """(Phi(t), Gamma(t)), read-only and cached: a co-simulation steps with one t, so they are built once."""
+    Phi, Gamma = stm(n, t), forced_response(n, t)
+    Phi.setflags(write=False)
+    Gamma.setflags(write=False)
+    return Phi, Gamma
+
+
 def propagate(X0: np.ndarray, n: float, t: float, accel_H: np.ndarray | None = None) -> np.ndarray:
     """CW state after time t from X0, with an acceleration held constant in H."""
-    X = stm(n, t) @ np.asarray(X0, dtype=float)
+    Phi, Gamma = step_matrices(float(n), float(t))
+    X = Phi @ np.asarray(X0, dtype=float)
     if accel_H is not None:
-        X = X + forced_response(n, t) @ np.asarray(accel_H, dtype=float)
+        X = X + Gamma @ np.asarray(accel_H, dtype=float)
     return X
 
 

@@ -92,6 +92,7 @@ class PointChargeModel:
         self.law = law
         self.mutual = mutual_capacitance
         self.C_S = np.array([afm.susceptibilities(m.positions, m.radii).C_S for m in models])
+        self._C_S_floats = self.C_S.tolist()
 
     def charges(self, positions: np.ndarray, V: np.ndarray, debye_length: float) -> np.ndarray:
         if not self.mutual:
@@ -111,17 +112,22 @@ class PointChargeModel:
         return Interaction(F, np.zeros((n, 3)), Q, np.zeros((n, 3)))
 
     def _evaluate_two(self, positions, V, debye_length) -> Interaction:
-        """The N = 2 case on plain floats (two-craft systems' hot path): the same equations,
-        q = C_S V and :func:`electrostatics.pair_force_weight`."""
-        (x1, y1, z1), (x2, y2, z2) = positions[0].tolist(), positions[1].tolist()
-        q1, q2 = float(self.C_S[0]) * float(V[0]), float(self.C_S[1]) * float(V[1])
-        rx, ry, rz = x2 - x1, y2 - y1, z2 - z1
+        """The N = 2 case (two-craft systems' hot path), through :meth:`two_on_floats`."""
+        F2, q1, q2 = self.two_on_floats(positions[0].tolist(), positions[1].tolist(), float(V[0]), float(V[1]),
+                                        float(debye_length))
+        F = np.array([[-F2[0], -F2[1], -F2[2]], F2])
+        return Interaction(F, np.zeros((2, 3)), np.array([q1, q2]), np.zeros((2, 3)))
+
+    def two_on_floats(self, r1, r2, V1: float, V2: float, debye_length: float) -> tuple[list, float, float]:
+        """(force on body 2 [N], q1, q2 [C]) of two bodies on plain floats: q = C_S V and
+        :func:`electrostatics.pair_force_weight` (the force on body 1 is its negative)."""
+        q1, q2 = self._C_S_floats[0] * V1, self._C_S_floats[1] * V2
+        rx, ry, rz = r2[0] - r1[0], r2[1] - r1[1], r2[2] - r1[2]
         d = math.sqrt(rx * rx + ry * ry + rz * rz)
         if not d > 0.0:
             raise ValueError("two point charges at the same position: the force is singular")
-        w = es.pair_force_weight(q1, q2, d, float(debye_length), self.law)
-        F = np.array([[-w * rx, -w * ry, -w * rz], [w * rx, w * ry, w * rz]])
-        return Interaction(F, np.zeros((2, 3)), np.array([q1, q2]), np.zeros((2, 3)))
+        w = es.pair_force_weight(q1, q2, d, debye_length, self.law)
+        return [w * rx, w * ry, w * rz], q1, q2
 
 
 class MsmModel:
