@@ -34,7 +34,7 @@ import numpy as np
 from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
 from mcap.writer import CompressionType, Writer
 
-from ..physics.rotations import dcm_from_quaternion_list, quaternion_from_dcm
+from ..physics.rotations import quaternion_multiply_list
 
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
@@ -167,14 +167,14 @@ class Pose:
         if self.attitude is None:
             return 1.0, 0.0, 0.0, 0.0
         comp, names = self.attitude
-        B = dcm_from_quaternion_list([values[comp][n] for n in names])
+        q_BN = [float(values[comp][n]) for n in names]
+        norm = math.sqrt(sum(x * x for x in q_BN))
         th = values[self.angle[0]][self.angle[1]] if self.angle else 0.0
-        c, s = math.cos(th), math.sin(th)
         # FrameTransform.rotation is the active rotation taking body components to H ones, [HB]; the
-        # quaternion whose (passive) DCM is [HB]^T = [BH] = [BN][NH] is exactly that rotation
-        # ([NH] = R3(-theta): columns (c, s, 0), (-s, c, 0), (0, 0, 1))
-        BH = [[row[0] * c + row[1] * s, -row[0] * s + row[1] * c, row[2]] for row in B]
-        return tuple(float(x) for x in quaternion_from_dcm(np.array(BH)))
+        # quaternion whose (passive) DCM is [HB]^T = [BH] = [BN][NH] is exactly that rotation:
+        # q_BH = q_BN (x) q_NH with [NH] = R3(-theta), q_NH = (cos theta/2, 0, 0, -sin theta/2)
+        q = quaternion_multiply_list([x / norm for x in q_BN], [math.cos(0.5 * th), 0.0, 0.0, -math.sin(0.5 * th)])
+        return tuple(q) if q[0] >= 0.0 else tuple(-x for x in q)
 
 
 class McapRecorder:

@@ -73,14 +73,19 @@ def quaternion_rate(q: np.ndarray, omega_B: np.ndarray) -> np.ndarray:
     return np.array(quaternion_rate_list(np.asarray(q, float).tolist(), np.asarray(omega_B, float).tolist()))
 
 
-def quaternion_multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Composition of rotations: with q = q_BN and p = q_CB, returns q_CN, so that
+def quaternion_multiply_list(p, q) -> list[float]:
+    """Composition of rotations on plain floats: with q = q_BN and p = q_CB, returns q_CN, so that
     ``[CN] = [CB][BN]`` (Schaub & Junkins Eq. 3.105)."""
     p0, p1, p2, p3 = p
     q0, q1, q2, q3 = q
-    return np.array([
+    return [
         p0*q0 - p1*q1 - p2*q2 - p3*q3,
         p1*q0 + p0*q1 + p3*q2 - p2*q3,
         p2*q0 - p3*q1 + p0*q2 + p1*q3,
         p3*q0 + p2*q1 - p1*q2 + p0*q3,
-    ])
+    ]
+
+
+def quaternion_multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """:func:`quaternion_multiply_list` as an array."""
+    return np.array(quaternion_multiply_list([float(x) for x in p], [float(x) for x in q]))
