@@ -104,6 +104,8 @@ def charging_rhs(V: float, env: Environment, col: Collector, C: float, em: Emitt
 EXPONENTIAL_PATH_SAMPLES = 24
 #: a path shorter than this [V] is checked at its ends and middle only
 SHORT_PATH_V = 100.0
+#: the fractions of the path checked, end first (np.linspace(1, 0, n) per call cost more than the check)
+_PATH_POINTS = {n: tuple(float(x) for x in np.linspace(1.0, 0.0, n)) for n in (1, 3, EXPONENTIAL_PATH_SAMPLES)}
 
 
 def _exponential_step(V0: float, h: float, env, col, C, em, V_cmd, sunlit, debye) -> tuple[float, float] | None:
@@ -121,7 +123,7 @@ def _exponential_step(V0: float, h: float, env, col, C, em, V_cmd, sunlit, debye
     span = abs(V_end - V0)
     samples = 1 if span <= 1e-12 * max(1.0, abs(V0)) else (3 if span <= SHORT_PATH_V else EXPONENTIAL_PATH_SAMPLES)
     I_end = None
-    for s in np.linspace(1.0, 0.0, samples):           # the end first: its plasma current is returned
+    for s in _PATH_POINTS[samples]:                     # the end first: its plasma current is returned
         V = V_end if s == 1.0 else V0 + s * (V_end - V0)
         Ip = plasma_current(V, env, col, sunlit, debye)
         wanted = -Ip + C * (V_cmd - V) / em.response_time
