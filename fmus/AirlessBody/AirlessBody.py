@@ -68,6 +68,7 @@ class AirlessBody(Fmi2Slave):
             except FieldGridError as exc:
                 self.fail(f"field_file = {name!r} is invalid: {exc}")
         self.time = 0.0
+        self.set_vec("sun_dir", (-1.0, 0.0, 0.0))    # the Sun is along -X of RIC by the frame's definition
 
     def evaluate(self):
         p = self.values
@@ -85,7 +86,6 @@ class AirlessBody(Fmi2Slave):
         self.set_mat("G_e", Ge)
         p["phi"] = float(phi)
         p["sunlit"] = 1.0 if ab.sunlit(r, p["radius"]) else 0.0
-        self.set_vec("sun_dir", (-1.0, 0.0, 0.0))
         p["solar_flux"] = self.orbit.solar_flux(d)
         p["sun_distance"], p["frame_rate"], p["frame_acceleration"] = d, nu_dot, nu_ddot
 

@@ -11,7 +11,7 @@ import numpy as np
 
 from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, vector
 from coulombfmu.physics.body_models import load_body_model
-from coulombfmu.physics.interaction import (AfmModel, GeometryError, MsmModel, PointChargeModel,
+from coulombfmu.physics.interaction import (AfmModel, GeometryError, MsmModel, PointChargeModel, separation_message,
                                             check_separation, check_sphere_overlap)
 from coulombfmu.physics.relative_motion import hill_dcm_NH
 from coulombfmu.physics.rotations import dcm_from_quaternion
@@ -68,6 +68,14 @@ VARIABLES = [
 
 SOLVERS = {1: (True, "direct"), 2: (True, "block"), 3: (False, "direct")}
 
+#: why the point-charge and AFM models refuse overlapping bodies
+EXPANSION_LIMIT = ("the point-charge and AFM models expand each body's charge about its centre, valid only "
+                   "outside its bounding sphere (use model 2, MSM)")
+
+
+def zero_quaternion(b: int, q: list) -> FmuError:
+    return FmuError(f"body[{b}].q = {q} is invalid: valid range is any non-zero quaternion")
+
 
 class ElectrostaticForce(Fmi2Slave):
     variables = VARIABLES
@@ -112,7 +120,7 @@ class ElectrostaticForce(Fmi2Slave):
         quats = [self.vec(f"body[{b}].q", 4) for b in range(1, self.n + 1)]
         for b, q in enumerate(quats, start=1):
             if not np.linalg.norm(q) > 0.0:
-                raise FmuError(f"body[{b}].q = {q.tolist()} is invalid: valid range is any non-zero quaternion")
+                raise zero_quaternion(b, q.tolist())
         if isinstance(self.model, PointChargeModel):
             return None
         if self.values["attitude_frame"] == 2:
@@ -128,12 +136,10 @@ class ElectrostaticForce(Fmi2Slave):
         for b, qn in ((1, names[2]), (2, names[3])):
             q = [v[n] for n in qn]
             if not q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 0.0:
-                raise FmuError(f"body[{b}].q = {q} is invalid: valid range is any non-zero quaternion")
+                raise zero_quaternion(b, q)
         d = math.dist(r1, r2)
         if not d > self._two_limit:
-            raise FmuError(f"bodies 1 and 2 are {d:.6g} m apart, which is not more than the sum of their bounding "
-                           f"radii ({self._two_limit:.6g} m): the point-charge and AFM models expand each body's "
-                           "charge about its centre, valid only outside its bounding sphere (use model 2, MSM)")
+            raise FmuError(separation_message(1, 2, d, self._two_limit, EXPANSION_LIMIT))
         F2, q1, q2 = self.model.two_on_floats(r1, r2, v["body[1].V"], v["body[2].V"], debye)
         for i, n in enumerate(self._two_names[4]):
             v[n] = -F2[i]
@@ -155,8 +161,7 @@ class ElectrostaticForce(Fmi2Slave):
             if isinstance(self.model, MsmModel):
                 check_sphere_overlap(self.bodies, positions, dcms)
             else:
-                check_separation(self.bodies, positions, "the point-charge and AFM models expand each body's "
-                                 "charge about its centre, valid only outside its bounding sphere (use model 2, MSM)")
+                check_separation(self.bodies, positions, EXPANSION_LIMIT)
         except GeometryError as exc:
             raise FmuError(str(exc)) from None
         debye = lam if self.shielding else np.inf

@@ -54,9 +54,13 @@ def check_separation(models: list[BodyModel], positions: np.ndarray, reason: str
             d = float(np.linalg.norm(positions[j] - positions[i]))
             limit = models[i].bounding_radius + models[j].bounding_radius
             if not d > limit:
-                raise GeometryError(f"bodies {i + 1} and {j + 1} are {d:.6g} m apart, which is not more than "
-                                    f"the sum of their bounding radii ({limit:.6g} m)" + (f": {reason}" if reason
-                                                                                         else ": they overlap"))
+                raise GeometryError(separation_message(i + 1, j + 1, d, limit, reason))
+
+
+def separation_message(a: int, b: int, d: float, limit: float, reason: str = "") -> str:
+    """Why bodies a and b (1-based) at distance d [m] within their bounding radii' sum `limit` are refused."""
+    return (f"bodies {a} and {b} are {d:.6g} m apart, which is not more than the sum of their bounding radii "
+            f"({limit:.6g} m)" + (f": {reason}" if reason else ": they overlap"))
 
 
 def _check_two_spheres(models, positions, dcms_BW) -> None:
