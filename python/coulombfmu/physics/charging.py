@@ -104,7 +104,8 @@ def charging_rhs(V: float, env: Environment, col: Collector, C: float, em: Emitt
 EXPONENTIAL_PATH_SAMPLES = 24
 #: a path shorter than this [V] is checked at its ends and middle only
 SHORT_PATH_V = 100.0
-#: the fractions of the path checked, end first (np.linspace(1, 0, n) per call cost more than the check)
+#: the fractions of the path checked, end first, as Python floats: with np.linspace per call the sampled
+#: potentials became numpy scalars and every plasma-current evaluation numpy scalar arithmetic (3x slower)
 _PATH_POINTS = {n: tuple(float(x) for x in np.linspace(1.0, 0.0, n)) for n in (1, 3, EXPONENTIAL_PATH_SAMPLES)}
 
 
