@@ -112,3 +112,9 @@ def test_malformed_field_files_are_refused_with_the_reason(text, message):
 def test_a_missing_file_names_the_path(tmp_path):
     with pytest.raises(fg.FieldGridError, match="cannot read the field file"):
         fg.load_field_grid(tmp_path / "none.txt")
+
+
+def test_the_field_alone_is_the_field_of_the_full_evaluation():
+    g = grid(100.0, decay=150.0)
+    for p in POINTS[:5] + [np.array([300.0, 0.0, 0.0]), np.array([300.0, 1200.0, -50.0]), np.array([-2e3, 10.0, 0.0])]:
+        assert g.field(p) == pytest.approx(g.evaluate(p)[1], rel=1e-14, abs=1e-300)

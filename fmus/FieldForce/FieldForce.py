@@ -77,7 +77,7 @@ class FieldForce(Fmi2Slave):
         if self.grid is None:
             F, L = ff.moments_force_torque(m, self.vec("E", 3), self.mat("G_e", 3, 3), C_BW)
         else:
-            field = lambda pts: np.array([ab.sheath_field(self.grid, x)[1] for x in pts])
+            field = lambda pts: np.array([ab.sheath_E(self.grid, x) for x in pts])
             F, L = ff.parts_force_torque(self.positions, self.unit_charges * V, self.vec("r", 3), C_BW, field)
         self.set_vec("F", F)
         self.set_vec("L", L)

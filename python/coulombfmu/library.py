@@ -11,8 +11,14 @@ def data_dir(kind: str) -> Path:
     return Path(str(resources.files(__package__).joinpath("data", kind)))
 
 
-def names(kind: str) -> list[str]:
-    return sorted(p.stem for p in data_dir(kind).glob("*.json"))
+def names(kind: str, suffix: str = ".json") -> list[str]:
+    return sorted(p.stem for p in data_dir(kind).glob(f"*{suffix}"))
+
+
+def resolve(kind: str, name_or_path: str | Path, suffix: str = ".json") -> Path:
+    """The library file ``<kind>/<name><suffix>`` if ``name_or_path`` names one, else ``name_or_path`` as a path."""
+    lib = data_dir(kind) / f"{name_or_path}{suffix}"
+    return lib if lib.is_file() else Path(name_or_path)
 
 
 def read_json(kind: str, name_or_path: str, what: str, variable: str, extra_names: list[str] = ()) -> tuple[dict, str]:
@@ -20,8 +26,7 @@ def read_json(kind: str, name_or_path: str, what: str, variable: str, extra_name
 
     ``what`` names the thing in messages ("body model"), ``variable`` the parameter ("geometry").
     """
-    lib = data_dir(kind) / f"{name_or_path}.json"
-    path = lib if lib.is_file() else Path(name_or_path)
+    path = resolve(kind, name_or_path)
     if not path.is_file():
         raise ValueError(f"{variable} = {name_or_path!r} is neither a library {what} "
                          f"({', '.join(sorted(names(kind) + list(extra_names)))}) nor a readable file")

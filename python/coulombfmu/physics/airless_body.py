@@ -79,6 +79,11 @@ def sunlit(r: np.ndarray, radius: float) -> bool:
     return not (r[0] > 0.0 and math.hypot(r[1], r[2]) < radius)
 
 
+def sheath_E(grid: FieldGrid, r: np.ndarray) -> np.ndarray:
+    """E [V/m] alone at r [m] in RIC (:func:`sheath_field` without phi and G_e)."""
+    return _D @ grid.field(_D @ np.asarray(r, dtype=float))
+
+
 def sheath_field(grid: FieldGrid, r: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
     """(phi [V], E [V/m], G_e [V/m^2]) at r [m] in RIC from the axisymmetric grid (x toward the Sun)."""
     phi, E, G = grid.evaluate(_D @ np.asarray(r, dtype=float))

@@ -100,6 +100,18 @@ class FieldGrid:
         scale = math.exp(-outside / self.decay_length) if outside > 0.0 else 1.0
         return phi * scale, E * scale, -H * scale
 
+    def field(self, p: np.ndarray) -> np.ndarray:
+        """E [V/m] alone at p (Sun-aligned frame): :meth:`evaluate` without the potential and gradient."""
+        px, py, pz = (float(v) for v in p)
+        rho = math.hypot(py, pz)
+        xc, rc = min(max(px, self.x[0]), self.x[-1]), min(rho, self.r[-1])
+        s = self._spline
+        fx, fr = float(s(xc, rc, dx=1, grid=False)), float(s(xc, rc, dy=1, grid=False))
+        u = (py / rho, pz / rho) if rho > 0.0 else (1.0, 0.0)
+        outside = math.hypot(px - xc, rho - rc)
+        scale = math.exp(-outside / self.decay_length) if outside > 0.0 else 1.0
+        return -scale * np.array([fx, fr * u[0], fr * u[1]])
+
     def column_mismatch(self) -> float:
         """Largest |E(file) - E(interpolant)| at the grid nodes over the largest |E(file)|: how well the
         file's field columns agree with its potential (a check of the file, not used for evaluation)."""
@@ -153,13 +165,12 @@ def parse_field_grid(text: str, source: str = "<text>", decay_length: float = 10
 
 def field_names() -> list[str]:
     """The field files the package ships (``coulombfmu/data/fields/<name>.txt``)."""
-    return sorted(p.stem for p in library.data_dir("fields").glob("*.txt"))
+    return library.names("fields", ".txt")
 
 
 def load_field_grid(name_or_path: str | Path, decay_length: float = 100.0) -> FieldGrid:
     """A shipped field by name, or the grid file at a path."""
-    lib = library.data_dir("fields") / f"{name_or_path}.txt"
-    path = lib if lib.is_file() else Path(name_or_path)
+    path = library.resolve("fields", name_or_path, ".txt")
     try:
         text = path.read_text()
     except OSError as exc:
