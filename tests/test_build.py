@@ -70,7 +70,7 @@ def test_model_description_is_enriched(fmu_paths, name):
         assert (b.get("kg"), b.get("m"), b.get("s")) == ("1", "1", "-2")
     # isolation layout: build-unique slave module and package, host requirements
     assert re.fullmatch(rf"{name}_[0-9a-f]{{10}}", slave_module)
-    assert f"resources/{slave_module}.py" in files
+    assert f"resources/{slave_module}.py" in files and f"resources/{slave_module}_slave.py" in files
     assert any(f.startswith(f"resources/coulombfmu_{slave_module[-10:]}/physics/") for f in files)
     assert "resources/requirements.txt" in files and "documentation/README.md" in files
 
@@ -192,3 +192,23 @@ def test_fmus_built_from_different_versions_work_side_by_side(fmu_paths, tmp_pat
     exact = cw.propagate([10.0, 0, 0, 0, 0, 0], math.sqrt(MU_EARTH / R_GEO**3), 500.0)[0]
     assert abs(ra - exact) < 1e-12
     assert 4.9 < rb - exact < 5.1  # five steps of the variant's +1 m
+
+
+def test_instantiate_and_free_leave_no_slave_class_behind(fmu_paths):
+    """pythonfmu 0.7.0 re-executes the entry module at every fmi2Instantiate and never releases the
+    classes that execution defines (13 kB per cycle before the entry module became an import); its
+    over-release of the module namespace must not break the second instantiation either."""
+    import gc
+
+    from coulombfmu.cosim.fmu import LoadedFmu
+
+    cycles = 12
+    for i in range(cycles):
+        fmu = LoadedFmu(fmu_paths["PlasmaEnvironment"], f"cycle{i}")
+        fmu.initialize()
+        fmu.step(0.0, 1.0)
+        fmu.close()
+    gc.collect()
+    made = [o for o in gc.get_objects() if isinstance(o, type) and o.__name__ == "PlasmaEnvironment"
+            and o.__module__.startswith("PlasmaEnvironment_")]
+    assert len(made) == 1, f"{len(made)} slave classes alive after {cycles} instantiate/free cycles"

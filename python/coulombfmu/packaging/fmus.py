@@ -18,6 +18,10 @@ Steps for one FMU:
    a build-unique slave module name (``<Name>_<hash>``, set in
    ``resources/slavemodule.txt``), every FMU runs the physics it was built with.
    (Every import inside the package is relative; a test checks it.)
+   The slave itself is ``resources/<Name>_<hash>_slave.py``; the module
+   pythonfmu loads only imports its class (:func:`entry_module`), because
+   pythonfmu 0.7.0 re-executes that file at every fmi2Instantiate and keeps
+   every class the execution creates alive.
 3. ``pythonfmu`` packages the staged slave with the package as project files.
 4. Post-process the archive: our modelDescription.xml from the variable table
    (``model_description.py``), the renamed slave module,
@@ -47,7 +51,7 @@ PACKAGE_DIR = Path(__file__).resolve().parents[1]
 #: the runtime: what an FMU bundles, relative to the package (files and folders)
 RUNTIME = ("__init__.py", "constants.py", "library.py", "data", "physics", "control", "fmi")
 #: bumped when the build recipe itself changes, to invalidate old fingerprints
-BUILD_RECIPE = "5"
+BUILD_RECIPE = "6"
 #: what the host Python process must provide to run any of the FMUs
 HOST_REQUIREMENTS = ["numpy>=1.26", "scipy>=1.11"]
 
@@ -174,12 +178,41 @@ def _postprocess(raw: Path, out: Path, src: SlaveSource, module: str, xml: bytes
                     continue
                 # keep all of pythonfmu: its 0.7.0 loader imports pythonfmu.builder to find the class
                 zout.writestr(item, zin.read(item.filename))
-            zout.writestr(f"resources/{module}.py", zin.read(f"resources/{src.name}.py"))
+            zout.writestr(f"resources/{module}_slave.py", zin.read(f"resources/{src.name}.py"))
+            zout.writestr(f"resources/{module}.py", entry_module(src.name, module))
             zout.writestr("resources/slavemodule.txt", module)
             zout.writestr("resources/requirements.txt", "\n".join(HOST_REQUIREMENTS) + "\n")
             if src.readme.exists():
                 zout.writestr("documentation/README.md", src.readme.read_bytes())
     tmp.replace(out)
+
+
+def entry_module(name: str, module: str) -> str:
+    """The file pythonfmu executes: an import of the slave class, nothing defined.
+
+    pythonfmu 0.7.0's loader (``findClass`` in its PySlaveInstance.cpp)
+    executes this file again at every fmi2Instantiate, with the module's
+    namespace as globals, and
+
+    - never releases the ``__mro__`` lists it inspects, so every class the file
+      *defines* (with its methods and variable table) would live forever:
+      13 kB per instantiate/free cycle of PlasmaEnvironment
+      (``tools/bench_memory.py``); a re-executed import creates no class;
+    - releases the module's namespace once more than it took it (a
+      ``Py_DECREF`` of the borrowed ``PyModule_GetDict``), which a class's
+      methods used to balance by referring to it; here each execution files
+      one reference to the namespace instead (8 bytes per instantiation).
+    """
+    return f'''"""pythonfmu entry point of {name}: the slave is {module}_slave.py.
+
+Why this file only imports: coulombfmu.packaging.fmus.entry_module.
+"""
+
+import {module}_slave as _slave
+from {module}_slave import {name}  # noqa: F401
+
+_slave.__dict__.setdefault("_pythonfmu_namespace_refs", []).append(globals())
+'''
 
 
 def _check_value_references(pythonfmu_xml: bytes, ours: bytes, name: str) -> None:
