@@ -96,3 +96,50 @@ def test_a_zero_quaternion_is_discarded(load):
     with pytest.raises(FMICallException):
         fmu.step(1.0, 1.0)
     assert "q = [0.0, 0.0, 0.0, 0.0] is invalid" in fmu.messages()
+
+
+def eglider_inputs(Q, q1, q2, E=(0.0, 0.0, 0.0), G=np.zeros((3, 3)), q=Q_WB, theta=None):
+    out = inputs(E, G)
+    out.update({f"q[{i + 1}]": float(x) for i, x in enumerate(q)})
+    out.update({"Q_net": Q, "q_diff[1]": q1, "q_diff[2]": q2})
+    if theta is not None:
+        out["theta"] = theta
+    return out
+
+
+def test_eglider_electrodes_carry_Q_and_the_dipole_of_seed_002_eq_3_6(load):
+    # seed 002 §3.1.1: Q/4 +/- q1 on the x tips, Q/4 +/- q2 on the y tips at L/2, so S_q = L (q1, q2, 0)
+    # in B (Eq. 3.6) and, in a uniform field, F = Q E, L = S_q x E (Eq. 4.58, 4.61)
+    Q, q1, q2, arm = -2e-6, 3e-7, -1e-7, 4.0
+    E = np.array([0.003, -0.001, 0.002])
+    F, L, Qo, S = run(load, {"method": 1, "charge_model": 2, "arm": arm}, eglider_inputs(Q, q1, q2, E), "sphere_1m")
+    assert Qo == pytest.approx(Q, rel=1e-15)
+    assert S == pytest.approx(arm * np.array([q1, q2, 0.0]), rel=1e-14, abs=1e-25)
+    assert F == pytest.approx(Q * E, rel=1e-14)
+    assert L == pytest.approx(np.cross(S, dcm_from_quaternion(Q_WB) @ E), rel=1e-13)
+
+
+def test_eglider_in_a_gradient_has_no_second_moment_torque_about_its_normal(load):
+    # I_qx = I_qy = Q L^2/8 (seed 002 below Eq. 3.6): with B z along the gradient's principal axis
+    # and S_q = 0 the torque about z vanishes, while F = Q E + G S_q = Q E
+    G = np.diag([2e-5, -1e-5, -1e-5])
+    F, L, _, _ = run(load, {"method": 1, "charge_model": 2, "arm": 4.0},
+                     eglider_inputs(-2e-6, 0.0, 0.0, (0.01, 0.0, 0.0), G, q=(1.0, 0.0, 0.0, 0.0)), "sphere_1m")
+    assert F == pytest.approx([-2e-8, 0.0, 0.0], abs=1e-22)
+    assert abs(L[2]) < 1e-22
+
+
+def test_an_inertial_attitude_is_taken_to_the_rotating_frame_by_theta(load, geometry):
+    # attitude_frame 2: q is N->B and W is at theta about N z, so [BW] = [BN] R3(theta)^T: the same
+    # outputs as the W->B quaternion q_BN * q_NW given directly (ElectrostaticForce's convention)
+    from coulombfmu.physics.rotations import quaternion_from_dcm
+    from coulombfmu.physics.relative_motion import hill_dcm_NH
+    theta = 0.7
+    q_BN = quaternion_from_dcm(dcm_from_quaternion(Q_WB) @ hill_dcm_NH(theta).T)
+    E = np.array([0.003, -0.001, 0.002])
+    G = np.array([[2e-5, 1e-6, -3e-6], [1e-6, -1e-5, 2e-6], [-3e-6, 2e-6, -1e-5]])
+    direct = run(load, {"method": 1}, inputs(E, G), geometry)
+    framed = run(load, {"method": 1, "attitude_frame": 2},
+                 {**inputs(E, G), **{f"q[{i + 1}]": float(x) for i, x in enumerate(q_BN)}, "theta": theta}, geometry)
+    for a, b in zip(direct, framed):
+        assert np.asarray(b) == pytest.approx(np.asarray(a), rel=1e-12, abs=1e-25)

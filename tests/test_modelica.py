@@ -353,6 +353,15 @@ COMPONENT_CASES = [
      {**vector("s", (1.0, 11.0)), **vector("s_dot", (0.0, 0.01)), "theta": 0.1, "theta_dot": 0.002,
       **vector("E", (1.0, 0.2)), "G[1,1]": 0.01, "G[2,2]": 0.02}, 5.0, 30, ("charge_cmd",), 1e-12, 0.0,
      "rk-like"),
+    # the attitude from a quaternion N->B turned 0.3 rad about z from W, W at 1.2 rad
+    ("eglider_attitude_quaternion", "EGliderController", {"attitude_input": 2, **vector("target", (0.0, 10.0, 0.0)),
+                                                          "Q_max": 1e-3, "q_max": 1e-3},
+     {**vector("s", (1.0, 11.0)), **vector("s_dot", (0.0, 0.01)), **vector("q", (math.cos(0.75), 0, 0, math.sin(0.75))),
+      **vector("omega", (0.0, 0.0, 0.003)), "frame_theta": 1.2, "frame_rate": 1e-3,
+      **vector("E", (1.0, 0.2)), "G[1,1]": 0.01, "G[2,2]": 0.02}, 5.0, 30, ("charge_cmd",), 1e-12, 0.0,
+     "rk-like"),
+    ("chg_charge_command", "PlasmaCharging", {"mode": 3, "radius": 0.5, "capacitance": 1e-10},
+     {**GEO, "Q_cmd": -3e-7}, 1e-3, 30, ("V", "Q", "I_plasma", "P_beam"), 1e-6, 1e-12, "bdf"),
 ]
 
 

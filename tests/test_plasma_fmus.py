@@ -145,3 +145,20 @@ def test_bad_plasma_parameters_fail_initialization(load, name, params, message):
     with pytest.raises(FMICallException) as info:
         fmu.initialize(params)
     assert info.value.status == FATAL and message in fmu.messages()
+
+
+def test_a_charge_command_is_the_potential_command_Q_over_C(load):
+    # mode 3 (the E-Glider's net-charge command): Q_cmd = C V_cmd must give mode 2's transient, the
+    # same physics (charging.propagate_potential) on the same potential target; Q = C V tracks Q_cmd
+    C = 4e-10
+    runs = {}
+    for mode, cmd in ((2, {"V_cmd": -5000.0}), (3, {"Q_cmd": -5000.0 * C})):
+        fmu = load("PlasmaCharging", f"mode{mode}")
+        fmu.initialize(charging_start(mode=mode, capacitance=C, **cmd))
+        out = []
+        for k in range(20):
+            fmu.step(k * 1e-3, 1e-3)
+            out.append(fmu.get(["V", "Q", "P_beam"]))
+        runs[mode] = np.array(out)
+    assert runs[3] == pytest.approx(runs[2], rel=1e-13, abs=1e-18)
+    assert runs[3][-1, 1] == pytest.approx(-5000.0 * C, rel=1e-6)     # settled within 20 ms

@@ -30,7 +30,7 @@ VARIABLES = [
              choices={0: "no field", 1: "axisymmetric grid file (seed 002 §4.6 data format, README)"},
              description="plasma-sheath field model"),
     Variable("field_file", "parameter", "String", start="yukawa_sheath_example",
-             description="field_model 1: a library field name (yukawa_sheath_example, an analytic example, not "
+             description="field_model 1: a library field name (yukawa_sheath_example, yukawa_small_body_example: analytic examples, not "
                          "plasma data) or the path of a grid file"),
     Variable("field_decay_length", "parameter", unit="m", start=300.0, min=0.0, exclusive=True,
              description="e-folding length of the field outside the grid (about the Debye length)"),

@@ -9,6 +9,8 @@ import numpy as np
 
 from coulombfmu.control import eglider
 from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, matrix, vector
+from coulombfmu.physics.relative_motion import hill_dcm_NH
+from coulombfmu.physics.rotations import dcm_from_quaternion
 
 DEFAULT = eglider.EGliderParams()
 
@@ -31,8 +33,20 @@ VARIABLES = [
     Variable("deadband", "parameter", unit="m", start=DEFAULT.deadband, min=0.0, description="dead band R_DB"),
     *vector("s", 2, "input", "glider position (X axial, R radial), in the (X, R) plane", "m"),
     *vector("s_dot", 2, "input", "glider velocity (X, R)", "m/s"),
-    Variable("theta", "input", unit="rad", start=0.0, description="attitude angle in the (X, R) plane"),
-    Variable("theta_dot", "input", unit="rad/s", start=0.0, description="angular rate"),
+    Variable("attitude_input", "parameter", "Integer", start=1,
+             choices={1: "theta and theta_dot inputs",
+                      2: "Attitude's q (N->B) and omega, with the (X, R) plane's frame W at frame_theta about N z"},
+             description="where theta and theta_dot come from"),
+    Variable("theta", "input", unit="rad", start=0.0,
+             description="attitude_input 1: attitude angle in the (X, R) plane"),
+    Variable("theta_dot", "input", unit="rad/s", start=0.0, description="attitude_input 1: angular rate"),
+    *vector("q", 4, "input", "attitude_input 2: attitude quaternion N->B, scalar first (Attitude q)",
+            start=[1.0, 0.0, 0.0, 0.0]),
+    *vector("omega", 3, "input", "attitude_input 2: body rate relative to N, in B (Attitude omega)", "rad/s"),
+    Variable("frame_theta", "input", unit="rad", start=0.0,
+             description="attitude_input 2: angle of W about N z (OrbitalPropagator theta)"),
+    Variable("frame_rate", "input", unit="rad/s", start=0.0,
+             description="attitude_input 2: rotation rate of W about N z (AirlessBody frame_rate)"),
     *vector("E", 2, "input", "local electric field (X, R)", "V/m", start=[1.0, 0.0]),
     *matrix("G", 2, 2, "input", "local field gradient dE_i/ds_j (X, R)", "V/m2", start=[[0.0, 0.0], [0.0, 0.0]]),
     *vector("charge_cmd", 3, "output", "commanded charges (Q net, q1, q2 differential)", "C"),
@@ -55,20 +69,31 @@ class EGliderController(Fmi2Slave):
             p["deadband"])
         self.state = np.zeros(1)   # integral of the X error [m s]
 
+    def _attitude(self) -> tuple[float, float]:
+        v = self.values
+        if v["attitude_input"] == 1:
+            return v["theta"], v["theta_dot"]
+        q = self.vec("q", 4)
+        if not np.linalg.norm(q) > 0.0:
+            raise FmuError(f"q = {q.tolist()} is invalid: valid range is any non-zero quaternion")
+        C_BW = dcm_from_quaternion(q) @ hill_dcm_NH(v["frame_theta"])     # [BW] = [BN][NW]
+        return eglider.planar_attitude(C_BW, self.vec("omega", 3), v["frame_rate"])
+
     def _errors(self):
         v = self.values
-        state = np.array([v["s[1]"], v["s[2]"], v["theta"]])
-        rates = np.array([v["s_dot[1]"], v["s_dot[2]"], v["theta_dot"]])
-        return state - np.asarray(self.params.target), rates
+        theta, theta_dot = self._attitude()
+        state = np.array([v["s[1]"], v["s[2]"], theta])
+        rates = np.array([v["s_dot[1]"], v["s_dot[2]"], theta_dot])
+        return state - np.asarray(self.params.target), rates, theta
 
     def evaluate(self):
-        err, rates = self._errors()
+        err, rates, theta = self._errors()
         E = self.vec("E", 2)
         if not np.linalg.norm(E) > 0:
             raise FmuError("E = [0, 0] V/m is invalid: the E-Glider law needs a non-zero local field")
         accel = eglider.eglider_accelerations(err, rates, np.array([self.state[0], 0.0, 0.0]), self.params)
         try:
-            *charges, sat = eglider.eglider_charges(accel, self.vec("s", 2), self.values["theta"], E,
+            *charges, sat = eglider.eglider_charges(accel, self.vec("s", 2), theta, E,
                                                     self.mat("G", 2, 2), self.params)
         except np.linalg.LinAlgError:
             raise FmuError("the E-Glider control matrix (seed 002 Eq. 3.5) is singular for this field and "
@@ -77,7 +102,7 @@ class EGliderController(Fmi2Slave):
         self.values["saturated"] = bool(sat)
 
     def step(self, t, h):
-        err, _ = self._errors()
+        err = self._errors()[0]
         lim = self.params.integral_limit
         self.state = np.array([min(max(self.state[0] + err[0] * h, -lim), lim)])
         self.evaluate()

@@ -21,7 +21,8 @@ CAPACITANCE_RANGE = (1e-15, 1.0)
 
 VARIABLES = [
     Variable("mode", "parameter", "Integer", start=2,
-             choices={0: "floating (no beam)", 1: "beam current command", 2: "potential command"},
+             choices={0: "floating (no beam)", 1: "beam current command", 2: "potential command",
+                      3: "charge command (the potential Q_cmd/C)"},
              description="charge-control mode"),
     Variable("radius", "parameter", unit="m", start=1.0, min=0.0, exclusive=True,
              description="radius of the (spherical) craft: collection area, photoemission cross-section, capacitance"),
@@ -48,6 +49,8 @@ VARIABLES = [
              description="time constant of the potential-command loop"),
     Variable("V0", "parameter", unit="V", start=0.0, min=-1e6, max=1e6, description="initial potential"),
     Variable("V_cmd", "input", unit="V", start=0.0, description="commanded potential (mode 2)"),
+    Variable("Q_cmd", "input", unit="C", start=0.0,
+             description="commanded charge (mode 3, e.g. EGliderController charge_cmd[1])"),
     Variable("I_cmd", "input", unit="A", start=0.0,
              description="commanded beam current (mode 1): > 0 electron gun, < 0 ion gun"),
     *vector("n_e", 2, "input", "electron density of population k", "1/m3",
@@ -127,12 +130,17 @@ class PlasmaCharging(Fmi2Slave):
             return plasma.sphere_capacitance_sheath(p["radius"], p["lambda_D"])
         return plasma.sphere_capacitance(p["radius"])
 
-    def _command(self) -> float:
-        return self.values["V_cmd"] if self.mode == 2 else self.values["I_cmd"]
+    def _command(self, C: float) -> float:
+        """The physics' command: a potential (modes 2 and 3, Q = C V) or a beam current (mode 1)."""
+        v = self.values
+        if self.mode == 3:
+            return v["Q_cmd"] / C
+        return v["V_cmd"] if self.mode == 2 else v["I_cmd"]
 
     def _step_result(self, env, h) -> charging.ChargingStep:
         C = self._capacitance()
-        args = (env, self.collector, C, self.emitter, self.mode, self._command(), self.values["sunlit"] >= 0.5,
+        mode = 2 if self.mode == 3 else self.mode       # a charge command is the potential command Q_cmd/C
+        args = (env, self.collector, C, self.emitter, mode, self._command(C), self.values["sunlit"] >= 0.5,
                 self.values["lambda_D"])
         if h == 0.0:
             V = self.state[0]

@@ -3,7 +3,7 @@ model PlasmaCharging "Potential of one craft in a plasma with an electron/ion be
   extends CoulombFMU.Interfaces.PlasmaSink;
   import SI = Modelica.Units.SI;
   import CoulombFMU.Functions;
-  parameter Integer mode(min=0, max=2) = 2 "charge-control mode (0 floating (no beam), 1 beam current command, 2 potential command)";
+  parameter Integer mode(min=0, max=3) = 2 "charge-control mode (0 floating (no beam), 1 beam current command, 2 potential command, 3 charge command (the potential Q_cmd/C))";
   parameter SI.Length radius(min=0) = 1.0 "radius of the (spherical) craft: collection area, photoemission cross-section, capacitance";
   parameter SI.Capacitance capacitance(min=0) = 0.0 "capacitance; 0 uses the sphere of the given radius";
   parameter Boolean sheath_capacitance = false
@@ -20,6 +20,7 @@ model PlasmaCharging "Potential of one craft in a plasma with an electron/ion be
   parameter SI.Time response_time(min=0) = 0.001 "time constant of the potential-command loop";
   parameter SI.Voltage V0(min=-1000000.0, max=1000000.0) = 0.0 "initial potential";
   Modelica.Blocks.Interfaces.RealInput V_cmd(unit="V", start=0.0) "commanded potential (mode 2)";
+  Modelica.Blocks.Interfaces.RealInput Q_cmd(unit="C", start=0.0) "commanded charge (mode 3, e.g. EGliderController charge_cmd[1])";
   Modelica.Blocks.Interfaces.RealInput I_cmd(unit="A", start=0.0) "commanded beam current (mode 1): > 0 electron gun, < 0 ion gun";
   Modelica.Blocks.Interfaces.RealOutput V(unit="V", start=V0, fixed=true) "craft potential relative to the plasma";
   Modelica.Blocks.Interfaces.RealOutput Q(unit="C") "craft charge C V";
@@ -37,7 +38,8 @@ equation
     else Functions.sphereCapacitance(radius);
   I_plasma = Functions.plasmaCurrent(V, n_e, T_e, n_i, T_i, sunlit >= 0.5, j_ph, T_ph, lambda_D, collection_model,
     radius, cuboid, wire_radius, wire_length, flow_factor);
-  I_wanted = if mode == 0 then 0.0 elseif mode == 1 then I_cmd else -I_plasma + C*(V_cmd - V)/response_time;
+  I_wanted = if mode == 0 then 0.0 elseif mode == 1 then I_cmd elseif mode == 2 then -I_plasma + C*(V_cmd - V)/response_time
+    else -I_plasma + (Q_cmd - C*V)/response_time;
   I_limit = Functions.beamLimit(V, I_max, P_max);
   // noEvent: the clipped beam is continuous in V, and an event at every limit crossing would stall the solver
   I_beam = noEvent(min(max(I_wanted, -I_limit), I_limit));

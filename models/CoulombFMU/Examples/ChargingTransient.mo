@@ -14,6 +14,7 @@ equation
   connect(env.T_ph, chg.T_ph);
   chg.V_cmd = 6000.0 "the SSP sets the unconnected input V_cmd to 6 kV";
   chg.I_cmd = 0.0 "unconnected in the SSP: the FMU's start value";
+  chg.Q_cmd = 0.0 "unconnected in the SSP: the FMU's start value";
   annotation (
     experiment(StartTime=0, StopTime=0.03, Interval=0.001, Tolerance=1e-08),
     Documentation(info="<html>

@@ -52,7 +52,9 @@ equation
   connect(env.lambda_D, coulomb.lambda_D);
   connect(env.lambda_D, control.lambda_D);
   chg1.I_cmd = 0.0 "unconnected in the SSP: the FMU's start value";
+  chg1.Q_cmd = 0.0 "unconnected in the SSP: the FMU's start value";
   chg2.I_cmd = 0.0 "unconnected in the SSP: the FMU's start value";
+  chg2.Q_cmd = 0.0 "unconnected in the SSP: the FMU's start value";
   annotation (
     experiment(StartTime=0, StopTime=86400, Interval=10, Tolerance=1e-10),
     Documentation(info="<html>

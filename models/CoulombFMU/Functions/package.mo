@@ -392,9 +392,9 @@ The default coefficients are a model of the variation, not the paper's data (see
   algorithm
     if abs(s[2]) < deadband then
       dQ := mass*accel[1]/E[1];
-      S := {0.0, inertia*accel[3]/E[1]};
+      S := {0.0, -inertia*accel[3]/E[1]};
     else
-      M := [E[1]/mass, G[1, 1]/mass, G[1, 2]/mass; E[2]/mass, G[2, 1]/mass, G[2, 2]/mass; 0.0, -E[2]/inertia, E[1]/inertia];
+      M := [E[1]/mass, G[1, 1]/mass, G[1, 2]/mass; E[2]/mass, G[2, 1]/mass, G[2, 2]/mass; 0.0, E[2]/inertia, -E[1]/inertia];
       det := M[1, 1]*(M[2, 2]*M[3, 3] - M[2, 3]*M[3, 2]) - M[1, 2]*(M[2, 1]*M[3, 3] - M[2, 3]*M[3, 1])
         + M[1, 3]*(M[2, 1]*M[3, 2] - M[2, 2]*M[3, 1]);
       // Cramer's rule for the 3 x 3 system of Eq. 3.5

@@ -6,6 +6,12 @@ dead band |R| < R_DB the simplified law of Eq. 3.8 is used (printed there as
 ``m s_R''/E_X`` for dQ; on the axis only s_X is controllable by dQ E_X, so
 ``m s_X''/E_X`` is used); Q saturates, and (q1, q2) are scaled together to keep
 the direction of S_q. Frames: the 2D (X axial, R radial) plane of seed 002 §3.1.
+
+The torque row follows the physics of Eq. 3.2b and Eq. 4.61, ``I theta'' = (S_q x E) . (X x R)
+= S_X E_R - S_R E_X``. The printed Eq. 3.4b (and with it the ``I_x E`` row of Eq. 3.5 and the
+``S_R = I theta''/E_X`` of Eq. 3.8) has the opposite sign: with it the attitude loop pushes the
+wrong way in any plant that computes the torque as S_q x E (FieldForce does; the EGliderHover
+system diverged in theta before this was corrected). Here ``S_R = -I theta''/E_X`` in the dead band.
 """
 
 from __future__ import annotations
@@ -45,11 +51,11 @@ def eglider_charges(accel: np.ndarray, s: np.ndarray, theta: float, E: np.ndarra
     G = np.asarray(G, float)
     if abs(s[1]) < p.deadband:                                   # Eq. 3.8 (see module docstring)
         dQ = p.mass * ax / E[0]
-        S = np.array([0.0, p.inertia * ath / E[0]])
+        S = np.array([0.0, -p.inertia * ath / E[0]])
     else:                                                         # Eq. 3.5 inverted
         M = np.array([[E[0] / p.mass, G[0, 0] / p.mass, G[0, 1] / p.mass],
                       [E[1] / p.mass, G[1, 0] / p.mass, G[1, 1] / p.mass],
-                      [0.0, -E[1] / p.inertia, E[0] / p.inertia]])
+                      [0.0, E[1] / p.inertia, -E[0] / p.inertia]])   # S_q x E (Eq. 3.2b)
         dQ, Sx, Sr = np.linalg.solve(M, [ax, ar, ath])
         S = np.array([Sx, Sr])
     c, sn = math.cos(theta), math.sin(theta)
@@ -63,6 +69,17 @@ def eglider_charges(accel: np.ndarray, s: np.ndarray, theta: float, E: np.ndarra
     if peak > p.q_max:                                            # direction-preserving saturation
         q1, q2, sat = q1 * p.q_max / peak, q2 * p.q_max / peak, True
     return Q, q1, q2, sat
+
+
+def planar_attitude(C_BW: np.ndarray, omega_B: np.ndarray, frame_rate: float = 0.0) -> tuple[float, float]:
+    """(theta [rad], theta' [rad/s]) of seed 002 Fig. 3.2, the angle from the frame's X axis to the body's
+    x axis about the plane normal Z, from the attitude [BW] and the body rate omega_B [rad/s] relative
+    to an inertial frame, with W rotating about Z at frame_rate [rad/s] (the RIC frame's nu').
+
+    theta is the first angle of the 3-2-1 sequence of [BW] (exact while B's z stays along Z, the
+    planar motion of §3.1); theta' = omega_z - frame_rate."""
+    C = np.asarray(C_BW, dtype=float)
+    return math.atan2(C[0, 1], C[0, 0]), float(omega_B[2]) - frame_rate
 
 
 def eglider_dipole(q1: float, q2: float, theta: float, arm: float) -> np.ndarray:

@@ -17,6 +17,11 @@ frame W (the field's: AirlessBody's body-centred frame), the body's attitude by 
   equal; otherwise they differ by the field's curvature times the body size squared.
 
 Frames: F in W; L, S_q and I_q in B, torque about the CM.
+
+The E-Glider of seed 002 §3.1.1 (Fig. 3.1) carries its charge at the tips of four appendages of
+length L/2 along the body's x and y axes: ``Q/4 + q1`` at +x, ``Q/4 - q1`` at -x, ``Q/4 + q2`` at
++y, ``Q/4 - q2`` at -y (:func:`eglider_electrodes`); then ``S_q = L (q1, q2, 0)`` in B (Eq. 3.6)
+and ``I_qx = I_qy = Q L^2/8`` as the seed computes below Eq. 3.6.
 """
 
 from __future__ import annotations
@@ -32,6 +37,16 @@ from . import rigid_body as rb
 def charge_moments(positions_B: np.ndarray, charges: np.ndarray) -> afm.Measures:
     """Q [C], S_q [C m] and I_q [C m^2] of the parts about the CM, in B (seed 002 Eq. 4.58, 4.62)."""
     return afm.measures(positions_B, charges)
+
+
+def eglider_electrodes(Q: float, q1: float, q2: float, arm: float) -> tuple[np.ndarray, np.ndarray]:
+    """(positions in B [m], charges [C]) of the four E-Glider electrode tips (seed 002 §3.1.1, Fig. 3.1):
+    net charge Q [C] shared equally, differential charges q1 on the x pair and q2 on the y pair, the
+    tips at arm/2 [m] from the centre."""
+    h = 0.5 * arm
+    positions = np.array([[h, 0.0, 0.0], [-h, 0.0, 0.0], [0.0, h, 0.0], [0.0, -h, 0.0]])
+    quarter = 0.25 * Q
+    return positions, np.array([quarter + q1, quarter - q1, quarter + q2, quarter - q2])
 
 
 def moments_force_torque(m: afm.Measures, E_W: np.ndarray, G_W: np.ndarray,
