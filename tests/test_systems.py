@@ -352,3 +352,51 @@ def test_cli_plot_writes_a_png(ssp_paths, tmp_path):
     res = subprocess.run([str(exe), "plot", str(out), "--vars", "chg.V", "chg.P_beam"], capture_output=True, text=True)
     png = out.with_suffix(".png")
     assert res.returncode == 0 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_eglider_hover_converges_to_the_monolithic_reference_at_first_order(ssp_paths):
+    # the same physics as one ODE (charges realised at once, the PID integral continuous): what is
+    # left is the coupling error of the sampled loop, first order in the communication step
+    t_end = 1800.0
+    ref = SYSTEMS["EGliderHover"].reference(np.array([0.0, t_end]))[-1]
+    errors, charge_errors = [], []
+    for h in (4.0, 2.0, 1.0):
+        res = run_system(ssp_paths["EGliderHover"], stop=t_end, step=h, progress=False)
+        s = np.array([res.final["glider"][f"r[{i}]"] for i in (1, 2)])
+        errors.append(np.linalg.norm(s - ref[0:2]))
+        charge_errors.append(abs(res.final["chg"]["Q"] - ref[7]))
+    for e in (errors, charge_errors):
+        assert e[0] > e[1] > e[2]
+        for a, b in zip(e, e[1:]):
+            assert 1.6 < a / b < 2.5
+    assert errors[-1] < 2e-3 and charge_errors[-1] < 1e-3 * abs(ref[7])
+
+
+def test_eglider_hover_holds_the_subsolar_point_with_the_eq_2_4_charge(ssp_paths, tmp_path):
+    from coulombfmu.control.eglider import planar_attitude
+    from coulombfmu.physics.relative_motion import hill_dcm_NH
+    from coulombfmu.physics.rotations import dcm_from_quaternion
+    spec = SYSTEMS["EGliderHover"].SPEC
+    out = tmp_path / "hover.mcap"
+    run_system(ssp_paths["EGliderHover"], out=out, progress=False)
+    d = load(out)
+    X0 = spec.target[0]
+    # from 4 m below and 0.4 rad off: X held to 1 cm over the last hour, theta to 1e-4 rad at the end
+    last_hour = d["time"] >= spec.stop - 3600.0
+    assert abs(d["glider.r[1]"][0] - X0) == pytest.approx(4.0)
+    assert np.max(np.abs(d["glider.r[1]"][last_hour] - X0)) < 0.01
+    q = np.array([d[f"att.q[{i}]"][-1] for i in (1, 2, 3, 4)])
+    theta, _ = planar_attitude(dcm_from_quaternion(q) @ hill_dcm_NH(d["glider.theta"][-1]), np.zeros(3))
+    assert abs(theta) < 1e-4
+    # the held charge is the Eq. 2.4 hover charge (2.6e-3 relative allowed: the glider ends 1.4 m off
+    # the axis, where gravity and field differ from the axis value at second order, (R/d)^2 = 6e-4,
+    # times the field's steep radial profile)
+    assert d["chg.Q"][-1] == pytest.approx(spec.hover_charge(), rel=2.6e-3)
+    assert spec.hover_charge() < 0                    # seed 002 §2.3: hovering above the sheath's minimum
+    # the charge follows the command within a step once the first (power-limited) charging is over
+    settled = d["time"] >= 60.0
+    assert np.max(np.abs(d["chg.Q"][settled][1:] - d["ctl.charge_cmd[1]"][settled][:-1])) < 1e-3 * abs(spec.hover_charge())
+    # the beam power is recorded and is what holds it: |V I_beam|, below 1 W (seed 002 §2.4.3's wire electrodes)
+    assert np.allclose(d["chg.P_beam"], np.abs(d["chg.V"] * d["chg.I_beam"]), rtol=1e-12)
+    assert 0.1 < d["chg.P_beam"][-1] < 1.0
+    assert np.all(d["body.sunlit"] == 1.0)

@@ -24,4 +24,4 @@ Every import inside this package is relative, so that ``coulombfmu build`` can
 bundle the runtime into an FMU under a build-unique name (see ``packaging/fmus.py``).
 """
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"

@@ -88,3 +88,12 @@ def sheath_field(grid: FieldGrid, r: np.ndarray) -> tuple[float, np.ndarray, np.
     """(phi [V], E [V/m], G_e [V/m^2]) at r [m] in RIC from the axisymmetric grid (x toward the Sun)."""
     phi, E, G = grid.evaluate(_D @ np.asarray(r, dtype=float))
     return phi, _D @ E, _D @ G @ _D
+
+
+def hover_charge_to_mass(g_x: float, srp_x: float, E_x: float) -> float:
+    """Q/m [C/kg] that holds a craft still on the subsolar axis (seed 002 Eq. 2.4,
+    ``g_x + (Q/m) E_x + (A/m) p_x = 0``) from the axial gravity g_x and SRP acceleration srp_x [m/s^2]
+    and the axial field E_x [V/m] there (the frame's apparent forces neglected, as in the seed)."""
+    if E_x == 0.0:
+        raise ValueError("E_x = 0 V/m: no charge can hover where the axial field vanishes")
+    return -(g_x + srp_x) / E_x

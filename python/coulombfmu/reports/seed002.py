@@ -1,45 +1,98 @@
 """Seed 002 (Corradino, E-Glider): the Mars blimp numbers (Eq. 2.1-2.18), the Kepler solver
-(Appendix A2) and the §3.1 2D charge controller in closed loop on an analytic plant.
-:func:`compute` returns rows and data; :func:`render` draws the response figure."""
+(Appendix A2), the §2.3 hovering charge along the subsolar axis and the §3.1 2D charge controller,
+both through the components of the EGliderHover system (AirlessBody's field and gravity,
+OrbitalPropagator model 5's SRP, the co-simulated system for the response).
+:func:`compute` returns rows and data; :func:`render` draws the figures."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import tempfile
 from pathlib import Path
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..analysis import charging_figures as cf
-from ..control import eglider
+from ..control.eglider import planar_attitude
+from ..cosim.systems import eglider_hover
+from ..physics import airless_body as ab
 from ..physics import kepler
+from ..physics.relative_motion import hill_dcm_NH
+from ..physics.rotations import dcm_from_quaternion
 from .figures import figure
 from .results import Config, Rendered, Section, make
 
-#: the analytic plant of the E-Glider response (the thesis's PIC fields are not available)
-ASTEROID = {"radius_m": 1000.0, "density_kg_m3": 2000.0, "G": 6.674e-11}
-REFERENCE_POINT = np.array([800.0, 800.0])     # (X, R) from the asteroid's centre [m]
-FIELD_MAGNITUDE = 1.0                          # |E0| at the reference point [V/m]
-FIELD_GRADIENT = np.array([[-0.5, 0.2], [0.2, 0.5]])   # symmetric, trace-free [V/m^2]
-START_OFFSET = np.array([10.0, -8.0, 0.3])     # X [m], R [m], theta [rad]
+PLANT_NOTE = ("the PIC field data are not available; ours is the EGliderHover plant: a 50 m, 2200 kg/m3 asteroid "
+              "at 1 AU with the analytic sheath yukawa_small_body_example (-10 V, lambda = 10 m), A/m = 0.1 m2/kg")
 
 
 def compute(cfg: Config) -> Section:
     sec = Section("002")
     _mars_and_kepler(sec)
-    res = eglider_response(quick=cfg.quick)
+    spec = eglider_hover.SPEC
+    axis = hover_axis(spec)
+    sec.data["hover_axis"] = axis
+    sec.data["hover_map"] = hover_map(spec)
+    sec.rows.append(make("002.eq2_4.hover_q_over_m", "002", "Eq. 2.4, §2.3.1", "hovering charge-to-mass ratio 5 m "
+                         "over the subsolar point", None, spec.hover_charge() / spec.mass, "C/kg", None,
+                         PLANT_NOTE + "; seed: about -1e-5 C/kg over the sunlit side", reproducible=False))
+    sec.rows.append(make("002.sec2_3.stable_on_axis", "002", "§2.3.1, Fig. 2.7", "stable equilibria (charge held) "
+                         "among the axis points 2-30 m up", None, float(np.mean(axis["stable"])), "1", None,
+                         PLANT_NOTE + "; the seed finds some stable sunlit points in its PIC field, our Yukawa "
+                         "field (faster than 1/d^2) makes all of them stable", reproducible=False))
+    res = eglider_response(spec, quick=cfg.quick)
     sec.data["eglider"] = res
-    e0 = np.linalg.norm(res["initial_error"][:2])
-    sec.rows.append(make("002.sec3_1.pid_converges", "002", "§3.1, Fig. 3.4", "final/initial position error of the "
-                         "2D PID", 0.01, max(np.linalg.norm(res["err"][-1, :2]) / e0, 1e-6), "1", None,
+    e0 = abs(res["err"][0, 0])
+    sec.rows.append(make("002.sec3_1.pid_converges", "002", "§3.1, Fig. 3.4", "final/initial axial error of the "
+                         "2D PID in the EGliderHover system", 0.01, max(abs(res["err"][-1, 0]) / e0, 1e-6), "1", None,
                          "converges from the offset start (seed: 'few to no oscillations'); bound: 1 % of the initial "
-                         "offset", kind="upper"))
-    sec.rows.append(make("002.eq2_4.hover_q_over_m", "002", "Eq. 2.4, §2.3.1", "hovering charge-to-mass ratio", None,
-                         res["hover_q_over_m"], "C/kg", None, "the PIC field data are not available; ours is Eq. 2.4 "
-                         f"with the documented analytic field ({ASTEROID['radius_m'] / 1e3:g} km, "
-                         f"{ASTEROID['density_kg_m3']:g} kg/m3 asteroid, {FIELD_MAGNITUDE:g} V/m at "
-                         f"{np.linalg.norm(REFERENCE_POINT):.0f} m)", reproducible=False))
+                         "offset; co-simulated through the FMUs", kind="upper"))
     return sec
+
+
+def hover_axis(spec: eglider_hover.Spec) -> dict:
+    """Seed 002 Eq. 2.4 along the subsolar axis with the system's plant: the hovering Q/m at each
+    altitude and whether the equilibrium is stable with the charge held (the axial stiffness
+    d/dx of gravity + SRP + (Q/m) E_x is negative)."""
+    grid = spec.grid()
+    srp = spec.srp_1au() / spec.distance_au ** 2
+
+    def axial(x):
+        r = np.array([x, 0.0, 0.0])
+        _, E, _ = ab.sheath_field(grid, r)
+        g, _ = ab.point_mass_gravity(r, spec.body_mu)
+        return g[0], E[0]
+    alt = np.linspace(2.0, 30.0, 57)
+    q_m, stable = [], []
+    for h in alt:
+        x = -(spec.body_radius + h)
+        g, E = axial(x)
+        qm = ab.hover_charge_to_mass(g, srp, E)
+        step = 1e-3
+        force = [axial(x + d)[0] + srp + qm * axial(x + d)[1] for d in (step, -step)]
+        q_m.append(qm)
+        stable.append((force[0] - force[1]) / (2 * step) < 0.0)
+    return {"altitude": alt, "q_over_m": np.array(q_m), "stable": np.array(stable)}
+
+
+def hover_map(spec: eglider_hover.Spec) -> dict:
+    """Q/m whose field force along E cancels gravity and SRP there, ``-(g + a_p).E/|E|^2``, on the sunlit
+    side of the (X, R) plane (Eq. 2.4 off the axis, where the forces are no longer collinear: the
+    component across E is what a differential charge or the orbit must handle)."""
+    grid = spec.grid()
+    srp = np.array([spec.srp_1au() / spec.distance_au ** 2, 0.0, 0.0])
+    xs, rs = np.linspace(-110.0, 0.0, 45), np.linspace(0.0, 110.0, 45)
+    Z = np.full((len(rs), len(xs)), np.nan)
+    for i, rr in enumerate(rs):
+        for j, xx in enumerate(xs):
+            r = np.array([xx, rr, 0.0])
+            if np.linalg.norm(r) <= spec.body_radius + 1.0:
+                continue
+            _, E, _ = ab.sheath_field(grid, r)
+            g, _ = ab.point_mass_gravity(r, spec.body_mu)
+            Z[i, j] = -(g + srp) @ E / (E @ E)
+    return {"x": xs, "r": rs, "q_over_m": Z}
 
 
 def _mars_and_kepler(sec: Section) -> None:
@@ -65,54 +118,47 @@ def _mars_and_kepler(sec: Section) -> None:
                          "grid)", kind="upper"))
 
 
-def eglider_response(quick: bool = False) -> dict:
-    """Closed loop of the seed 002 §3.1 controller on a documented analytic plant.
-
-    Plant (2D, X axial, R radial, inertial as in §3.1.2): the :data:`ASTEROID`; the reference
-    point :data:`REFERENCE_POINT` (off the axis, where seed 002 notes Eq. 3.5 is singular); a
-    local field ``E(s) = E0 + G (s - s0)`` with |E0| = :data:`FIELD_MAGNITUDE` pointing away from
-    the asteroid (so that the equilibrium charge of Eq. 2.4 alone balances gravity) and the
-    gradient :data:`FIELD_GRADIENT` of near-surface photoelectron-sheath order. Q0 from Eq. 2.4
-    (no SRP); electrodes at L/2 = 0.5 m; charges limited to 5 Q0 and 0.05 C.
-    """
-    a = ASTEROID
-    GM = a["G"] * a["density_kg_m3"] * 4 / 3 * math.pi * a["radius_m"] ** 3
-    s0, Gf = REFERENCE_POINT, FIELD_GRADIENT
-    g0 = -GM * s0 / np.linalg.norm(s0) ** 3
-    E0 = -g0 / np.linalg.norm(g0) * FIELD_MAGNITUDE
-    m, I, arm = 1.0, 0.1, 1.0
-    Q0 = float(-m * (g0 @ E0) / (E0 @ E0))        # Eq. 2.4 along the field: Q0 E0 + m g0 = 0
-    p = eglider.EGliderParams(mass=m, inertia=I, arm=arm, Q0=Q0, target=(s0[0], s0[1], 0.0),
-                              kp=(4e-4, 4e-4, 4e-3), ki=(1e-7, 0.0, 0.0), kd=(4e-2, 4e-2, 0.12),
-                              Q_max=abs(Q0) * 5, q_max=0.05, deadband=1.0)
-    dt, t_end = 1.0, 1500.0 if quick else 1800.0
-    x = np.concatenate((s0 + START_OFFSET[:2], [START_OFFSET[2], 0.0, 0.0, 0.0]))   # X, R, theta, rates
-    integ, rows = 0.0, []
-    for k in range(int(t_end / dt)):
-        s, th = x[0:2], x[2]
-        err = np.array([s[0] - s0[0], s[1] - s0[1], th])
-        integ = min(max(integ + err[0] * dt, -p.integral_limit), p.integral_limit)
-        acc = eglider.eglider_accelerations(err, x[3:6], np.array([integ, 0, 0]), p)
-        Q, q1, q2, _ = eglider.eglider_charges(acc, s, th, E0 + Gf @ (s - s0), Gf, p)
-        S = eglider.eglider_dipole(q1, q2, th, arm)
-
-        def rhs(t, y):
-            EE = E0 + Gf @ (y[0:2] - s0)
-            acc_s = -GM * y[0:2] / np.linalg.norm(y[0:2]) ** 3 + (Q * EE + Gf @ S) / m
-            return np.concatenate((y[3:6], [acc_s[0], acc_s[1], (S[1] * EE[0] - S[0] * EE[1]) / I]))
-        x = solve_ivp(rhs, (0, dt), x, rtol=1e-9, atol=1e-12).y[:, -1]
-        rows.append(((k + 1) * dt, x[0] - s0[0], x[1] - s0[1], x[2], Q, q1, q2))
-    t, ex, er, eth, Q, q1, q2 = np.array(rows).T
-    return {"t": t, "err": np.column_stack((ex, er, eth)), "Q": Q, "q1": q1, "q2": q2,
-            "hover_q_over_m": Q0 / m, "initial_error": START_OFFSET.copy()}
+def eglider_response(spec: eglider_hover.Spec, quick: bool = False) -> dict:
+    """The EGliderHover system co-simulated through its FMUs (``coulombfmu run``'s master) from its
+    offset start: errors in (X, R, theta) and the charges at every step."""
+    from ..cosim.master import run_system
+    from ..cosim.results import load
+    from ..packaging.systems import build_systems
+    if quick:
+        spec = dataclasses.replace(spec, stop=3600.0)
+    ssp = {p.stem: p for p in build_systems(log=lambda *_: None)}["EGliderHover"]
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "hover.mcap"
+        run_system(ssp, stop=spec.stop, out=out, progress=False)
+        d = load(out)
+    theta = [planar_attitude(dcm_from_quaternion(np.array([d[f"att.q[{i}]"][k] for i in (1, 2, 3, 4)]))
+                             @ hill_dcm_NH(d["glider.theta"][k]), np.zeros(3))[0] for k in range(len(d["time"]))]
+    err = np.column_stack((d["glider.r[1]"] - spec.target[0], d["glider.r[2]"] - spec.target[1], theta))
+    return {"t": d["time"], "err": err, "Q": d["chg.Q"], "q1": d["ctl.charge_cmd[2]"], "q2": d["ctl.charge_cmd[3]"],
+            "P_beam": d["chg.P_beam"], "hover_charge": spec.hover_charge()}
 
 
 def render(sec: Section, out: Path) -> Rendered:
     r = Rendered()
-    res = sec.data["eglider"]
-    with figure(out, "002_fig3_4_eglider", r, "Seed 002 Fig. 3.4-style response of the 2D E-Glider charge controller "
-                "(Eq. 3.5-3.8, PID) from an offset start, in an analytic field model (uniform field plus constant "
-                "gradient balancing gravity at the reference; the thesis's PIC fields are not available).") as fig:
+    res, axis, hmap = sec.data["eglider"], sec.data["hover_axis"], sec.data["hover_map"]
+    with figure(out, "002_fig2_7_hover_axis", r, "Seed 002 Fig. 2.7/2.8-style hovering charge-to-mass ratio "
+                "(Eq. 2.4) along the subsolar axis (left; filled: stable with the charge held) and its along-field "
+                "value over the sunlit (X, R) plane (right), from AirlessBody's gravity and field and the "
+                "system's SRP; analytic Yukawa sheath, not the thesis's PIC data.") as fig:
+        ax1, ax2 = fig.add_subplot(121), fig.add_subplot(122)
+        st = axis["stable"]
+        ax1.plot(axis["altitude"], axis["q_over_m"] * 1e6, "k-", lw=0.8)
+        ax1.plot(axis["altitude"][st], axis["q_over_m"][st] * 1e6, "o", ms=3, label="stable")
+        ax1.plot(axis["altitude"][~st], axis["q_over_m"][~st] * 1e6, "x", ms=3, label="unstable")
+        ax1.set(xlabel="altitude over the subsolar point [m]", ylabel="Q/m [uC/kg]")
+        ax1.legend(fontsize=7)
+        pcm = ax2.pcolormesh(hmap["x"], hmap["r"], np.log10(np.abs(hmap["q_over_m"])), shading="auto")
+        fig.colorbar(pcm, ax=ax2, label="log10 |Q/m| [C/kg] (Q < 0)")
+        ax2.set(xlabel="X (Sun at -X) [m]", ylabel="R [m]", aspect="equal")
+    with figure(out, "002_fig3_4_eglider", r, "Seed 002 Fig. 3.4-style response of the EGliderHover system "
+                "(AirlessBody, FieldForce, OrbitalPropagator model 5, Attitude, PlasmaCharging, EGliderController "
+                "co-simulated) from its offset start: errors and charges; the thesis's PIC fields are not "
+                "available, the sheath is the analytic yukawa_small_body_example.") as fig:
         ax1, ax2 = fig.add_subplot(121), fig.add_subplot(122)
         minutes = res["t"] / 60
         ax1.plot(minutes, res["err"][:, 0], label="X error [m]")
@@ -122,6 +168,7 @@ def render(sec: Section, out: Path) -> Rendered:
         ax1.legend(fontsize=7)
         for key in ("Q", "q1", "q2"):
             ax2.plot(minutes, res[key] * 1e6, label=f"{key} [uC]")
-        ax2.set(xlabel="time [min]", ylabel="commanded charge [uC]")
+        ax2.axhline(res["hover_charge"] * 1e6, color="k", lw=0.5, ls=":", label="Eq. 2.4 hover Q")
+        ax2.set(xlabel="time [min]", ylabel="charge [uC]")
         ax2.legend(fontsize=7)
     return r

@@ -8,12 +8,13 @@ step 3 of the README's ladder), built from the same spec, so no number is writte
 (``packaging.systems``).
 """
 
-from . import charging_transient, electrostatic_despin, periodic_in_plane, three_craft_static, two_craft_tether
+from . import (charging_transient, eglider_hover, electrostatic_despin, periodic_in_plane, three_craft_static,
+               two_craft_tether)
 from .builder import catalog_from_fmus, catalog_from_slaves
 
 #: name -> module (with ``Spec``, ``SPEC``, ``system`` and ``reference``)
 SYSTEMS = {"TwoCraftTether": two_craft_tether, "ThreeCraftStatic": three_craft_static,
            "PeriodicInPlane": periodic_in_plane, "ChargingTransient": charging_transient,
-           "ElectrostaticDespin": electrostatic_despin}
+           "ElectrostaticDespin": electrostatic_despin, "EGliderHover": eglider_hover}
 
 __all__ = ["SYSTEMS", "catalog_from_fmus", "catalog_from_slaves"]
