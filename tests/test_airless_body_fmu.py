@@ -97,3 +97,75 @@ def test_a_bad_field_file_fails_initialization_naming_the_file_and_line(load, tm
     with pytest.raises(FMICallException):
         fmu.initialize({"field_file": str(bad)})
     assert f"field_file = '{bad}' is invalid: {bad}, line 3: not a number" in fmu.messages()
+
+
+def test_spherical_harmonics_of_the_rotating_body_are_its_mascons(load):
+    # gravity_model 2 with the shipped mascon_example (the exact expansion of three point masses,
+    # tools/make_gravity_example.py): after the body has turned for 2000 s about a tilted axis the FMU's
+    # g and G_g in RIC must be the point masses' own, placed by [F RIC] = [FN][N RIC] (truncation at
+    # degree 12, 90 m out, with the masses within 27 m: (27/90)^13 ~ 2e-7; measured 4e-8)
+    import json
+    data = json.loads(library.resolve("gravity", "mascon_example").read_text())
+    MASSES, POSITIONS, MU_EX = data["mascons"]["fractions"], np.array(data["mascons"]["positions_m"]), data["mu"]
+    from coulombfmu.physics.rotations import dcm_from_quaternion, quaternion_from_axis_angle
+    rate, axis, angle0, t = 3e-4, np.array([0.2, -0.1, 1.0]), 0.4, 2000.0
+    fmu = load("AirlessBody")
+    fmu.initialize({"field_model": 0, "gravity_model": 2, "gravity_degree": 12, "mu": MU_EX, "radius": 50.0,
+                    "rotation_rate": rate, **{f"rotation_axis[{i + 1}]": float(a) for i, a in enumerate(axis)},
+                    "rotation_angle0": angle0})
+    fmu.step(0.0, t)
+    nu = ab.HeliocentricOrbit().state(t)[0]
+    C_FN = dcm_from_quaternion(quaternion_from_axis_angle(axis, angle0 + rate * t))
+    C_NR = np.array([[math.cos(nu), -math.sin(nu), 0.0], [math.sin(nu), math.cos(nu), 0.0], [0.0, 0.0, 1.0]])
+    p_RIC = POSITIONS @ C_FN @ C_NR                     # rows: ([FN][N RIC])^T p_F
+    r = np.array([-60.0, 50.0, 45.0])
+    g, G, *_ = query(fmu, r)
+    g_true = sum(ab.point_mass_gravity(r - p, MU_EX * m)[0] for m, p in zip(MASSES, p_RIC))
+    G_true = sum(ab.point_mass_gravity(r - p, MU_EX * m)[1] for m, p in zip(MASSES, p_RIC))
+    assert g == pytest.approx(g_true, rel=3e-7, abs=3e-7 * np.linalg.norm(g_true))
+    assert G == pytest.approx(G_true, abs=3e-6 * np.abs(G_true).max())
+    assert np.linalg.norm(g - ab.point_mass_gravity(r, MU_EX)[0]) > 1e-2 * np.linalg.norm(g)   # not the point mass
+
+
+def test_inside_the_reference_sphere_of_the_harmonics_is_discarded(load):
+    fmu = load("AirlessBody")
+    fmu.initialize({"field_model": 0, "gravity_model": 2, "radius": 40.0, "r[1]": -80.0})
+    fmu.step(0.0, 1.0)
+    fmu.set({"r[1]": -45.0})
+    with pytest.raises(FMICallException):
+        fmu.step(1.0, 1.0)
+    assert "inside the reference sphere" in fmu.messages() and "|r| > 50 m" in fmu.messages()
+
+
+@pytest.mark.parametrize("content, message", [
+    ('{"reference_radius": 50, "normalized": true, "C": [[1.0], [0.0]], "S": [[0.0], [0.0, 0.0]]}', "row 1 of C"),
+    ('{"reference_radius": -1, "normalized": true, "C": [[1.0]], "S": [[0.0]]}', "reference_radius = -1"),
+    ('{"C": [[1.0]]}', "not a gravity coefficient file"),
+])
+def test_bad_coefficient_files_fail_initialization_naming_the_fault(load, tmp_path, content, message):
+    path = tmp_path / "field.json"
+    path.write_text(content)
+    fmu = load("AirlessBody")
+    with pytest.raises(FMICallException):
+        fmu.initialize({"gravity_model": 2, "gravity_file": str(path), "gravity_degree": 0})
+    assert message in fmu.messages() and "gravity_file" in fmu.messages()
+
+
+def test_the_analytic_sheath_is_the_example_grid_without_interpolation(load):
+    # field_model 2 with yukawa_small_body_example's own parameters (tools/make_field_example.py): the
+    # closed-form E and G_e; the grid (5 m nodes, lambda = 10 m) reproduces them to its interpolation
+    # error, and G_e is the Jacobian of E (central differences, h = 1 mm)
+    params = {"radius": 50.0, "mu": 0.0769, "field_file": "yukawa_small_body_example", "field_decay_length": 10.0}
+    exact, gridded = load("AirlessBody", "exact"), load("AirlessBody", "grid")
+    exact.initialize({**params, "field_model": 2, "sheath_potential": -10.0, "sheath_length": 10.0})
+    gridded.initialize({**params, "field_model": 1})
+    r = np.array([-57.0, 8.0, 3.0])
+    _, _, E, Ge, (phi, _) = query(exact, r)
+    _, _, E1, Ge1, (phi1, _) = query(gridded, r)
+    d = np.linalg.norm(r)
+    assert phi == pytest.approx(-10.0 * 50.0 / d * math.exp(-(d - 50.0) / 10.0), rel=1e-14)
+    assert E == pytest.approx(np.linalg.norm(E) * (-r / d) * np.sign(-phi), rel=1e-13)   # radial, inward for phi < 0
+    assert E1 == pytest.approx(E, rel=2e-3) and Ge1 == pytest.approx(Ge, rel=2e-2, abs=2e-2 * np.abs(Ge).max())
+    h = 1e-3
+    J = np.column_stack([(query(exact, r + h * e)[2] - query(exact, r - h * e)[2]) / (2 * h) for e in np.eye(3)])
+    assert J == pytest.approx(Ge, rel=1e-6, abs=1e-8 * np.abs(Ge).max())

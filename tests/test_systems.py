@@ -381,17 +381,19 @@ def test_eglider_hover_holds_the_subsolar_point_with_the_eq_2_4_charge(ssp_paths
     run_system(ssp_paths["EGliderHover"], out=out, progress=False)
     d = load(out)
     X0 = spec.target[0]
-    # from 4 m below and 0.4 rad off: X held to 1 cm over the last hour, theta to 1e-4 rad at the end
+    # from 4 m below, 1 m aside and 0.4 rad off: X held to 1 cm over the last hour, theta to 1e-4 rad
     last_hour = d["time"] >= spec.stop - 3600.0
     assert abs(d["glider.r[1]"][0] - X0) == pytest.approx(4.0)
     assert np.max(np.abs(d["glider.r[1]"][last_hour] - X0)) < 0.01
     q = np.array([d[f"att.q[{i}]"][-1] for i in (1, 2, 3, 4)])
     theta, _ = planar_attitude(dcm_from_quaternion(q) @ hill_dcm_NH(d["glider.theta"][-1]), np.zeros(3))
     assert abs(theta) < 1e-4
-    # the held charge is the Eq. 2.4 hover charge (2.6e-3 relative allowed: the glider ends 1.4 m off
-    # the axis, where gravity and field differ from the axis value at second order, (R/d)^2 = 6e-4,
-    # times the field's steep radial profile)
-    assert d["chg.Q"][-1] == pytest.approx(spec.hover_charge(), rel=2.6e-3)
+    # the held charge is the Eq. 2.4 hover charge (2e-3 relative allowed: the glider ends 1.6 m off
+    # the axis, which it cannot control there (seed 002 §3.1.2), where gravity and field differ from
+    # the axis values at second order, (R/d)^2 = 8e-4, times the field's steep radial profile)
+    assert d["chg.Q"][-1] == pytest.approx(spec.hover_charge(), rel=2e-3)
+    R = d["glider.r[2]"]
+    assert 1.0 < R[-1] < 2.0 and np.all(np.diff(R[d["time"] > 3600.0]) > 0)   # SRP's slow push off the axis
     assert spec.hover_charge() < 0                    # seed 002 §2.3: hovering above the sheath's minimum
     # the charge follows the command within a step once the first (power-limited) charging is over
     settled = d["time"] >= 60.0

@@ -5,15 +5,14 @@
 - ``yukawa_sheath_example``: a body of radius 1 km, phi_s = -10 V at the surface, lambda = 300 m,
   on x in [-3, 3] km, r in [0, 3] km every 200 m;
 - ``yukawa_small_body_example``: a body of radius 50 m (the EGliderHover system's), phi_s = -10 V,
-  lambda = 10 m (the solar-wind Debye length at 1 AU), on x in [-150, 150] m, r in [0, 150] m every 5 m.
+  lambda = 10 m (the solar-wind Debye length at 1 AU), on x in [-100, 100] m, r in [0, 100] m every 2.5 m.
 
 They are NOT plasma data: the potential is an analytic model sampled on the grid format of
 physics/field_grid.py, so that the data path can be used and tested: a Debye-shielded (Yukawa)
 potential of a negatively charged body, phi = phi_s (R/d) exp(-(d - R)/lambda), the shape of the
 dayside sheath above its potential minimum (seed 002 §2.3: there a negative craft hovers). Inside the
-body (where the FMU refuses query points) the potential continues as the parabola in d with the
-surface's value and slope, so that the sampled potential is smooth where the interpolant spans the
-surface.
+body (where the FMU refuses query points) the potential continues smoothly (potential_and_field), so
+that the sampled potential is smooth where the interpolant spans the surface.
 """
 
 import math
@@ -22,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from coulombfmu.physics import airless_body as ab
 from coulombfmu.physics.field_grid import format_field_grid
 
 FIELDS = Path(__file__).resolve().parents[1] / "python" / "coulombfmu" / "data" / "fields"
@@ -37,14 +37,22 @@ class YukawaExample:
     h: float          # node spacing [m]
 
     def potential_and_field(self, x: float, r: float) -> tuple[float, float, float]:
-        R, lam = self.R, self.lam
+        """(phi, E_x, E_r) at grid node (x, r): the physics' Yukawa sheath outside the body; inside it
+        the quadratic in d with the surface's value, slope and curvature (the spline spans the
+        surface, and a C2 continuation keeps its error there at the level of the field's own; the
+        cusp this leaves at the centre is 50 m inside, beyond the spline's reach)."""
+        R = self.R
         d = math.hypot(x, r)
-        slope_R = -self.phi_s * (1.0 / R + 1.0 / lam)     # d phi/d d at the surface
         if d <= R:
-            phi, dphi_over_d = self.phi_s + slope_R * (d * d - R * R) / (2.0 * R), slope_R / R
+            _, slope = ab.yukawa_potential(R, self.phi_s, R, self.lam)
+            G = ab.yukawa_sheath(np.array([R, 0.0, 0.0]), self.phi_s, R, self.lam)[2]
+            curvature = -G[0, 0]                                  # phi'' = -dE_d/dd
+            phi = self.phi_s + slope * (d - R) + 0.5 * curvature * (d - R) ** 2
+            dphi = slope + curvature * (d - R)
+            dphi_over_d = dphi / d if d > 0 else 0.0          # the centre: deep inside, no field
         else:
-            phi = self.phi_s * R / d * math.exp(-(d - R) / lam)
-            dphi_over_d = -phi * (1.0 / d + 1.0 / lam) / d
+            phi, dphi = ab.yukawa_potential(d, self.phi_s, R, self.lam)
+            dphi_over_d = dphi / d
         return phi, -dphi_over_d * x, -dphi_over_d * r
 
     def write(self) -> Path:
@@ -61,7 +69,7 @@ class YukawaExample:
 
 
 EXAMPLES = (YukawaExample("yukawa_sheath_example", 1000.0, -10.0, 300.0, 3000.0, 200.0),
-            YukawaExample("yukawa_small_body_example", 50.0, -10.0, 10.0, 150.0, 5.0))
+            YukawaExample("yukawa_small_body_example", 50.0, -10.0, 10.0, 100.0, 2.5))
 
 
 def main() -> None:

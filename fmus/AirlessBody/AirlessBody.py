@@ -1,7 +1,7 @@
 """AirlessBody: gravity, sunlight and the plasma-sheath field around a small airless main body.
 
 Equations, frames and limits: README.md beside this file. The physics lives in
-``coulombfmu.physics.airless_body`` and ``coulombfmu.physics.field_grid``; this file maps
+``coulombfmu.physics.airless_body``, ``spherical_harmonics`` and ``field_grid``; this file maps
 variables to it.
 """
 
@@ -9,6 +9,7 @@ import numpy as np
 
 from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, matrix, vector
 from coulombfmu.physics import airless_body as ab
+from coulombfmu.physics import spherical_harmonics as sh
 from coulombfmu.physics.field_grid import FieldGridError, load_field_grid
 
 #: a 1 km, 2000 kg/m3 asteroid (the seed 002 report's plant): mu = G rho 4/3 pi R^3
@@ -19,21 +20,39 @@ VARIABLES = [
              description="gravitational parameter of the main body (default: 1 km, 2000 kg/m3)"),
     Variable("radius", "parameter", unit="m", start=1000.0, min=0.0, exclusive=True,
              description="radius of the main body (shadow; query points inside it are refused)"),
-    Variable("gravity_model", "parameter", "Integer", start=1, choices={1: "point mass (seed 002 Eq. 4.24-4.25)"},
+    Variable("gravity_model", "parameter", "Integer", start=1,
+             choices={1: "point mass (seed 002 Eq. 4.24-4.25)",
+                      2: "spherical harmonics from gravity_file (seed 002 Eq. 4.26-4.28), in the rotating body frame"},
              description="gravity model"),
+    Variable("gravity_file", "parameter", "String", start="mascon_example",
+             description="gravity_model 2: a library coefficient file (mascon_example, an example, not a measured "
+                         "field) or the path of a JSON coefficient file (README)"),
+    Variable("gravity_degree", "parameter", "Integer", start=8, min=0, max=sh.MAX_DEGREE,
+             description="gravity_model 2: degree and order of the expansion used (at most the file's)"),
+    Variable("rotation_rate", "parameter", unit="rad/s", start=0.0, min=-1.0, max=1.0,
+             description="gravity_model 2: spin rate of the body frame about rotation_axis"),
+    *vector("rotation_axis", 3, "parameter", "gravity_model 2: spin axis, in the perifocal frame of the "
+            "heliocentric orbit (RIC at t = 0 when orbit_M0 = 0)", start=[0.0, 0.0, 1.0]),
+    Variable("rotation_angle0", "parameter", unit="rad", start=0.0,
+             description="gravity_model 2: rotation angle of the body frame at t = 0"),
     Variable("orbit_sma", "parameter", unit="m", start=ab.AU, min=0.0, exclusive=True,
              description="semi-major axis of the body's heliocentric orbit"),
     Variable("orbit_eccentricity", "parameter", start=0.0, min=0.0, max=0.99,
              description="eccentricity of the body's heliocentric orbit"),
     Variable("orbit_M0", "parameter", unit="rad", start=0.0, description="mean anomaly of the body at t = 0"),
     Variable("field_model", "parameter", "Integer", start=1,
-             choices={0: "no field", 1: "axisymmetric grid file (seed 002 §4.6 data format, README)"},
+             choices={0: "no field", 1: "axisymmetric grid file (seed 002 §4.6 data format, README)",
+                      2: "analytic Debye-shielded (Yukawa) sheath of the body, sheath_potential and sheath_length"},
              description="plasma-sheath field model"),
     Variable("field_file", "parameter", "String", start="yukawa_sheath_example",
              description="field_model 1: a library field name (yukawa_sheath_example, yukawa_small_body_example: analytic examples, not "
                          "plasma data) or the path of a grid file"),
     Variable("field_decay_length", "parameter", unit="m", start=300.0, min=0.0, exclusive=True,
              description="e-folding length of the field outside the grid (about the Debye length)"),
+    Variable("sheath_potential", "parameter", unit="V", start=-10.0, min=-1e6, max=1e6,
+             description="field_model 2: potential phi_s at the surface (radius)"),
+    Variable("sheath_length", "parameter", unit="m", start=10.0, min=0.0, exclusive=True,
+             description="field_model 2: shielding length lambda (about the Debye length)"),
     *vector("r", 3, "input", "query position from the body's centre, in RIC (X away from the Sun)", "m",
             start=[-1500.0, 0.0, 0.0]),
     *vector("g", 3, "output", "gravitational acceleration, in RIC", "m/s2"),
@@ -60,6 +79,9 @@ class AirlessBody(Fmi2Slave):
     def initialize(self):
         p = self.values
         self.orbit = ab.HeliocentricOrbit(p["orbit_sma"], p["orbit_eccentricity"], p["orbit_M0"])
+        self.harmonics = None
+        if p["gravity_model"] == 2:
+            self._load_harmonics()
         self.grid = None
         if p["field_model"] == 1:
             name = p["field_file"]
@@ -70,6 +92,37 @@ class AirlessBody(Fmi2Slave):
         self.time = 0.0
         self.set_vec("sun_dir", (-1.0, 0.0, 0.0))    # the Sun is along -X of RIC by the frame's definition
 
+    def _load_harmonics(self):
+        p = self.values
+        try:
+            self.harmonics = sh.load_gravity_field(p["gravity_file"], p["mu"], p["gravity_degree"])
+        except ValueError as exc:
+            self.fail(f"gravity_file = {p['gravity_file']!r} is invalid: {exc}")
+        self.axis = self.vec("rotation_axis", 3)
+        if not np.linalg.norm(self.axis) > 0.0:
+            self.fail("rotation_axis = [0, 0, 0] is invalid: valid range is any non-zero vector")
+        # the expansion converges outside its reference sphere only (seed 002 §4.4.2)
+        self.inner_radius = max(p["radius"], self.harmonics.R)
+
+    def _gravity(self, r, nu):
+        p = self.values
+        if self.harmonics is None:
+            return ab.point_mass_gravity(r, p["mu"])
+        if not np.linalg.norm(r) > self.inner_radius:
+            raise FmuError(f"r = {r.tolist()} m is inside the reference sphere of the spherical-harmonics field "
+                           f"(radius {self.harmonics.R:g} m), where the expansion diverges: valid range is "
+                           f"|r| > {self.inner_radius:g} m")
+        C = ab.body_fixed_dcm(self.time, nu, p["rotation_rate"], self.axis, p["rotation_angle0"])
+        return ab.harmonic_gravity(self.harmonics, r, C)
+
+    def _field(self, r):
+        p = self.values
+        if self.grid is not None:
+            return ab.sheath_field(self.grid, r)
+        if p["field_model"] == 2:
+            return ab.yukawa_sheath(r, p["sheath_potential"], p["radius"], p["sheath_length"])
+        return 0.0, np.zeros(3), np.zeros((3, 3))
+
     def evaluate(self):
         p = self.values
         r = self.vec("r", 3)
@@ -77,9 +130,9 @@ class AirlessBody(Fmi2Slave):
         if not dist > p["radius"]:
             raise FmuError(f"r = {r.tolist()} m is inside the body (|r| = {dist:.6g} m, radius = {p['radius']:g} m): "
                            "valid range is |r| > radius")
-        g, G = ab.point_mass_gravity(r, p["mu"])
-        phi, E, Ge = ab.sheath_field(self.grid, r) if self.grid is not None else (0.0, np.zeros(3), np.zeros((3, 3)))
-        _, d, nu_dot, nu_ddot = self.orbit.state(self.time)
+        nu, d, nu_dot, nu_ddot = self.orbit.state(self.time)
+        g, G = self._gravity(r, nu)
+        phi, E, Ge = self._field(r)
         self.set_vec("g", g)
         self.set_mat("G_g", G)
         self.set_vec("E", E)

@@ -11,8 +11,17 @@ momentum. The Sun is along -X; the subsolar axis of the plasma data is the -X ha
   the distance ``d = a (1 - e^2)/(1 + e cos nu)`` (Kepler's equation, :mod:`kepler`), the solar flux
   ``Theta_1AU (1 AU/d)^2`` and the frame's rate and acceleration nu', nu'' (seed 002 Eq. 4.12-4.14,
   what a dynamics model in this rotating frame needs).
+- **Spherical harmonics** (seed 002 §4.4.2, :mod:`spherical_harmonics`): the coefficients are
+  in the body-fixed frame F, which turns at ``rate`` about a fixed ``axis`` (components in N,
+  the perifocal frame of the heliocentric orbit, where RIC is at the true anomaly nu about z):
+  ``[FN](t) = R(axis, angle0 + rate t)``, ``[F RIC] = [FN][N RIC]``; g and G_g are evaluated in F
+  and rotated into RIC (:func:`body_fixed_dcm`, :func:`harmonic_gravity`).
 - **Shadow**: a cylinder of the body's radius behind it (X > 0, sqrt(Y^2 + Z^2) < R): the Sun is
   far enough for the penumbra to be negligible at the distances of seed 002.
+- **Analytic sheath** (:func:`yukawa_sheath`): the Debye-shielded (Yukawa) potential of a body at
+  surface potential phi_s, ``phi = phi_s (R/d) exp(-(d - R)/lambda)`` at distance d from its centre,
+  spherically symmetric (so the same in every frame), with E and G_e in closed form; the shape of a
+  dayside sheath above its potential minimum (seed 002 §2.3), used to generate the example grids.
 - **Sheath field**: the axisymmetric grid of :mod:`field_grid`, whose x is along the Sun direction
   (x = -X, radius sqrt(Y^2 + Z^2)): with D = diag(-1, 1, 1), ``E_RIC = D E_grid``, ``G_RIC = D G D``.
 """
@@ -26,8 +35,10 @@ import numpy as np
 
 from ..constants import SOLAR_FLUX_1AU
 from . import kepler
+from . import spherical_harmonics as sh
 from .field_grid import FieldGrid
 from .rigid_body import gravity_gradient_tensor
+from .rotations import dcm_from_quaternion, quaternion_from_axis_angle
 
 #: astronomical unit [m] (IAU 2012, exact)
 AU = 149_597_870_700.0
@@ -48,6 +59,21 @@ def point_mass_gravity(r: np.ndarray, mu: float) -> tuple[np.ndarray, np.ndarray
     """(g [m/s^2], G_g [1/s^2]) of a point mass mu [m^3/s^2] at r [m] from it (seed 002 Eq. 4.24-4.25)."""
     r = np.asarray(r, dtype=float)
     return np.array(point_mass_gravity_list(r.tolist(), mu)), gravity_gradient_tensor(r, mu)
+
+
+def body_fixed_dcm(t: float, nu: float, rate: float, axis_N: np.ndarray, angle0: float) -> np.ndarray:
+    """[F RIC] at time t [s] and true anomaly nu [rad]: the body-fixed frame F turning at rate [rad/s]
+    about the unit vector axis_N (in the perifocal frame N), at angle0 [rad] from N at t = 0."""
+    C_FN = dcm_from_quaternion(quaternion_from_axis_angle(np.asarray(axis_N, dtype=float), angle0 + rate * t))
+    C_RIC_N = dcm_from_quaternion(quaternion_from_axis_angle(np.array([0.0, 0.0, 1.0]), nu))
+    return C_FN @ C_RIC_N.T
+
+
+def harmonic_gravity(field: sh.GravityField, r: np.ndarray, C_F_RIC: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(g [m/s^2], G_g [1/s^2]) in RIC at r [m] in RIC from the spherical-harmonics field of the body frame F."""
+    C = np.asarray(C_F_RIC, dtype=float)
+    g_F, G_F = sh.gravity(field, C @ np.asarray(r, dtype=float))
+    return C.T @ g_F, C.T @ G_F @ C
 
 
 @dataclass(frozen=True)
@@ -77,6 +103,23 @@ class HeliocentricOrbit:
 def sunlit(r: np.ndarray, radius: float) -> bool:
     """False in the body's cylindrical shadow: X > 0 and sqrt(Y^2 + Z^2) < radius (RIC)."""
     return not (r[0] > 0.0 and math.hypot(r[1], r[2]) < radius)
+
+
+def yukawa_potential(d: float, phi_s: float, R: float, lam: float) -> tuple[float, float]:
+    """(phi [V], dphi/dd [V/m]) of the Yukawa sheath at distance d >= R [m] (module docstring)."""
+    phi = phi_s * R / d * math.exp(-(d - R) / lam)
+    return phi, -phi * (lam + d) / (lam * d)
+
+
+def yukawa_sheath(r: np.ndarray, phi_s: float, R: float, lam: float) -> tuple[float, np.ndarray, np.ndarray]:
+    """(phi [V], E [V/m], G_e [V/m^2]) of the Yukawa sheath at r [m] from the body's centre:
+    ``E = f(d) r`` with ``f = -phi'/d`` and ``G_e = f I + (f'/d) r r^T``."""
+    r = np.asarray(r, dtype=float)
+    d = float(np.linalg.norm(r))
+    phi, dphi = yukawa_potential(d, phi_s, R, lam)
+    f = -dphi / d
+    f_prime = -phi * ((lam + d) ** 2 + lam * (d + 2.0 * lam)) / (lam * lam * d**3)
+    return phi, f * r, f * np.eye(3) + (f_prime / d) * np.outer(r, r)
 
 
 def sheath_E(grid: FieldGrid, r: np.ndarray) -> np.ndarray:

@@ -53,7 +53,7 @@ class Spec:
     arm: float = 2.0                      # electrode span L [m]
     capacitance: float = 1e-9             # glider's self-capacitance [F] (its electrodes)
     hover_altitude: float = 5.0           # target above the subsolar point [m]
-    start_offset: tuple[float, float] = (-4.0, 3.0)    # (X, R) start minus target [m]
+    start_offset: tuple[float, float] = (-4.0, 1.0)    # (X, R) start minus target [m]
     theta0: float = 0.4                   # start attitude in the plane [rad]
     Q_max: float = 1e-4
     q_max: float = 5e-5
@@ -117,8 +117,8 @@ SPEC = Spec()
 
 def system(catalog: dict, spec: Spec = SPEC) -> System:
     b = SystemBuilder("EGliderHover", "Seed 002 §3.1: an E-Glider held 5 m over the subsolar point of a 50 m "
-                      "charged asteroid by its net and differential charge (2D PID), from a 5 m, 0.4 rad offset "
-                      "start; example sheath field, not PIC data.", spec.stop, spec.step, catalog)
+                      "charged asteroid by its net and differential charge (2D PID), from 4 m below, 1 m aside and "
+                      "0.4 rad off; example sheath field, not PIC data.", spec.stop, spec.step, catalog)
     _add_components(b, spec)
     _connect(b)
     b.pose("glider", "glider.r", angle="glider.theta", attitude="att.q")
