@@ -98,6 +98,9 @@ FMU_ONLY = {
     "mutual_capacitance": "FMU only",
     "msm_solver": "the direct solve (the FMU's default) is what Modelica does",
     "geometry": "a data-file name: the spheres are parameter arrays (sphere_position, ...)",
+    **{name: "spherical-harmonics gravity from a coefficient file: FMU only (model 5 is the point mass here)"
+       for name in ("body_gravity_file", "body_gravity_degree", "body_rotation_rate", "body_rotation_axis",
+                    "body_rotation_angle0")},
 }
 #: Modelica parameters with no FMU counterpart (they replace the FMU's file names)
 MODELICA_ONLY = {"env_n_e", "env_T_e", "env_n_i", "env_T_i", "env_j_ph", "env_T_ph",

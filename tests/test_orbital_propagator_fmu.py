@@ -251,3 +251,62 @@ def test_body_centred_model_agrees_with_an_inertial_integration(load):
     assert np.abs(got[0:3] - r_ref).max() < 1e-5          # measured 5e-7 m after 6 h of a 1.5 km orbit
     assert np.abs(got[3:6] - v_ref).max() < 1e-9          # measured 4e-10 m/s
     assert kepler.true_anomaly(M0 + n * T, e) == pytest.approx(fmu.get(["theta"])[0] % (2 * math.pi), rel=1e-12)
+
+
+def test_body_centred_model_with_the_rotating_mascon_field_agrees_with_its_point_masses(load):
+    # Model 5 with body_gravity_file = mascon_example (the exact degree-12 expansion of three point
+    # masses, listed in the file) on a body spinning about a tilted axis. Reference: the craft in the
+    # non-rotating heliocentric frame attracted by the three masses at their rotating positions
+    # [FN]^T p_F, rotated into RIC at the end. What differs is the expansion's truncation:
+    # (27 m/120 m)^13 ~ 4e-9 of the acceleration, ~1e-6 m of position over the 6 h (below 1e-4 m).
+    import json
+    from coulombfmu import library
+    from coulombfmu.physics import airless_body as ab
+    from coulombfmu.physics.rotations import dcm_from_quaternion, quaternion_from_axis_angle
+    data = json.loads(library.resolve("gravity", "mascon_example").read_text())
+    masses, pos_F, mu_b = data["mascons"]["fractions"], np.array(data["mascons"]["positions_m"]), data["mu"]
+    rate, axis, angle0 = 3e-4, np.array([0.3, 0.1, 1.0]), 0.2
+    n = math.sqrt(ab.MU_SUN / ab.AU**3)
+    r0, v0 = np.array([-120.0, 5.0, 10.0]), np.array([0.001, -0.025, 0.003])
+    fmu = load("OrbitalPropagator")
+    fmu.initialize({"model": 5, "mu": ab.MU_SUN, "mean_motion": n, "mass": 1.0, "body_mu": mu_b, "body_radius": 40.0,
+                    "body_gravity_file": "mascon_example", "body_gravity_degree": 12, "body_rotation_rate": rate,
+                    **{f"body_rotation_axis[{i + 1}]": float(a) for i, a in enumerate(axis)},
+                    "body_rotation_angle0": angle0, **{f"r0[{i + 1}]": r0[i] for i in range(3)},
+                    **{f"v0[{i + 1}]": v0[i] for i in range(3)}})
+    T, h = 21600.0, 60.0
+    for k in range(int(T / h)):
+        fmu.step(k * h, h)
+    got = np.array(fmu.get(STATE))
+    chief = rm.ChiefOrbit(ab.MU_SUN, n)
+
+    def body(t):
+        nu, d, w, _ = chief.anomaly_rates(t)
+        R, V = chief.state_from_anomaly(nu, d, w)
+        return R, nu, w
+
+    def g_sun(X):
+        return -ab.MU_SUN * X / np.linalg.norm(X) ** 3
+
+    def rhs(t, y):
+        R, _, _ = body(t)
+        rho = y[0:3]
+        p_N = pos_F @ dcm_from_quaternion(quaternion_from_axis_angle(axis, angle0 + rate * t))   # rows [FN]^T p
+        acc = g_sun(R + rho) - g_sun(R) + sum(-mu_b * mk * (rho - p) / np.linalg.norm(rho - p) ** 3
+                                              for mk, p in zip(masses, p_N))
+        return np.concatenate((y[3:6], acc))
+
+    _, nu0, w0 = body(0.0)
+    rho0, rhod0 = rm.hill_to_inertial(r0, v0, nu0, w0)
+    sol = solve_ivp(rhs, (0.0, T), np.concatenate((rho0, rhod0)), method="DOP853", rtol=1e-12, atol=1e-12)
+    _, nu, w = body(T)
+    r_ref, v_ref = rm.inertial_to_hill(sol.y[0:3, -1], sol.y[3:6, -1], nu, w)
+    assert np.abs(got[0:3] - r_ref).max() < 1e-4
+    assert np.abs(got[3:6] - v_ref).max() < 1e-8
+    # and the point mass alone is far off: the test sees the field's harmonics
+    pm = load("OrbitalPropagator", "pm")
+    pm.initialize({"model": 5, "mu": ab.MU_SUN, "mean_motion": n, "mass": 1.0, "body_mu": mu_b, "body_radius": 40.0,
+                   **{f"r0[{i + 1}]": r0[i] for i in range(3)}, **{f"v0[{i + 1}]": v0[i] for i in range(3)}})
+    for k in range(int(T / h)):
+        pm.step(k * h, h)
+    assert np.abs(np.array(pm.get(STATE))[0:3] - r_ref).max() > 1.0

@@ -95,14 +95,14 @@ class AirlessBody(Fmi2Slave):
     def _load_harmonics(self):
         p = self.values
         try:
-            self.harmonics = sh.load_gravity_field(p["gravity_file"], p["mu"], p["gravity_degree"])
+            field = sh.load_gravity_field(p["gravity_file"], p["mu"], p["gravity_degree"])
         except ValueError as exc:
             self.fail(f"gravity_file = {p['gravity_file']!r} is invalid: {exc}")
-        self.axis = self.vec("rotation_axis", 3)
-        if not np.linalg.norm(self.axis) > 0.0:
+        axis = self.vec("rotation_axis", 3)
+        if not np.linalg.norm(axis) > 0.0:
             self.fail("rotation_axis = [0, 0, 0] is invalid: valid range is any non-zero vector")
-        # the expansion converges outside its reference sphere only (seed 002 §4.4.2)
-        self.inner_radius = max(p["radius"], self.harmonics.R)
+        self.harmonics = ab.RotatingBodyGravity(field, p["rotation_rate"], tuple(axis.tolist()), p["rotation_angle0"])
+        self.inner_radius = max(p["radius"], self.harmonics.inner_radius)
 
     def _gravity(self, r, nu):
         p = self.values
@@ -110,10 +110,9 @@ class AirlessBody(Fmi2Slave):
             return ab.point_mass_gravity(r, p["mu"])
         if not np.linalg.norm(r) > self.inner_radius:
             raise FmuError(f"r = {r.tolist()} m is inside the reference sphere of the spherical-harmonics field "
-                           f"(radius {self.harmonics.R:g} m), where the expansion diverges: valid range is "
-                           f"|r| > {self.inner_radius:g} m")
-        C = ab.body_fixed_dcm(self.time, nu, p["rotation_rate"], self.axis, p["rotation_angle0"])
-        return ab.harmonic_gravity(self.harmonics, r, C)
+                           f"(radius {self.harmonics.inner_radius:g} m), where the expansion diverges: valid range "
+                           f"is |r| > {self.inner_radius:g} m")
+        return self.harmonics.gravity(self.time, nu, r)
 
     def _field(self, r):
         p = self.values

@@ -15,7 +15,7 @@ momentum. The Sun is along -X; the subsolar axis of the plasma data is the -X ha
   in the body-fixed frame F, which turns at ``rate`` about a fixed ``axis`` (components in N,
   the perifocal frame of the heliocentric orbit, where RIC is at the true anomaly nu about z):
   ``[FN](t) = R(axis, angle0 + rate t)``, ``[F RIC] = [FN][N RIC]``; g and G_g are evaluated in F
-  and rotated into RIC (:func:`body_fixed_dcm`, :func:`harmonic_gravity`).
+  and rotated into RIC (:func:`body_fixed_dcm`, :class:`RotatingBodyGravity`).
 - **Shadow**: a cylinder of the body's radius behind it (X > 0, sqrt(Y^2 + Z^2) < R): the Sun is
   far enough for the penumbra to be negligible at the distances of seed 002.
 - **Analytic sheath** (:func:`yukawa_sheath`): the Debye-shielded (Yukawa) potential of a body at
@@ -69,11 +69,33 @@ def body_fixed_dcm(t: float, nu: float, rate: float, axis_N: np.ndarray, angle0:
     return C_FN @ C_RIC_N.T
 
 
-def harmonic_gravity(field: sh.GravityField, r: np.ndarray, C_F_RIC: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(g [m/s^2], G_g [1/s^2]) in RIC at r [m] in RIC from the spherical-harmonics field of the body frame F."""
-    C = np.asarray(C_F_RIC, dtype=float)
-    g_F, G_F = sh.gravity(field, C @ np.asarray(r, dtype=float))
-    return C.T @ g_F, C.T @ G_F @ C
+@dataclass(frozen=True)
+class RotatingBodyGravity:
+    """The spherical-harmonics field of a body turning at ``rate`` [rad/s] about ``axis`` (in N) from
+    ``angle0`` [rad] at t = 0, seen in RIC (the one home of this frame logic: AirlessBody publishes
+    it, OrbitalPropagator model 5 integrates it)."""
+
+    field: sh.GravityField
+    rate: float = 0.0
+    axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    angle0: float = 0.0
+
+    @property
+    def inner_radius(self) -> float:
+        """The expansion converges outside its reference sphere only (seed 002 §4.4.2)."""
+        return self.field.R
+
+    def gravity(self, t: float, nu: float, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(g [m/s^2], G_g [1/s^2]) in RIC at r [m] in RIC, time t [s], true anomaly nu [rad]."""
+        C = body_fixed_dcm(t, nu, self.rate, np.array(self.axis), self.angle0)
+        g_F, G_F = sh.gravity(self.field, C @ np.asarray(r, dtype=float))
+        return C.T @ g_F, C.T @ G_F @ C
+
+    def acceleration_list(self, t: float, nu: float, r) -> list[float]:
+        """g alone, as a list (a right-hand side's need)."""
+        C = body_fixed_dcm(t, nu, self.rate, np.array(self.axis), self.angle0)
+        g_F, _ = sh.gravity(self.field, C @ np.asarray(r, dtype=float), hessian=False)
+        return (C.T @ g_F).tolist()
 
 
 @dataclass(frozen=True)

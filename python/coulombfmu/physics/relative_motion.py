@@ -161,18 +161,22 @@ def rotating_frame_anomaly_rhs_list(t: float, X, chief: ChiefOrbit, accel_H) -> 
     return X[3:6] + _rotating_frame_acceleration(X[0:3], X[3:6], d, w, w_dot, chief.mu, accel_H) + [w]
 
 
-def body_centred_rhs_list(t: float, X, chief: ChiefOrbit, accel_H, body_mu: float, body_radius: float,
+def body_centred_rhs_list(t: float, X, chief: ChiefOrbit, accel_H, body_gravity, body_radius: float,
                           srp_1au: float) -> list[float]:
     """Motion near a small body that is itself the chief on a heliocentric orbit (OrbitalPropagator
     model 5), X = [r_H, v_H, nu]: the eccentric-chief relative motion of
     :func:`rotating_frame_anomaly_rhs_list` (the Sun's differential gravity, the frame's rotation) plus
-    the body's point-mass gravity (seed 002 Eq. 4.24) and cannonball SRP away from the Sun, along +x
+    the body's gravity (``body_gravity``: mu [m^3/s^2] of a point mass, seed 002 Eq. 4.24, or an
+    :class:`airless_body.RotatingBodyGravity`, §4.4.2) and cannonball SRP away from the Sun, along +x
     (H is then the body's RIC frame, seed 002 §4.2.3), ``srp_1au (1 AU/d)^2`` [m/s^2] outside the
     body's shadow (:func:`airless_body.sunlit`)."""
     d, w, w_dot = chief.rates_from_anomaly(X[6])
     r = X[0:3]
     a = _rotating_frame_acceleration(r, X[3:6], d, w, w_dot, chief.mu, accel_H)
-    g = airless_body.point_mass_gravity_list(r, body_mu)
+    if isinstance(body_gravity, (int, float)):
+        g = airless_body.point_mass_gravity_list(r, body_gravity)
+    else:
+        g = body_gravity.acceleration_list(t, X[6], r)
     a = [a[0] + g[0], a[1] + g[1], a[2] + g[2]]
     if srp_1au and airless_body.sunlit(r, body_radius):
         a[0] += srp_1au * (airless_body.AU / d) ** 2

@@ -113,10 +113,11 @@ def _derivative(kind: str, n: int, m: int, axis: int) -> list[tuple[float, str, 
     return [(0.5 * sign, other, n + 1, m + 1), (0.5 * f * sign, other, n + 1, m - 1)]
 
 
-def gravity(field: GravityField, r_F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(g [m/s^2], G_g [1/s^2]) at r_F [m] in the body-fixed frame, from degree 0 to field.degree."""
+def gravity(field: GravityField, r_F: np.ndarray, hessian: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
+    """(g [m/s^2], G_g [1/s^2]) at r_F [m] in the body-fixed frame, from degree 0 to field.degree;
+    G_g is None when ``hessian`` is false (a dynamics model's right-hand side needs g alone)."""
     N = field.degree
-    V, W = solid_harmonics(np.asarray(r_F, dtype=float), field.R, N + 2)
+    V, W = solid_harmonics(np.asarray(r_F, dtype=float), field.R, N + 2 if hessian else N + 1)
     basis = {"V": V, "W": W}
     g, G = np.zeros(3), np.zeros((3, 3))
     for n in range(N + 1):
@@ -127,10 +128,14 @@ def gravity(field: GravityField, r_F: np.ndarray) -> tuple[np.ndarray, np.ndarra
                 for i in range(3):
                     for f1, k1, n1, m1 in _derivative(kind, n, m, i):
                         g[i] += coef * f1 * basis[k1][n1, m1]
+                        if not hessian:
+                            continue
                         for j in range(i, 3):
                             for f2, k2, n2, m2 in _derivative(k1, n1, m1, j):
                                 G[i, j] += coef * f1 * f2 * basis[k2][n2, m2]
     scale = field.mu / field.R
+    if not hessian:
+        return g * scale / field.R, None
     G = G + np.triu(G, 1).T                                  # the Hessian of U is symmetric
     return g * scale / field.R, G * scale / field.R**2
 
