@@ -42,7 +42,7 @@ def test_the_sheath_field_is_the_grid_s_in_ric(load):
     # subsolar axis (-X) the field points toward the negatively charged body, and every output equals
     # the grid physics mapped to RIC (x_grid = -X)
     fmu = load("AirlessBody")
-    fmu.initialize()
+    fmu.initialize({"field_model": 1})
     grid = load_field_grid(library.data_dir("fields") / "yukawa_sheath_example.txt", 300.0)
     for r in ([-1500.0, 0.0, 0.0], [-1200.0, 600.0, -300.0], [800.0, 900.0, 100.0]):
         _, _, E, Ge, (phi, _) = query(fmu, r)
@@ -95,7 +95,7 @@ def test_a_bad_field_file_fails_initialization_naming_the_file_and_line(load, tm
     bad.write_text("# x r phi Ex Er\n0 0 1 0 0\n0 1 one 0 0\n")
     fmu = load("AirlessBody", "badfile")
     with pytest.raises(FMICallException):
-        fmu.initialize({"field_file": str(bad)})
+        fmu.initialize({"field_model": 1, "field_file": str(bad)})
     assert f"field_file = '{bad}' is invalid: {bad}, line 3: not a number" in fmu.messages()
 
 

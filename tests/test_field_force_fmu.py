@@ -78,7 +78,7 @@ def test_part_by_part_in_the_sheath_field_agrees_with_the_moments_of_airless_bod
     # is nearly linear over the body, so the methods agree to about (3 m / 300 m)^2 = 1e-4 (measured: 2e-6
     # of the force, 3e-6 of the torque; the grid's own curvature between nodes is in both)
     ab_fmu = load("AirlessBody")
-    ab_fmu.initialize({"r[1]": -1500.0, "r[2]": 100.0})
+    ab_fmu.initialize({"field_model": 1, "r[1]": -1500.0, "r[2]": 100.0})
     E = np.array(ab_fmu.get([f"E[{i}]" for i in (1, 2, 3)]))
     G = np.array(ab_fmu.get([f"G_e[{i},{j}]" for i in (1, 2, 3) for j in (1, 2, 3)])).reshape(3, 3)
     F1, L1, _, _ = run(load, {"method": 1}, inputs(E, G, (-1500.0, 100.0, 0.0)), geometry)

@@ -23,7 +23,7 @@ FATAL, DISCARD, ERROR = 4, 2, 3
     ("FieldForce", {"method": 3}, "method = 3 is invalid: valid range is {1, 2}"),
     ("AirlessBody", {"mu": 0.0}, "mu = 0.0 m3/s2 is invalid: valid range is (0, inf)"),
     ("AirlessBody", {"orbit_eccentricity": 1.0}, "orbit_eccentricity = 1.0 is invalid: valid range is [0, 0.99]"),
-    ("AirlessBody", {"field_file": "no_such_field"}, "field_file = 'no_such_field' is invalid"),
+    ("AirlessBody", {"field_model": 1, "field_file": "no_such_field"}, "field_file = 'no_such_field' is invalid"),
     ("ChargeController", {"body[2].radius": -1.0}, "body[2].radius = -1.0 m is invalid: valid range is (0, inf)"),
 ])
 def test_bad_parameters_fail_initialization_with_a_clear_message(load, name, params, expected):

@@ -402,3 +402,17 @@ def test_eglider_hover_holds_the_subsolar_point_with_the_eq_2_4_charge(ssp_paths
     assert np.allclose(d["chg.P_beam"], np.abs(d["chg.V"] * d["chg.I_beam"]), rtol=1e-12)
     assert 0.1 < d["chg.P_beam"][-1] < 1.0
     assert np.all(d["body.sunlit"] == 1.0)
+
+
+def test_eglider_hover_on_the_gridded_sheath_is_the_analytic_run_within_the_grid_error(ssp_paths):
+    # body.field_model = 1 reads the same Yukawa sheath from yukawa_small_body_example (2.5 m nodes,
+    # lambda = 10 m: E to ~1e-4, G_e to ~1 % near the axis, tests/test_airless_body_fmu.py): the charge
+    # follows E (1e-4), X is held by the PID either way, R's slow SRP drift (0.6 m in 3 h) feels the
+    # gradient, allowed 5 % of it
+    runs = [run_system(ssp_paths["EGliderHover"], overrides=sets, progress=False).final
+            for sets in ([], ["body.field_model=1"])]
+    (a, b) = runs
+    assert abs(a["glider"]["r[1]"] - b["glider"]["r[1]"]) < 1e-3
+    assert abs(a["glider"]["r[2]"] - b["glider"]["r[2]"]) < 0.03
+    assert b["chg"]["Q"] == pytest.approx(a["chg"]["Q"], rel=1e-4)
+    assert a["glider"]["r[2]"] != b["glider"]["r[2]"]            # the grid path was taken

@@ -49,7 +49,7 @@ CASES = [
     ("ChargeController", "law 3 (tether)", {"law": 3, **TETHER}, 10.0, {}),
     ("EGliderController", "2D PID", {"s[1]": 1.0, "s[2]": 2.0, "E[1]": 1.0, "E[2]": 0.1, "G[1,1]": -0.02,
                                      "G[1,2]": 0.01, "G[2,1]": 0.01, "G[2,2]": 0.01}, 1.0, {}),
-    ("AirlessBody", "point mass + grid field", {"r[1]": -1500.0, "r[2]": 200.0}, 1.0, {}),
+    ("AirlessBody", "point mass + grid field", {"r[1]": -1500.0, "r[2]": 200.0, "field_model": 1}, 1.0, {}),
     ("FieldForce", "moments (method 1)", {"E[1]": 0.005, "G_e[1,1]": 2e-5, "V": -2000.0}, 1.0, {}),
     ("FieldForce", "part by part (method 2)", {"method": 2, "V": -2000.0}, 1.0, {}),
 ]

@@ -24,7 +24,7 @@ from .figures import figure
 from .results import Config, Rendered, Section, make
 
 PLANT_NOTE = ("the PIC field data are not available; ours is the EGliderHover plant: a 50 m, 2200 kg/m3 asteroid "
-              "at 1 AU with the analytic sheath yukawa_small_body_example (-10 V, lambda = 10 m), A/m = 0.1 m2/kg")
+              "at 1 AU with AirlessBody's analytic Yukawa sheath (-10 V, lambda = 10 m), A/m = 0.1 m2/kg")
 
 
 def compute(cfg: Config) -> Section:
@@ -55,12 +55,12 @@ def hover_axis(spec: eglider_hover.Spec) -> dict:
     """Seed 002 Eq. 2.4 along the subsolar axis with the system's plant: the hovering Q/m at each
     altitude and whether the equilibrium is stable with the charge held (the axial stiffness
     d/dx of gravity + SRP + (Q/m) E_x is negative)."""
-    grid = spec.grid()
+    field = spec.field()
     srp = spec.srp_1au() / spec.distance_au ** 2
 
     def axial(x):
         r = np.array([x, 0.0, 0.0])
-        _, E, _ = ab.sheath_field(grid, r)
+        _, E, _ = field(r)
         g, _ = ab.point_mass_gravity(r, spec.body_mu)
         return g[0], E[0]
     alt = np.linspace(2.0, 30.0, 57)
@@ -80,7 +80,7 @@ def hover_map(spec: eglider_hover.Spec) -> dict:
     """Q/m whose field force along E cancels gravity and SRP there, ``-(g + a_p).E/|E|^2``, on the sunlit
     side of the (X, R) plane (Eq. 2.4 off the axis, where the forces are no longer collinear: the
     component across E is what a differential charge or the orbit must handle)."""
-    grid = spec.grid()
+    field = spec.field()
     srp = np.array([spec.srp_1au() / spec.distance_au ** 2, 0.0, 0.0])
     xs, rs = np.linspace(-110.0, 0.0, 45), np.linspace(0.0, 110.0, 45)
     Z = np.full((len(rs), len(xs)), np.nan)
@@ -89,7 +89,7 @@ def hover_map(spec: eglider_hover.Spec) -> dict:
             r = np.array([xx, rr, 0.0])
             if np.linalg.norm(r) <= spec.body_radius + 1.0:
                 continue
-            _, E, _ = ab.sheath_field(grid, r)
+            _, E, _ = field(r)
             g, _ = ab.point_mass_gravity(r, spec.body_mu)
             Z[i, j] = -(g + srp) @ E / (E @ E)
     return {"x": xs, "r": rs, "q_over_m": Z}
@@ -144,7 +144,7 @@ def render(sec: Section, out: Path) -> Rendered:
     with figure(out, "002_fig2_7_hover_axis", r, "Seed 002 Fig. 2.7/2.8-style hovering charge-to-mass ratio "
                 "(Eq. 2.4) along the subsolar axis (left; filled: stable with the charge held) and its along-field "
                 "value over the sunlit (X, R) plane (right), from AirlessBody's gravity and field and the "
-                "system's SRP; analytic Yukawa sheath, not the thesis's PIC data.") as fig:
+                "system's SRP; analytic Yukawa sheath (-10 V, 10 m), not the thesis's PIC data.") as fig:
         ax1, ax2 = fig.add_subplot(121), fig.add_subplot(122)
         st = axis["stable"]
         ax1.plot(axis["altitude"], axis["q_over_m"] * 1e6, "k-", lw=0.8)
@@ -158,7 +158,7 @@ def render(sec: Section, out: Path) -> Rendered:
     with figure(out, "002_fig3_4_eglider", r, "Seed 002 Fig. 3.4-style response of the EGliderHover system "
                 "(AirlessBody, FieldForce, OrbitalPropagator model 5, Attitude, PlasmaCharging, EGliderController "
                 "co-simulated) from its offset start: errors and charges; the thesis's PIC fields are not "
-                "available, the sheath is the analytic yukawa_small_body_example.") as fig:
+                "available, the sheath is AirlessBody's analytic Yukawa model (-10 V, 10 m).") as fig:
         ax1, ax2 = fig.add_subplot(121), fig.add_subplot(122)
         minutes = res["t"] / 60
         ax1.plot(minutes, res["err"][:, 0], label="X error [m]")

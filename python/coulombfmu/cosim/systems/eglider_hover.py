@@ -2,8 +2,10 @@
 charge (seed 002 §2.3 and §3.1, Fig. 3.4), from an offset start.
 
 The plant: a 50 m asteroid (2200 kg/m^3, seed 002 §2.3) on a circular orbit at 1 AU, its sheath
-field from the example grid ``yukawa_small_body_example`` (an analytic Debye-shielded potential,
-not PIC data), point-mass gravity, cannonball SRP with the body's shadow, all in the body's RIC
+the analytic Debye-shielded (Yukawa) potential of AirlessBody's field_model 2 (phi_s = -10 V,
+lambda = 10 m, the solar-wind Debye length; not PIC data; ``field_model = 1`` reads the same field
+from the example grid ``yukawa_small_body_example``, the data path a user's PIC file takes),
+point-mass gravity, cannonball SRP with the body's shadow, all in the body's RIC
 frame (OrbitalPropagator model 5). The glider of seed 002 Fig. 3.1: four electrode tips at L/2 on
 its body x and y axes carrying the net charge Q and the differential charges q1, q2 (FieldForce
 charge_model 2, charge moments in the local field, Eq. 4.58, 4.61-4.62). The 2D PID of §3.1
@@ -44,7 +46,10 @@ class Spec:
     step: float = 2.0
     body_radius: float = 50.0             # [m]
     body_density: float = 2200.0          # [kg/m^3] (seed 002 §2.3)
-    field_file: str = "yukawa_small_body_example"
+    field_model: int = 2                  # AirlessBody's: 2 analytic Yukawa sheath, 1 the grid file
+    sheath_potential: float = -10.0       # phi_s [V]
+    sheath_length: float = 10.0           # lambda [m]
+    field_file: str = "yukawa_small_body_example"   # field_model 1: the same Yukawa sheath on a 2.5 m grid
     field_decay_length: float = 10.0      # [m], the example's shielding length
     mass: float = 1.0                     # glider [kg]
     area_to_mass: float = 0.1             # [m^2/kg] (seed 002 §2.3)
@@ -88,13 +93,17 @@ class Spec:
         return float(srp_force(self.area_to_mass * self.mass, self.reflectivity, np.array([-1.0, 0.0, 0.0]),
                                SOLAR_FLUX_1AU)[0]) / self.mass
 
-    def grid(self):
-        return load_field_grid(self.field_file, self.field_decay_length)
+    def field(self):
+        """r -> (phi [V], E [V/m], G_e [V/m^2]) in RIC: AirlessBody's field model with these parameters."""
+        if self.field_model == 1:
+            grid = load_field_grid(self.field_file, self.field_decay_length)
+            return lambda r: ab.sheath_field(grid, r)
+        return lambda r: ab.yukawa_sheath(r, self.sheath_potential, self.body_radius, self.sheath_length)
 
     def hover_charge(self) -> float:
         """Q0 [C]: the charge that holds the glider at the target (seed 002 Eq. 2.4)."""
         r = np.array(self.target)
-        _, E, _ = ab.sheath_field(self.grid(), r)
+        _, E, _ = self.field()(r)
         g, _ = ab.point_mass_gravity(r, self.body_mu)
         srp = self.srp_1au() * (1.0 / self.distance_au) ** 2
         return self.mass * ab.hover_charge_to_mass(g[0], srp, E[0])
@@ -128,7 +137,9 @@ def system(catalog: dict, spec: Spec = SPEC) -> System:
 def _add_components(b: SystemBuilder, spec: Spec) -> None:
     ctl = spec.controller()
     J = spec.inertia_tensor()
-    field = dict(field_file=spec.field_file, field_decay_length=spec.field_decay_length)
+    field = dict(field_model=spec.field_model, sheath_potential=spec.sheath_potential,
+                 sheath_length=spec.sheath_length, field_file=spec.field_file,
+                 field_decay_length=spec.field_decay_length)
     b.add("env", "PlasmaEnvironment", environment="solar_wind", distance_au=spec.distance_au)
     b.add("body", "AirlessBody", mu=spec.body_mu, radius=spec.body_radius, orbit_sma=spec.distance_au * ab.AU,
           **field)
@@ -139,7 +150,7 @@ def _add_components(b: SystemBuilder, spec: Spec) -> None:
           **{f"q0[{i + 1}]": float(x) for i, x in enumerate(spec.q0())})
     b.add("chg", "PlasmaCharging", mode=3, capacitance=spec.capacitance, V0=ctl.Q0 / spec.capacitance,
           collection_model=4, wire_length=4 * spec.arm, wire_radius=1e-3)
-    b.add("field", "FieldForce", charge_model=2, arm=spec.arm, attitude_frame=2, method=1, **field)
+    b.add("field", "FieldForce", charge_model=2, arm=spec.arm, attitude_frame=2, method=1)
     b.add("ctl", "EGliderController", attitude_input=2, mass=spec.mass, inertia=spec.inertia, arm=spec.arm,
           Q0=ctl.Q0, Q_max=spec.Q_max, q_max=spec.q_max, deadband=spec.deadband,
           **{f"{name}[{i + 1}]": float(x) for name in ("target", "kp", "ki", "kd")
@@ -173,18 +184,18 @@ def _connect(b: SystemBuilder) -> None:
 
 def reference(times: np.ndarray, spec: Spec = SPEC, rtol: float = 1e-10) -> np.ndarray:
     """The system as one ODE: RIC motion about the body (OrbitalPropagator model 5's equations), the
-    glider's rotation, the field force and torque of its four charged tips in the grid's local field,
+    glider's rotation, the field force and torque of its four charged tips in the local field,
     and the PID with its X-error integral integrated continuously; the charges are the law's command
     at every instant (PlasmaCharging's 1 ms loop, far below the controller's 100 s, taken as exact).
     Returns rows [r (3), v (3), theta, Q, q1, q2] at ``times``."""
-    grid, ctl, J = spec.grid(), spec.controller(), spec.inertia_tensor()
+    field, ctl, J = spec.field(), spec.controller(), spec.inertia_tensor()
     J_inv = np.linalg.inv(J)
     chief = rm.ChiefOrbit(mu=ab.MU_SUN, mean_motion=spec.mean_motion)
     srp_1au = spec.srp_1au()
 
     def law(y):
         r, v, nu, q, w, integral = y[0:3], y[3:6], y[6], y[7:11], y[11:14], y[14]
-        _, E, G = ab.sheath_field(grid, r)
+        _, E, G = field(r)
         C_BW = dcm_from_quaternion(q) @ rm.hill_dcm_NH(nu)
         theta, theta_dot = eg.planar_attitude(C_BW, w, chief.rates_from_anomaly(nu)[1])
         err = np.array([r[0], r[1], theta]) - np.asarray(ctl.target)
