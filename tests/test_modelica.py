@@ -25,8 +25,9 @@ from modelica_harness import (FmuVariables, LIBRARY, harness_source, modelica_na
 
 ROOT = Path(__file__).resolve().parents[1]
 COMPONENTS = ["OrbitalPropagator", "Attitude", "ElectrostaticForce", "PlasmaEnvironment", "PlasmaCharging",
-              "ChargeController", "EGliderController"]
-EXAMPLES = ["TwoCraftTether", "ThreeCraftStatic", "PeriodicInPlane", "ChargingTransient", "ElectrostaticDespin"]
+              "ChargeController", "EGliderController", "AirlessBody", "FieldForce"]
+EXAMPLES = ["TwoCraftTether", "ThreeCraftStatic", "PeriodicInPlane", "ChargingTransient", "ElectrostaticDespin",
+            "EGliderHover"]
 
 
 @pytest.fixture(scope="module")
@@ -98,9 +99,12 @@ FMU_ONLY = {
     "mutual_capacitance": "FMU only",
     "msm_solver": "the direct solve (the FMU's default) is what Modelica does",
     "geometry": "a data-file name: the spheres are parameter arrays (sphere_position, ...)",
-    **{name: "spherical-harmonics gravity from a coefficient file: FMU only (model 5 is the point mass here)"
+    **{name: "spherical-harmonics gravity from a coefficient file: FMU only (the point mass here)"
        for name in ("body_gravity_file", "body_gravity_degree", "body_rotation_rate", "body_rotation_axis",
-                    "body_rotation_angle0")},
+                    "body_rotation_angle0", "gravity_file", "gravity_degree", "rotation_rate", "rotation_axis",
+                    "rotation_angle0")},
+    "field_file": "a grid file: the grid field (AirlessBody field_model 1, FieldForce method 2) is FMU only",
+    "field_decay_length": "the grid's far-field decay: FMU only",
 }
 #: Modelica parameters with no FMU counterpart (they replace the FMU's file names)
 MODELICA_ONLY = {"env_n_e", "env_T_e", "env_n_i", "env_T_i", "env_j_ph", "env_T_ph",
@@ -198,6 +202,22 @@ def test_functions_equal_the_python_physics(mo):
   Real FL[2, 6] = F.msmForceTorque([0.0, 0, 0; 0, 1, 0; 10, 0, 0.5], {1e-6, 2e-6, -1e-6}, {1, 1, 2}, [0.0, 0.5, 0; 10, 0, 0], 100.0, 1, true);
   Real Acw[6, 6] = F.cwSystemMatrix(7.2921e-5);
   Real S[3, 3] = F.msmElastance([0.0, 0, 0; 0, 1, 0; 10, 0, 0.5], {0.5, 0.5, 1.0}, {1, 1, 2}, 100.0, true);
+  Real pg[3];
+  Real pG[3, 3];
+  Real yphi;
+  Real yE[3];
+  Real yG[3, 3];
+  Real mQ;
+  Real mS[3];
+  Real mI[3, 3];
+  Real fF[3];
+  Real fL[3];
+equation
+  (pg, pG) = F.pointMassGravity({-1300.0, 700.0, 400.0}, 559.1);
+  (yphi, yE, yG) = F.yukawaSheath({-57.0, 8.0, 3.0}, -10.0, 50.0, 10.0);
+  (mQ, mS, mI) = F.chargeMoments([1.0, 0, 0; -1, 0.5, 0; 0, 0.2, 1.5], {1e-6, -2e-6, 3e-6});
+  (fF, fL) = F.fieldMomentsForceTorque(mQ, mS, mI, {0.003, -0.001, 0.002},
+    [2e-5, 1e-6, -3e-6; 1e-6, -1e-5, 2e-6; -3e-6, 2e-6, -1e-5], F.quaternionToDCM({0.9, 0.1, -0.2, 0.3}));
 end F;"""
     r = mo.loads(src, model="F").simulate(t=(0.0, 1.0), dt=1.0)
     got = lambda n: float(r[n][0])
@@ -253,6 +273,22 @@ end F;"""
     S = msm.elastance_matrix(centres, np.array([0.5, 0.5, 1.0]), 100.0)
     S[0, 1] = S[1, 0] = msm.elastance_matrix(centres[:2], np.array([0.5, 0.5]))[0, 1]   # self block unshielded
     assert np.allclose([[got(f"S[{i},{j}]") for j in (1, 2, 3)] for i in (1, 2, 3)], S, rtol=1e-13, atol=0)
+    from coulombfmu.physics import airless_body as ab
+    from coulombfmu.physics import field_force as ff
+    mat = lambda n: np.array([[got(f"{n}[{i},{j}]") for j in (1, 2, 3)] for i in (1, 2, 3)])
+    g0, G0 = ab.point_mass_gravity(np.array([-1300.0, 700.0, 400.0]), 559.1)
+    assert vec("pg", 3) == pytest.approx(g0, rel=1e-13) and np.allclose(mat("pG"), G0, rtol=1e-12, atol=1e-15 * np.abs(G0).max())
+    phi0, E0, Ge0 = ab.yukawa_sheath(np.array([-57.0, 8.0, 3.0]), -10.0, 50.0, 10.0)
+    assert got("yphi") == pytest.approx(phi0, rel=1e-13) and vec("yE", 3) == pytest.approx(E0, rel=1e-12)
+    assert np.allclose(mat("yG"), Ge0, rtol=1e-12, atol=1e-13 * np.abs(Ge0).max())
+    m = ff.charge_moments(np.array([[1.0, 0, 0], [-1, 0.5, 0], [0, 0.2, 1.5]]), np.array([1e-6, -2e-6, 3e-6]))
+    assert got("mQ") == pytest.approx(m.Q, rel=1e-14) and vec("mS", 3) == pytest.approx(m.q, rel=1e-13)
+    assert np.allclose(mat("mI"), m.QT, rtol=1e-13, atol=1e-20)
+    Fp, Lp = ff.moments_force_torque(m, np.array([0.003, -0.001, 0.002]),
+                                     np.array([[2e-5, 1e-6, -3e-6], [1e-6, -1e-5, 2e-6], [-3e-6, 2e-6, -1e-5]]),
+                                     rotations.dcm_from_quaternion(np.array([0.9, 0.1, -0.2, 0.3])))
+    assert vec("fF", 3) == pytest.approx(Fp, rel=1e-12, abs=1e-12 * np.abs(Fp).max())
+    assert vec("fL", 3) == pytest.approx(Lp, rel=1e-12, abs=1e-12 * np.abs(Lp).max())
 
 
 # -- every component against its FMU, driven with the same parameters and constant inputs ----------
@@ -363,6 +399,22 @@ COMPONENT_CASES = [
       **vector("omega", (0.0, 0.0, 0.003)), "frame_theta": 1.2, "frame_rate": 1e-3,
       **vector("E", (1.0, 0.2)), "G[1,1]": 0.01, "G[2,2]": 0.02}, 5.0, 30, ("charge_cmd",), 1e-12, 0.0,
      "rk-like"),
+    ("airless_eccentric_sheath", "AirlessBody", {"orbit_eccentricity": 0.2, "orbit_M0": 0.5, "radius": 50.0,
+                                                 "sheath_length": 10.0, "mu": 0.077},
+     vector("r", (-57.0, 8.0, 3.0)), 3600.0, 4,
+     ("g", "G_g", "phi", "E", "G_e", "sunlit", "solar_flux", "sun_distance", "frame_rate", "frame_acceleration"),
+     1e-11, 0.0, "rk-like"),
+    ("airless_shadow_no_field", "AirlessBody", {"field_model": 0}, vector("r", (1500.0, 300.0, -200.0)), 1.0, 1,
+     ("g", "G_g", "E", "sunlit", "sun_dir"), 1e-13, 0.0, "rk-like"),
+    ("ff_msm_inertial_attitude", "FieldForce", {"attitude_frame": 2},
+     {**vector("E", (0.003, -0.001, 0.002)), "G_e[1,1]": 2e-5, "G_e[1,2]": 1e-6, "G_e[2,1]": 1e-6, "G_e[2,2]": -1e-5,
+      "G_e[3,3]": -1e-5, **vector("q", np.array([0.9, 0.1, -0.2, 0.3]) / np.linalg.norm([0.9, 0.1, -0.2, 0.3])),
+      "theta": 0.7, "V": -2000.0}, 1.0, 1, ("F", "L", "Q", "S_q"), 1e-11, 1e-21, "rk-like"),   # S_q ~ 0 by symmetry:
+    # its round-off is 1e-16 of |q| |p| ~ 2e-7 C m
+    ("ff_eglider_electrodes", "FieldForce", {"charge_model": 2, "arm": 2.0},
+     {**vector("E", (0.5, 0.02, 0.0)), "G_e[1,1]": 0.07, "G_e[1,2]": 0.01, "G_e[2,1]": 0.01, "G_e[2,2]": -0.03,
+      "G_e[3,3]": -0.04, **vector("q", (math.cos(0.2), 0.0, 0.0, math.sin(0.2))), "Q_net": -4e-5,
+      **vector("q_diff", (1e-6, -3e-6))}, 1.0, 1, ("F", "L", "Q", "S_q"), 1e-12, 1e-25, "rk-like"),
     ("chg_charge_command", "PlasmaCharging", {"mode": 3, "radius": 0.5, "capacitance": 1e-10},
      {**GEO, "Q_cmd": -3e-7}, 1e-3, 30, ("V", "Q", "I_plasma", "P_beam"), 1e-6, 1e-12, "bdf"),
 ]
@@ -525,6 +577,18 @@ def run_despin(mo, ssp_paths):
         np.array([ssp[f"q[{i}]"] for i in (1, 2, 3, 4)]), ref, 1e-8
 
 
+def run_eglider_hover(mo, ssp_paths):
+    """The whole 3 h experiment. The reference takes the charges as realised at once; PlasmaCharging's
+    1 ms loop (power-limited at 10 W in the first 0.1 s) moves the glider by ~1e-5 m at 30 min, decaying
+    with the closed loop to 4e-7 m at 3 h (measured): floor 2e-6 m."""
+    T = 10800.0
+    r = simulate_example(example_model(mo, "EGliderHover"), T, 2.0, solver="bdf")
+    ssp = run_system(ssp_paths["EGliderHover"], stop=T, progress=False).final
+    ref = SYSTEMS["EGliderHover"].reference(np.array([0.0, T]))[-1]
+    return "glider r at 3 h [m]", craft_positions(lambda n: float(r[n][-1]), ("glider",)), \
+        ssp_positions(ssp, ("glider",)), ref[0:3][None, :], 2e-6
+
+
 EXAMPLE_RUNS = {
     "TwoCraftTether": run_two_craft_tether,
     "ThreeCraftStatic": run_three_craft_static,
@@ -532,6 +596,7 @@ EXAMPLE_RUNS = {
     "PeriodicInPlane/extrapolate": lambda mo, ssp: run_periodic_in_plane(mo, ssp, "extrapolate"),
     "ChargingTransient": run_charging_transient,
     "ElectrostaticDespin": run_despin,
+    "EGliderHover": run_eglider_hover,
 }
 
 

@@ -75,8 +75,8 @@ def test_every_status_is_computed_from_the_numbers(report):
 def test_report_has_every_figure_with_a_caption(report):
     text = (report / "report.md").read_text()
     figs = sorted((report / "figures").glob("*.png"))
-    needed = ["000_fig4", "000_fig6_7", "001_fig9", "001_fig12", "001_fig13", "001_fig14", "002_fig3_4",
-              "004_fig3_4", "004_fig5", "004_fig6_7"]
+    needed = ["000_fig4", "000_fig6_7", "001_fig9", "001_fig12", "001_fig13", "001_fig14", "002_fig2_7",
+              "002_fig3_4", "004_fig3_4", "004_fig5", "004_fig6_7"]
     for n in needed:
         match = [f for f in figs if f.name.startswith(n)]
         assert match, n

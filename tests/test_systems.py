@@ -397,7 +397,8 @@ def test_eglider_hover_holds_the_subsolar_point_with_the_eq_2_4_charge(ssp_paths
     assert spec.hover_charge() < 0                    # seed 002 §2.3: hovering above the sheath's minimum
     # the charge follows the command within a step once the first (power-limited) charging is over
     settled = d["time"] >= 60.0
-    assert np.max(np.abs(d["chg.Q"][settled][1:] - d["ctl.charge_cmd[1]"][settled][:-1])) < 1e-3 * abs(spec.hover_charge())
+    lag = np.abs(d["chg.Q"][settled][1:] - d["ctl.charge_cmd[1]"][settled][:-1])
+    assert np.max(lag) < 1e-3 * abs(spec.hover_charge())
     # the beam power is recorded and is what holds it: |V I_beam|, below 1 W (seed 002 §2.4.3's wire electrodes)
     assert np.allclose(d["chg.P_beam"], np.abs(d["chg.V"] * d["chg.I_beam"]), rtol=1e-12)
     assert 0.1 < d["chg.P_beam"][-1] < 1.0

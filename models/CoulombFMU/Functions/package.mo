@@ -605,6 +605,92 @@ inter-body terms Debye-shielded when <code>shielded</code> (seed 001 Eq. 3). Pyt
     annotation (Documentation(info="<html><p>Python: <code>physics.interaction.MsmModel.evaluate</code>.</p></html>"));
   end msmBodyMoments;
 
+  function pointMassGravity "Point-mass gravity g and its gradient G_g (seed 002 Eq. 4.24-4.25)"
+    extends Modelica.Icons.Function;
+    input SI.Position r[3] "from the attracting centre";
+    input Real mu(unit="m3/s2");
+    output SI.Acceleration g[3];
+    output Real G[3, 3](each unit="1/s2");
+  protected
+    Real n2 = r*r;
+    Real n = sqrt(n2);
+  algorithm
+    g := -mu/(n2*n)*r;
+    G := -mu/(n2*n)*(identity(3) - 3*outerProduct(r, r)/n2);
+    annotation (Documentation(info="<html><p><code>g = -mu r/r^3</code>,
+<code>G_g = -mu/r^3 (I - 3 r r^T/r^2)</code>. Python: <code>physics.airless_body.point_mass_gravity</code>.</p></html>"));
+  end pointMassGravity;
+
+  function yukawaSheath "Potential, field and field gradient of the Debye-shielded (Yukawa) sheath of a body"
+    extends Modelica.Icons.Function;
+    input SI.Position r[3] "from the body's centre";
+    input SI.Voltage phi_s "surface potential";
+    input SI.Length R "body radius";
+    input SI.Length lam "shielding length";
+    output SI.Voltage phi;
+    output SI.ElectricFieldStrength E[3];
+    output Real G[3, 3](each unit="V/m2");
+  protected
+    Real d = sqrt(r*r);
+    Real f;
+    Real f_prime;
+  algorithm
+    phi := phi_s*R/d*exp(-(d - R)/lam);
+    f := phi*(lam + d)/(lam*d*d);
+    f_prime := -phi*((lam + d)^2 + lam*(d + 2*lam))/(lam*lam*d^3);
+    E := f*r;
+    G := f*identity(3) + f_prime/d*outerProduct(r, r);
+    annotation (Documentation(info="<html><p><code>phi = phi_s (R/d) exp(-(d - R)/lambda)</code>,
+<code>E = -grad phi = f(d) r</code> with <code>f = phi (lambda + d)/(lambda d^2)</code>, and
+<code>G_e = f I + (f'/d) r r^T</code> (seed 002 §2.3's dayside sheath above its minimum, AirlessBody
+field_model 2). Python: <code>physics.airless_body.yukawa_sheath</code>.</p></html>"));
+  end yukawaSheath;
+
+  function chargeMoments "Total charge, first and second moments of point charges about the CM (seed 002 Eq. 4.58, 4.62)"
+    extends Modelica.Icons.Function;
+    input SI.Position p[:, 3] "positions about the CM, in B";
+    input SI.ElectricCharge q[size(p, 1)];
+    output SI.ElectricCharge Q;
+    output Real S[3](each unit="C.m") "first moment";
+    output Real Iq[3, 3](each unit="C.m2") "second moment sum q (|p|^2 I - p p^T)";
+  algorithm
+    Q := sum(q);
+    S := zeros(3);
+    Iq := zeros(3, 3);
+    for k in 1:size(p, 1) loop
+      S := S + q[k]*p[k, :];
+      Iq := Iq + q[k]*((p[k, :]*p[k, :])*identity(3) - outerProduct(p[k, :], p[k, :]));
+    end for;
+    annotation (Documentation(info="<html><p>Python: <code>physics.field_force.charge_moments</code>
+(<code>afm.measures</code>).</p></html>"));
+  end chargeMoments;
+
+  function fieldMomentsForceTorque "Force and torque on a charged body from the local field and its gradient (seed 002 Eq. 4.58, 4.61-4.62)"
+    extends Modelica.Icons.Function;
+    input SI.ElectricCharge Q;
+    input Real S[3](each unit="C.m") "first moment, in B";
+    input Real Iq[3, 3](each unit="C.m2") "second moment, in B";
+    input SI.ElectricFieldStrength E[3] "at the CM, in W";
+    input Real G[3, 3](each unit="V/m2") "dE_i/dr_j at the CM, in W";
+    input Real C_BW[3, 3] "[BW]";
+    output SI.Force F[3] "in W";
+    output SI.Torque L[3] "about the CM, in B";
+  protected
+    Real E_B[3] = C_BW*E;
+    Real G_B[3, 3] = C_BW*G*transpose(C_BW);
+    Real P[3, 3] = 0.5*(Iq[1, 1] + Iq[2, 2] + Iq[3, 3])*identity(3) - Iq;
+    Real M[3, 3];
+  algorithm
+    F := Q*E + G*(transpose(C_BW)*S);
+    M := G_B*P;
+    L := cross(S, E_B) + {M[3, 2] - M[2, 3], M[1, 3] - M[3, 1], M[2, 1] - M[1, 2]};
+    annotation (Documentation(info="<html><p><code>F = Q E + G_e S_q</code> (Eq. 4.58),
+<code>L = S_q x E + T_eG</code> (Eq. 4.61) with the second-moment torque
+<code>T_i = eps_ijk (G_B P)_kj</code>, <code>P = tr(I_q)/2 I - I_q</code> (Eq. 4.62, the
+gravity-gradient sum of Eq. 4.44 with charge for mass). Python:
+<code>physics.field_force.moments_force_torque</code>.</p></html>"));
+  end fieldMomentsForceTorque;
+
   function coulombPsi "Psi(r) of the normalized two-craft dynamics (seed 004 Eq. 13b)"
     extends Modelica.Icons.Function;
     input SI.Length r "craft-1 distance from the formation CM";
