@@ -7,9 +7,8 @@ variables to it.
 
 import numpy as np
 
-from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, matrix, vector
+from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, body_gravity, matrix, vector
 from coulombfmu.physics import airless_body as ab
-from coulombfmu.physics import spherical_harmonics as sh
 from coulombfmu.physics.field_grid import FieldGridError, load_field_grid
 
 #: a 1 km, 2000 kg/m3 asteroid (the seed 002 report's plant): mu = G rho 4/3 pi R^3
@@ -24,17 +23,7 @@ VARIABLES = [
              choices={1: "point mass (seed 002 Eq. 4.24-4.25)",
                       2: "spherical harmonics from gravity_file (seed 002 Eq. 4.26-4.28), in the rotating body frame"},
              description="gravity model"),
-    Variable("gravity_file", "parameter", "String", start="mascon_example",
-             description="gravity_model 2: a library coefficient file (mascon_example, an example, not a measured "
-                         "field) or the path of a JSON coefficient file (README)"),
-    Variable("gravity_degree", "parameter", "Integer", start=8, min=0, max=sh.MAX_DEGREE,
-             description="gravity_model 2: degree and order of the expansion used (at most the file's)"),
-    Variable("rotation_rate", "parameter", unit="rad/s", start=0.0, min=-1.0, max=1.0,
-             description="gravity_model 2: spin rate of the body frame about rotation_axis"),
-    *vector("rotation_axis", 3, "parameter", "gravity_model 2: spin axis, in the perifocal frame of the "
-            "heliocentric orbit (RIC at t = 0 when orbit_M0 = 0)", start=[0.0, 0.0, 1.0]),
-    Variable("rotation_angle0", "parameter", unit="rad", start=0.0,
-             description="gravity_model 2: rotation angle of the body frame at t = 0"),
+    *body_gravity.variables("", "gravity_model 2", "mascon_example"),
     Variable("orbit_sma", "parameter", unit="m", start=ab.AU, min=0.0, exclusive=True,
              description="semi-major axis of the body's heliocentric orbit"),
     Variable("orbit_eccentricity", "parameter", start=0.0, min=0.0, max=0.99,
@@ -95,13 +84,9 @@ class AirlessBody(Fmi2Slave):
     def _load_harmonics(self):
         p = self.values
         try:
-            field = sh.load_gravity_field(p["gravity_file"], p["mu"], p["gravity_degree"])
+            self.harmonics = body_gravity.load(p, "", p["mu"])
         except ValueError as exc:
-            self.fail(f"gravity_file = {p['gravity_file']!r} is invalid: {exc}")
-        axis = self.vec("rotation_axis", 3)
-        if not np.linalg.norm(axis) > 0.0:
-            self.fail("rotation_axis = [0, 0, 0] is invalid: valid range is any non-zero vector")
-        self.harmonics = ab.RotatingBodyGravity(field, p["rotation_rate"], tuple(axis.tolist()), p["rotation_angle0"])
+            self.fail(str(exc))
         self.inner_radius = max(p["radius"], self.harmonics.inner_radius)
 
     def _gravity(self, r, nu):

@@ -10,10 +10,8 @@ import math
 import numpy as np
 
 from coulombfmu.constants import MU_EARTH, N_GEO, R_GEO, SOLAR_FLUX_1AU
-from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, vector
-from coulombfmu.physics import airless_body as ab
+from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, body_gravity, vector
 from coulombfmu.physics import cw, relative_motion as rm
-from coulombfmu.physics import spherical_harmonics as sh
 from coulombfmu.physics.srp import SUN_DIRECTION_SEED004, srp_force
 
 
@@ -39,17 +37,9 @@ VARIABLES = [
              description="model 5: gravitational parameter of the small body (the chief; default 1 km, 2000 kg/m3)"),
     Variable("body_radius", "parameter", unit="m", start=1000.0, min=0.0, exclusive=True,
              description="model 5: radius of the small body (its shadow; positions inside it are refused)"),
-    Variable("body_gravity_file", "parameter", "String", start="",
-             description="model 5: spherical-harmonics coefficient file of the body with mu = body_mu (as "
-                         "AirlessBody's gravity_file, gravity_model 2); empty: the point mass body_mu"),
-    Variable("body_gravity_degree", "parameter", "Integer", start=8, min=0, max=sh.MAX_DEGREE,
-             description="model 5 with body_gravity_file: degree and order used (AirlessBody's gravity_degree)"),
-    Variable("body_rotation_rate", "parameter", unit="rad/s", start=0.0, min=-1.0, max=1.0,
-             description="model 5 with body_gravity_file: spin rate of the body (AirlessBody's rotation_rate)"),
-    *vector("body_rotation_axis", 3, "parameter", "model 5 with body_gravity_file: spin axis in the chief's "
-            "perifocal frame N (AirlessBody's rotation_axis)", start=[0.0, 0.0, 1.0]),
-    Variable("body_rotation_angle0", "parameter", unit="rad", start=0.0,
-             description="model 5 with body_gravity_file: rotation angle at t = 0 (AirlessBody's rotation_angle0)"),
+    # the spherical harmonics of the rotating body (the same parameters as AirlessBody's, prefixed);
+    # an empty body_gravity_file keeps the point mass body_mu
+    *body_gravity.variables("body_", "model 5, empty for the point mass body_mu", ""),
     Variable("srp_area", "parameter", unit="m2", start=0.0, min=0.0,
              description="cannonball SRP cross-section area, 0 disables SRP (models 4, 5)"),
     Variable("srp_reflectivity", "parameter", start=1.3, min=0.0, max=2.0,
@@ -100,7 +90,7 @@ class OrbitalPropagator(Fmi2Slave):
                     self.fail("sun_dir = [0, 0, 0] is invalid: valid range is any non-zero vector")
                 self.srp_accel_N = srp_force(p["srp_area"], p["srp_reflectivity"], sun, p["solar_flux"]) / self.mass
         r0, v0 = self.vec("r0", 3), self.vec("v0", 3)
-        self.body_gravity, self.body_radius = self._body_gravity(), p["body_radius"]
+        self.body_field, self.body_radius = self._body_gravity(), p["body_radius"]
         if self.model == 5 and not np.linalg.norm(r0) > self.inner_radius:
             self.fail(f"r0 = {r0.tolist()} m is inside the body or its gravity field's reference sphere "
                       f"(radius = {self.inner_radius:g} m): valid range is |r0| > {self.inner_radius:g} m")
@@ -125,14 +115,9 @@ class OrbitalPropagator(Fmi2Slave):
         if not p["body_mu"] > 0.0:
             self.fail(f"body_mu = {p['body_mu']!r} m3/s2 is invalid with a body_gravity_file: valid range is (0, inf)")
         try:
-            field = sh.load_gravity_field(p["body_gravity_file"], p["body_mu"], p["body_gravity_degree"])
+            gravity = body_gravity.load(p, "body_", p["body_mu"])
         except ValueError as exc:
-            self.fail(f"body_gravity_file = {p['body_gravity_file']!r} is invalid: {exc}")
-        axis = self.vec("body_rotation_axis", 3)
-        if not np.linalg.norm(axis) > 0.0:
-            self.fail("body_rotation_axis = [0, 0, 0] is invalid: valid range is any non-zero vector")
-        gravity = ab.RotatingBodyGravity(field, p["body_rotation_rate"], tuple(axis.tolist()),
-                                         p["body_rotation_angle0"])
+            self.fail(str(exc))
         self.inner_radius = max(self.inner_radius, gravity.inner_radius)
         return gravity
 
@@ -145,7 +130,7 @@ class OrbitalPropagator(Fmi2Slave):
                                                  (self.chief, a_H.tolist()), self.rtol, self.atol, floats=True))
         elif self.model == 5:
             X = self.integrate(rm.body_centred_rhs_list, t, h, self.state.tolist() + [self.theta],
-                               (self.chief, a_H.tolist(), self.body_gravity, self.body_radius, self.srp_1au),
+                               (self.chief, a_H.tolist(), self.body_field, self.body_radius, self.srp_1au),
                                self.rtol, self.atol_anomaly, floats=True)
             if not math.dist(X[0:3], (0.0, 0.0, 0.0)) > self.inner_radius:
                 what = ("the craft hit its surface" if self.inner_radius == self.body_radius else

@@ -5,6 +5,8 @@
   validation);
 - ``units``: unit names and their SI base-unit exponents;
 - ``slave``: the slave base class every ``fmus/<Name>/<Name>.py`` derives from;
+- ``body_gravity``: the spherical-harmonics parameters of a rotating body, shared by the FMUs
+  that take them;
 - ``model_description``: modelDescription.xml generated from a table;
 - ``build``: ``coulombfmu build`` (pythonfmu packaging, bundling, post-processing).
 """
