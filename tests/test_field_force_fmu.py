@@ -1,6 +1,5 @@
 """FieldForce FMU, loaded through FMPy: seed 002 Eq. 4.58-4.63 on a charged MSM body."""
 
-import math
 
 import numpy as np
 import pytest

@@ -21,7 +21,7 @@ from coulombfmu.packaging.modelica import BODY_MODELS_FILE, body_models_order, b
 from coulombfmu.packaging.systems import build_systems
 
 from modelica_harness import (FmuVariables, LIBRARY, harness_source, modelica_name, series, session, simulate,
-                              split_name, typed)
+                              typed)
 
 ROOT = Path(__file__).resolve().parents[1]
 COMPONENTS = ["OrbitalPropagator", "Attitude", "ElectrostaticForce", "PlasmaEnvironment", "PlasmaCharging",
@@ -173,7 +173,7 @@ def test_functions_equal_the_python_physics(mo):
     from coulombfmu.constants import MU_EARTH, R_GEO
     from coulombfmu.control import charge_control as cc
     from coulombfmu.control import eglider
-    from coulombfmu.physics import charging, kepler, msm, plasma, rigid_body, rotations
+    from coulombfmu.physics import kepler, msm, plasma, rigid_body, rotations
     from coulombfmu.physics import electrostatics as es
     from coulombfmu.physics import relative_motion as rm
     from coulombfmu.physics.environment_model import LocalTimeDebye

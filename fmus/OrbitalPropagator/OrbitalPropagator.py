@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from coulombfmu.constants import MU_EARTH, N_GEO, R_GEO, SOLAR_FLUX_1AU
+from coulombfmu.constants import MU_EARTH, N_GEO, SOLAR_FLUX_1AU
 from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, body_gravity, vector
 from coulombfmu.physics import cw, relative_motion as rm
 from coulombfmu.physics.srp import SUN_DIRECTION_SEED004, srp_force

@@ -4,7 +4,6 @@ Equations, sources and limits: README.md beside this file. The physics lives in
 ``coulombfmu.physics.plasma`` and ``coulombfmu.physics.charging``.
 """
 
-import math
 
 from coulombfmu.constants import ELECTRON_MASS, PROTON_MASS
 from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, vector
