@@ -86,8 +86,8 @@ class EGliderController(Fmi2Slave):
         rates = np.array([v["s_dot[1]"], v["s_dot[2]"], theta_dot])
         return state - np.asarray(self.params.target), rates, theta
 
-    def evaluate(self):
-        err, rates, theta = self._errors()
+    def evaluate(self, errors=None):
+        err, rates, theta = errors or self._errors()
         E = self.vec("E", 2)
         if not np.linalg.norm(E) > 0:
             raise FmuError("E = [0, 0] V/m is invalid: the E-Glider law needs a non-zero local field")
@@ -102,7 +102,7 @@ class EGliderController(Fmi2Slave):
         self.values["saturated"] = bool(sat)
 
     def step(self, t, h):
-        err = self._errors()[0]
+        errors = self._errors()          # the inputs do not change within the call: one attitude evaluation
         lim = self.params.integral_limit
-        self.state = np.array([min(max(self.state[0] + err[0] * h, -lim), lim)])
-        self.evaluate()
+        self.state = np.array([min(max(self.state[0] + errors[0][0] * h, -lim), lim)])
+        self.evaluate(errors)
