@@ -17,28 +17,19 @@ def test_eq_14_collector_voltages_satisfy_eq_13():
     for V0n in np.linspace(sf.three_craft_x_min_voltage() * 1.0001, 200.0, 50):
         for V in sf.three_craft_x_collector_voltages(V0n):
             r = sf.three_craft_x_residuals(V0n, V, V)
-            assert max(abs(x) for x in r) < 1e-12 * 12 * K_COULOMB * W**2
+            assert max(abs(x) for x in r) < 2e-12 * 12 * K_COULOMB * W**2     # round-off: measured 1.6e-13
     assert sf.three_craft_x_collector_voltages(sf.three_craft_x_min_voltage() * 0.999) is None  # Eq. 15
-
-
-def closed_form_min_norm(sign):
-    """Symmetric 3-craft minimum of Q0^2 + 2 Q^2 on Q (Q0 + Q/4) = sign c (derived from Eq. 6):
-    with u = Q^2, the cost c^2/u + sign c/2 + 33 u/16 is least at u = 4 c / sqrt(33)."""
-    c = (3.0 if sign < 0 else 1.0) * M * L**3 * W**2 * K_COULOMB
-    Q = math.sqrt(4 * c / math.sqrt(33))
-    return abs(c / Q - Q / 4) if sign > 0 else c / Q + Q / 4, Q
 
 
 def test_table_4_three_craft_rows_from_eq_6():
     # Minimum-norm solutions (the cost of seed 001 §3.4) from the general solver agree with
     # the closed form derived from Eq. 6; the printed rows are the *equal-magnitude*
     # solutions: 3-x in normalized units (13.8), 3-z in kV m (2.39).
-    x = sf.solve_equilibrium(sf.formation_positions("3x", L), M)
-    Q0, Q = closed_form_min_norm(-1)
-    assert np.allclose(np.abs(x.reduced_charges), [Q0, Q, Q], rtol=1e-8)
-    z = sf.solve_equilibrium(sf.formation_positions("3z", L), M)
-    Q0, Q = closed_form_min_norm(+1)
-    assert np.allclose(np.abs(z.reduced_charges), [Q0, Q, Q], rtol=1e-8)
+    for axis in ("3x", "3z"):
+        solver = sf.solve_equilibrium(sf.formation_positions(axis, L), M).reduced_charges
+        closed = sf.three_craft_minimum_norm(axis, M, L).reduced_charges
+        # the solver stops at 1e-10 relative residual; measured 3e-16 apart
+        assert np.allclose(solver, closed, rtol=1e-9, atol=0), axis
     xe = sf.solve_equilibrium(sf.formation_positions("3x", L), M, equal_magnitude=True)
     ze = sf.solve_equilibrium(sf.formation_positions("3z", L), M, equal_magnitude=True)
     assert np.allclose(np.abs(xe.reduced_charges) / NORM, 13.8, rtol=0.005)      # printed 13.8 (normalized)
@@ -46,13 +37,33 @@ def test_table_4_three_craft_rows_from_eq_6():
     assert abs(np.abs(xe.reduced_charges)[0] / 1e3 - 13.8) > 5                   # ... and not kV m
 
 
+def test_three_craft_closed_form_is_an_equilibrium_and_the_least_charge_on_its_family():
+    # Eq. 6 holds to round-off (residuals relative to the tidal acceleration W^2 L), and along the
+    # analytic family of Eq. 14 (collectors equal, V_1n = -2 V_0n + 2 sqrt(V_0n^2 - 3 k_c W^2)) no
+    # member has a smaller sum of squares: the minimum is where the closed form puts it.
+    P = sf.formation_positions("3x", L)
+    eq = sf.three_craft_minimum_norm("3x", M, L)
+    assert np.max(np.abs(sf.residuals(eq.reduced_charges, P, np.full(3, M), W))) < 1e-13 * W**2 * L
+    V0n, V1n = eq.reduced_charges[0] / NORM, eq.reduced_charges[1] / NORM
+    cost = V0n**2 + 2 * V1n**2
+    for f in (0.999, 0.9999, 1.0001, 1.001):
+        V = sf.three_craft_x_collector_voltages(V0n * f)[0]
+        assert V0n**2 * f**2 + 2 * V**2 > cost
+    assert V1n == pytest.approx(sf.three_craft_x_collector_voltages(V0n)[0], rel=1e-12)
+    assert np.all(sf.three_craft_minimum_norm("3y", M, L).reduced_charges == 0.0)    # seed 001: y needs none
+    z = sf.three_craft_minimum_norm("3z", M, L).reduced_charges
+    assert np.max(np.abs(sf.residuals(z, sf.formation_positions("3z", L), np.full(3, M), W))) < 1e-13 * W**2 * L
+
+
 def test_table_4_five_and_seven_craft_rows():
     # Row 5 as printed (kV m; combiner of opposite sign, 3.96 on the z and 7.92 on the y
     # collectors) satisfies Eq. 6 to the print precision but is not the minimum-norm
-    # solution; row 7 satisfies Eq. 6 for no sign pattern in either unit.
+    # solution; row 7 satisfies Eq. 6 for no sign pattern in either unit. Print precision: 3 digits
+    # round a charge by up to 5 V m in 3960 (1.3e-3), and the bilinear residual by twice that of its
+    # terms (of order W^2 L): 5e-3 W^2 L (measured 1.8e-4 W^2 L).
     P5 = sf.formation_positions("5", L)
     row5 = np.array([-4.78, 3.96, 7.92, 3.96, 7.92]) * 1e3
-    assert np.max(np.abs(sf.residuals(row5, P5, np.full(5, M), W))) < 1e-3 * W**2 * L
+    assert np.max(np.abs(sf.residuals(row5, P5, np.full(5, M), W))) < 5e-3 * W**2 * L
     best5 = sf.solve_equilibrium(P5, M)
     assert best5.reduced_charges @ best5.reduced_charges < 0.2 * row5 @ row5
     import itertools

@@ -13,7 +13,8 @@ radius sphere), in which the conditions are bilinear:
 ``sum_j Q_i Q_j (p_i - p_j)/|p_i - p_j|^3 = k_c m_i a_i``.
 Normalized voltages (seed 001 Eq. 10, 12, 16) are ``V_in = Q_i / sqrt(m L^3)``.
 
-- :func:`three_craft_x` etc.: the analytic three-craft solutions (Eq. 7-16).
+- :func:`three_craft_x` etc.: the analytic three-craft solutions (Eq. 7-16), and
+  :func:`three_craft_minimum_norm`, their minimum-norm member in closed form.
 - :func:`solve_equilibrium`: any geometry; least squares on Eq. 6 for
   existence, then the minimum-norm charges (sum of squared charges, the
   seed's Table 4 cost) among the solutions (SLSQP from several starts).
@@ -203,3 +204,31 @@ def three_craft_x_residuals(V0n: float, V1n: float, V2n: float, omega: float = O
 def three_craft_x_min_voltage(omega: float = OMEGA_GEO_SEED001) -> float:
     """Smallest |V_0n| with a solution, sqrt(3 k_c) W (Eq. 15)."""
     return math.sqrt(3.0 * K_COULOMB) * omega
+
+
+def three_craft_minimum_norm(formation: str, mass: float, L: float, omega: float = OMEGA_GEO_SEED001) -> Equilibrium:
+    """The minimum-norm equilibrium of a three-craft line formation (``3x``, ``3y``, ``3z``) in closed form.
+
+    Eq. 6 for collector 1 at ``+L a`` (the combiner at 0, collector 2 at ``-L a``) reads, in reduced
+    charges, ``Q_1 (Q_0 + Q_2/4) = s c`` with ``c = 3 m L^3 W^2 k_c``, ``s = -1`` on x and
+    ``c = m L^3 W^2 k_c``, ``s = +1`` on z (on y no force is needed: all charges zero); for collector 2
+    the same with 1 and 2 exchanged. Subtracting the two gives ``Q_0 (Q_1 - Q_2) = 0``; the branch
+    ``Q_0 = 0`` costs at least ``2 c``, more than the symmetric one, so ``Q_1 = Q_2 = Q``,
+    ``Q_0 = s c/Q - Q/4`` and the cost ``Q_0^2 + 2 Q^2 = c^2/u - s c/2 + 33 u/16`` (``u = Q^2``) is least
+    at ``u = 4 c / sqrt(33)`` (the cost of seed 001 §3.4, as Table 4 minimizes it). Signs: the
+    combiner positive (the overall sign is free), the collectors negative on x and positive on z.
+
+    Why a closed form when :func:`solve_equilibrium` finds the same point: these few correctly rounded
+    operations give the same bits on every CPU, while the solver's LAPACK solves differ in the last
+    digits between BLAS kernels, and ThreeCraftStatic writes these potentials into a committed .ssv.
+    """
+    if formation not in ("3x", "3y", "3z"):
+        raise ValueError(f"formation = {formation!r} is invalid: valid values are 3x, 3y, 3z")
+    if formation == "3y":
+        return Equilibrium(True, np.zeros(3), "", 0.0, 3)
+    s, c = (-1.0, 3.0 * mass * L**3 * omega**2 * K_COULOMB) if formation == "3x" else \
+        (1.0, mass * L**3 * omega**2 * K_COULOMB)
+    Q = math.sqrt(4.0 * c / math.sqrt(33.0))
+    Q0 = c / Q + Q / 4.0 if s < 0 else c / Q - Q / 4.0
+    collector = -Q if s < 0 else Q
+    return Equilibrium(True, np.array([Q0, collector, collector]))

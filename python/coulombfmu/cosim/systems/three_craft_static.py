@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ...analysis.static_formations import formation_positions, solve_equilibrium
+from ...analysis.static_formations import formation_positions, three_craft_minimum_norm
 from ...constants import OMEGA_GEO_SEED001
 from ...physics import cw
 from ...physics.body_models import load_body_model
@@ -35,8 +35,10 @@ class Spec:
         return formation_positions(self.formation, self.separation)
 
     def potentials(self) -> np.ndarray:
-        """The minimum-norm equilibrium potentials (seed 001 Eq. 6), flown open loop by law 1."""
-        return solve_equilibrium(self.positions(), self.mass, self.mean_motion).potentials(self.radius)
+        """The minimum-norm equilibrium potentials (seed 001 Eq. 6), flown open loop by law 1: in closed form
+        (:func:`three_craft_minimum_norm`), so that the .ssv they are written to is the same on every CPU."""
+        return three_craft_minimum_norm(self.formation, self.mass, self.separation,
+                                        self.mean_motion).potentials(self.radius)
 
 
 SPEC = Spec()
