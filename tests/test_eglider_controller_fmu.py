@@ -51,8 +51,11 @@ def test_charges_produce_the_wanted_accelerations(s, deadband):
     assert not sat
     if abs(s[1]) >= deadband:
         assert got == pytest.approx(acc, rel=1e-10)
-    else:   # Eq. 3.8 neglects the gradient's G S_q in X (here G_XR S_R/m = 1.5 % of s_X''); theta exact
-        assert got[2] == pytest.approx(acc[2], rel=1e-10) and got[0] == pytest.approx(acc[0], rel=0.02)
+    else:   # Eq. 3.8 neglects the gradient's G S_q in X (here G_XR S_R/m = 1.5 % of s_X''): X is off by
+        # exactly that term (round-off aside), theta is exact
+        neglected = (G @ eg.eglider_dipole(q1, q2, theta, p.arm)[:2])[0] / p.mass
+        assert got[2] == pytest.approx(acc[2], rel=1e-10)
+        assert got[0] - acc[0] == pytest.approx(neglected, rel=1e-8, abs=1e-10 * abs(acc[0]))
 
 
 def test_zero_field_is_a_discarded_step(load):

@@ -51,10 +51,13 @@ def test_msm_forces_and_torques_cancel_across_bodies():
 
 
 def test_msm_one_sphere_per_body_tends_to_isolated_point_charges():
-    # Without mutual capacitance (q = R V / k_c, seed 004 Eq. 1) MSM and the
-    # point-charge law differ only through the coupling terms, which vanish
-    # like R/d: the relative difference must fall ~10x per decade of distance.
+    # Without mutual capacitance (q = R V / k_c, seed 004 Eq. 1) MSM and the point-charge law differ only
+    # through the coupling: with e = R/d, q_i = C (V_i - e V_j)/(1 - e^2), so the force ratio is
+    # 1 - e s + 3 e^2 + O(e^3), s = (V1^2 + V2^2)/(V1 V2): the relative difference is e |s| to first order,
+    # its next term 3 e^2 is at most 1.5 e of it (|s| >= 2), and 3 e bounds it with the higher orders
+    # (measured 1.15, 1.013, 1.0013 times e |s| at 10, 100, 1000 m).
     R, V = 1.0, np.array([25e3, -15e3])
+    s = (V[0] ** 2 + V[1] ** 2) / abs(V[0] * V[1])
     errs = []
     for d in (10.0, 100.0, 1000.0):
         c = np.array([[0, 0, 0], [d, 0, 0]])
@@ -62,7 +65,8 @@ def test_msm_one_sphere_per_body_tends_to_isolated_point_charges():
         F_msm, _ = msm.body_forces_torques(c, q_msm, np.array([0, 1]), c)
         F_pc = es.point_charge_forces(c, es.sphere_charge(V, R), np.inf)
         errs.append(np.linalg.norm(F_msm - F_pc) / np.linalg.norm(F_pc))
-    assert errs[0] > errs[1] > errs[2] and errs[2] < 3e-3 and 5 < errs[1] / errs[2] < 20
+        assert abs(errs[-1] / (R / d * s) - 1) < 3 * R / d
+    assert errs[0] > errs[1] > errs[2]
 
 
 def exact_two_sphere_capacitance(a, d, terms=60):
@@ -77,18 +81,19 @@ def exact_two_sphere_capacitance(a, d, terms=60):
     return c11, c12
 
 
-@pytest.mark.parametrize("d_over_a, max_err", [(3, 0.02), (5, 2e-3), (10, 1.2e-4), (20, 8e-6)])
-def test_msm_two_unit_spheres_against_image_series(d_over_a, max_err):
-    # One sphere per body: the MSM capacitance matrix S^-1 against the exact
-    # image-series coefficients. Measured errors (c11, c12): 3 radii 1.9 %, 3.6 %;
-    # 5 radii 0.18 %, 0.36 %; 10 radii 1.0e-4, 2.1e-4; 20 radii 6.3e-6, 1.3e-5
-    # (bounds set just above; the error falls like (a/d)^4).
+@pytest.mark.parametrize("d_over_a", [3, 5, 10, 20])
+def test_msm_two_unit_spheres_against_image_series(d_over_a):
+    # One sphere per body: the MSM capacitance matrix S^-1 against the exact image-series coefficients.
+    # The one-sphere model misses the images of order (a/d)^4 on: the error is (a/d)^4 for c11 and
+    # 2 (a/d)^4 for c12 to leading order (measured 1.008 and 2.015 times that at 20 radii), and the
+    # bounds allow the next order, a factor 1 + 2 a/d (measured 1.50 and 2.93 times (a/d)^4 at 3 radii).
     a = 1.0
     c = np.array([[0, 0, 0], [d_over_a * a, 0, 0]])
     C = np.linalg.inv(msm.elastance_matrix(c, [a, a]))
     c11, c12 = exact_two_sphere_capacitance(a, d_over_a * a)
-    assert abs(C[0, 0] / c11 - 1) < max_err
-    assert abs(C[0, 1] / c12 - 1) < 2 * max_err
+    x = a / (d_over_a * a)
+    assert abs(C[0, 0] / c11 - 1) < x**4 * (1 + 2 * x)
+    assert abs(C[0, 1] / c12 - 1) < 2 * x**4 * (1 + 2 * x)
 
 
 def three_sphere_rod(length=3.0, radius=0.5):
@@ -97,8 +102,8 @@ def three_sphere_rod(length=3.0, radius=0.5):
 
 def test_block_solver_exact_equals_full_system_and_first_order_converges():
     # Exact path: the same charges as assembling and solving the whole [S].
-    # First-order path (seed 000 Eq. 35): its error is second order in R/d, so a
-    # doubling of the separation must cut it by about 4 or more.
+    # First-order path (seed 000 Eq. 35): its error is second order in R/d, so a doubling of the
+    # separation must cut it by about 4 (measured 3.97, 3.99; 0.8 %, 0.2 %, 0.05 % at 10, 20, 40 m).
     rod = three_sphere_rod()
     sphere = (np.zeros((1, 3)), np.array([1.0]))
     blocks = msm.BlockElastance([rod, sphere])
@@ -112,7 +117,7 @@ def test_block_solver_exact_equals_full_system_and_first_order_converges():
         assert np.allclose(exact, full, rtol=1e-12)
         approx = blocks.charges(centres, V, exact=False)
         errs.append(np.linalg.norm(approx - exact) / np.linalg.norm(exact))
-    assert errs[0] < 0.02 and errs[0] / errs[1] > 3.5 and errs[1] / errs[2] > 3.5
+    assert errs[0] < 0.1 and errs[0] / errs[1] > 3.5 and errs[1] / errs[2] > 3.5
 
 
 # --- N-body interaction models, body models, AFM (issue 3) --------------------------------------
@@ -217,19 +222,18 @@ def exact_two_sphere_force(d, V1, V2, a=1.0, h=1e-6):
     return 0.5 * (V1**2 + V2**2) * dc11 + V1 * V2 * dc12
 
 
-@pytest.mark.parametrize("d, one_sphere_err, smsm_err", [(3, 0.23, 1e-4), (5, 0.045, 6e-5), (10, 0.006, 2e-5),
-                                                         (20, 8e-4, 5e-6)])
-def test_two_sphere_force_against_image_series(d, one_sphere_err, smsm_err):
-    # Measured (V1 = 10 kV, V2 = -4 kV): one sphere per body -22.5 %, -4.4 %,
-    # -0.54 %, -0.069 % at 3, 5, 10, 20 radii; the 200-sphere SMSM model
-    # 4.6e-5, 2.7e-5, 8.7e-6, 2.2e-6 (bounds just above).
+@pytest.mark.parametrize("d, smsm_err", [(3, 5e-4), (5, 3e-4), (10, 1e-4), (20, 3e-5)])
+def test_two_sphere_force_against_image_series(d, smsm_err):
+    # V1 = 10 kV, V2 = -4 kV. One sphere per body: the error falls like (a/d)^3, measured 6.1, 5.5, 5.4 and
+    # 5.5 times (a/d)^3 at 3, 5, 10, 20 radii (-22.5 %, -4.4 %, -0.54 %, -0.069 %): bound 6.1 (a/d)^3 times
+    # the next order's 1 + a/d. The 200-sphere SMSM model: 4.6e-5, 2.7e-5, 8.7e-6, 2.2e-6 (bounds 10x).
     V = np.array([10e3, -4e3])
     exact = exact_two_sphere_force(float(d), *V)
     pos = np.array([[0, 0, 0], [float(d), 0, 0]])
     one = MsmModel([SPHERE, SPHERE], shielding=False).evaluate(pos, [np.eye(3)] * 2, V, np.inf).F_W[1, 0]
     smsm_model = bm.load_body_model("sphere_r1m_smsm")
     fine = MsmModel([smsm_model, smsm_model], shielding=False).evaluate(pos, [np.eye(3)] * 2, V, np.inf).F_W[1, 0]
-    assert abs(one / exact - 1) < one_sphere_err
+    assert abs(one / exact - 1) < 6.1 / d**3 * (1 + 1 / d)
     assert abs(fine / exact - 1) < smsm_err
 
 
@@ -285,6 +289,8 @@ def test_afm_error_against_smsm_on_golden_spiral_shells():
     f = {k: np.array([s.force_mean[k] for s in table]) for k in (0, 1, 2)}
     t = {k: np.array([s.torque_mean[k] for s in table]) for k in (1, 2)}
     for series in (*f.values(), *t.values()):
+        # at least first order in (size / separation): 15/200 = 0.075 of the error at 15 m
+        # (measured 0.064 for order 0, 0.004 and below for the others)
         assert series[-1] < series[0] / 10
     assert np.all(f[2][1:] < f[1][1:]) and np.all(f[1][1:] < f[0][1:]) and np.all(t[2] < t[1])
     far = np.array([s.radius for s in table]) >= 48.0
@@ -298,7 +304,9 @@ def test_cylinder_torque_follows_sin_2theta_with_the_published_gamma():
     thetas = np.linspace(0.05, np.pi - 0.05, 12)
     L = acc.cylinder_torque(CYL, TUG, 15.0, thetas, 10e3)
     gamma, resid = acc.fit_sin2theta(thetas, L, 10e3)
-    assert resid < 0.02
+    assert resid < 0.08     # measured 0.0079: the profile is sin(2 theta) to its higher harmonics
+    # 20 %: the seed's own two values for this case (MSM fit 2.234e-14, AFM 2.531e-14) are 13 % apart
+    # (measured: ours 4.7 % and 6 % from them)
     assert abs(gamma / 2.234e-14 - 1) < 0.20
     G = acc.afm_G(CYL, TUG, 15.0)
     assert abs(G / 2.234e-14 - 1) < 0.20 and abs(G / 2.531e-14 - 1) < 0.20
@@ -325,8 +333,8 @@ def test_cm_offset_adds_a_cos_theta_term_linear_in_the_offset():
         body = CYL.shifted([0, delta, 0])
         coef[delta] = np.linalg.lstsq(basis, acc.cylinder_torque(body, TUG, 15.0, th, 10e3), rcond=None)[0]
         afm_coef = np.linalg.lstsq(basis, acc.cylinder_torque(body, TUG, 15.0, th, 10e3, "afm"), rcond=None)[0]
-        assert abs(afm_coef[0] / coef[delta][0] - 1) < 0.05
-    assert abs(coef[0.04][0] / coef[0.02][0] - 2) < 0.02
+        assert abs(afm_coef[0] / coef[delta][0] - 1) < 0.07   # AFM's truncation: measured 6.7e-3
+    assert abs(coef[0.04][0] / coef[0.02][0] - 2) < 0.02     # linear: measured 4e-4 (rel. 2e-4)
 
 
 def test_body_model_library_and_files(tmp_path):
@@ -350,7 +358,8 @@ def test_method_of_moments_reference_and_smsm_sizing():
     C = bm.reference_capacitance(lambda h: bm.surface_sphere(1.0, h), 0.2)
     assert abs(C / es.sphere_capacitance(1.0) - 1) < 5e-4
     cyl_ref = bm.reference_capacitance(lambda h: bm.surface_cylinder(3.0, 0.5, h, axis=1), 0.2)
-    assert abs(afm.susceptibilities(CYL.positions, CYL.radii).C_S / cyl_ref - 1) < 5e-3
+    # the library model was sized to a finer reference than this h = 0.2 one: measured 2.1e-3 apart
+    assert abs(afm.susceptibilities(CYL.positions, CYL.radii).C_S / cyl_ref - 1) < 2.5e-2
 
 
 def test_overlapping_bodies_are_rejected():

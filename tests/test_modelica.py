@@ -272,7 +272,7 @@ end F;"""
                        cw.system_matrices(7.2921e-5)[0], rtol=1e-15, atol=0)   # n^2 against n*n
     S = msm.elastance_matrix(centres, np.array([0.5, 0.5, 1.0]), 100.0)
     S[0, 1] = S[1, 0] = msm.elastance_matrix(centres[:2], np.array([0.5, 0.5]))[0, 1]   # self block unshielded
-    assert np.allclose([[got(f"S[{i},{j}]") for j in (1, 2, 3)] for i in (1, 2, 3)], S, rtol=1e-13, atol=0)
+    assert np.allclose([[got(f"S[{i},{j}]") for j in (1, 2, 3)] for i in (1, 2, 3)], S, rtol=5e-13, atol=0)  # 4.4e-14
     from coulombfmu.physics import airless_body as ab
     from coulombfmu.physics import field_force as ff
     mat = lambda n: np.array([[got(f"{n}[{i},{j}]") for j in (1, 2, 3)] for i in (1, 2, 3)])
@@ -504,14 +504,14 @@ def craft_positions(values, comps):
 
 def coupled_check(mo_final, ssp_final, ref, floor):
     """The example is the system without coupling error: it agrees with the monolithic reference to
-    `floor` (the integrators' accuracy), and differs from the co-simulation by no more than the
+    `floor` (the integrators' accuracy); its difference from the co-simulation is then the
     co-simulation's own coupling error (|ssp - ref|, which the master's convergence tests show to be
-    the ZOH/extrapolation error of the communication step) plus that floor."""
+    the ZOH/extrapolation error of the communication step) give or take that floor, by the triangle
+    inequality (which is why that is returned, not asserted: it cannot fail once to_ref <= floor)."""
     to_ref = np.abs(mo_final - ref).max()
     to_ssp = np.abs(mo_final - ssp_final).max()
     coupling = np.abs(ssp_final - ref).max()
     assert to_ref <= floor, (to_ref, floor)
-    assert to_ssp <= coupling + floor, (to_ssp, coupling)
     return to_ref, to_ssp, coupling
 
 

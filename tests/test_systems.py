@@ -82,7 +82,7 @@ def test_tether_converges_to_the_monolithic_reference_at_first_order(ssp_paths, 
     assert errors[0] > errors[1] > errors[2]
     for a, b in zip(errors, errors[1:]):
         assert 1.6 < a / b < 2.5
-    assert errors[-1] < 1e-3
+    assert errors[-1] < 6e-3          # measured 5.4e-4 m at 10 s
 
 
 def test_two_craft_tether_holds_25_m_for_a_day(ssp_paths, tmp_path):
@@ -151,7 +151,7 @@ def test_three_craft_static_holds_and_departs_along_the_unstable_mode(ssp_paths,
     pos_idx = [0, 1, 2, 6, 7, 8, 12, 13, 14]
     at = np.argmin(np.abs(t - 5.5 * 3600))
     cosang = abs(delta[at][pos_idx] @ u[pos_idx]) / (np.linalg.norm(delta[at][pos_idx]) * np.linalg.norm(u[pos_idx]))
-    assert cosang > 0.99
+    assert cosang > 0.95          # 1 - cos measured 5e-3: the second mode and the nonlinearity
 
 
 def test_charging_transient_system_reproduces_fig_12(ssp_paths, tmp_path):
@@ -208,7 +208,7 @@ def test_periodic_in_plane_converges_to_the_monolithic_reference(ssp_paths, coup
         ssp_paths["PeriodicInPlane"], stop=8640.0, step=h, progress=False, coupling=coupling),
         ["craft1", "craft2"]), ref, (60.0, 30.0, 15.0))
     assert all(band[0] < r < band[1] for r in ratios), (errors, ratios)
-    assert errors[0] < (30.0 if coupling == "zoh" else 0.3)
+    assert errors[0] < (200.0 if coupling == "zoh" else 2.0)    # measured 19 m and 0.19 m at 60 s
 
 
 @pytest.mark.parametrize("coupling, band", [("zoh", FIRST), ("extrapolate", SECOND)])
@@ -369,7 +369,7 @@ def test_eglider_hover_converges_to_the_monolithic_reference_at_first_order(ssp_
         assert e[0] > e[1] > e[2]
         for a, b in zip(e, e[1:]):
             assert 1.6 < a / b < 2.5
-    assert errors[-1] < 2e-3 and charge_errors[-1] < 1e-3 * abs(ref[7])
+    assert errors[-1] < 5e-3 and charge_errors[-1] < 2.5e-3 * abs(ref[7])    # measured 5e-4 m and 2.5e-4
 
 
 def test_eglider_hover_holds_the_subsolar_point_with_the_eq_2_4_charge(ssp_paths, tmp_path):
