@@ -1,0 +1,122 @@
+"""Run a system in OMSimulator and in this project's master; print where their final values differ.
+
+OMSimulator (OpenModelica's SSP tool, built with ``../shared/tools/build_omsimulator.sh``) is not a
+dependency of the project; this compares the two on one system:
+
+    .venv/bin/python tools/compare_omsimulator.py build/ssp/EGliderHover.ssp --stop 600 \\
+        [--oms /tmp/oms/bin/OMSimulator-ssvstring] [--as-omsimulator ctl]
+
+The master runs with ``--algorithm gauss-seidel``. OMSimulator's fixed-step master (``SystemWC::doStep``)
+steps every component with the inputs of the communication point t and then passes outputs to inputs
+along the connection graph, re-reading a direct-feedthrough component's outputs after its inputs are set
+(without a step). For components without state or without feedthrough that is what the Gauss-Seidel
+master does; for a component with both (EGliderController's PID integral) it is not: OMSimulator
+integrates its state with the inputs of t, the Gauss-Seidel master with those of t + h.
+``--as-omsimulator NAME ...`` runs the master with those components stepped OMSimulator's way (stepped
+first with the inputs of t, then given the inputs of t + h and read), which shows whether that is the
+whole difference.
+
+The step is the system's (its DefaultExperiment / OSP and OMSimulator annotations); pythonfmu FMUs get the
+embedded-Python environment they need (LD_PRELOAD of libpython, the venv on PATH), native FMUs nothing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import subprocess
+import sys
+import sysconfig
+import tempfile
+import zipfile
+from pathlib import Path
+
+from coulombfmu.cosim import master as master_module
+from coulombfmu.cosim.master import run_system
+
+
+def omsimulator_environment(ssp: Path) -> dict[str, str]:
+    env = dict(os.environ)
+    with zipfile.ZipFile(ssp) as z:
+        pythonfmu = any(name.endswith(".fmu") and b"pythonfmu" in zipfile.ZipFile(z.open(name)).read(
+            "modelDescription.xml").lower() for name in z.namelist())
+    if pythonfmu:
+        libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("INSTSONAME")
+        venv = Path(sys.prefix)
+        env.pop("PYTHONHOME", None)
+        env.update(LD_PRELOAD=str(libpython), PATH=f"{venv / 'bin'}:{env['PATH']}", VIRTUAL_ENV=str(venv))
+    return env
+
+
+def run_omsimulator(oms: Path, ssp: Path, stop: float, workdir: Path) -> dict[str, float]:
+    result = workdir / "oms.csv"
+    (workdir / "tmp").mkdir()
+    res = subprocess.run([str(oms), str(ssp), "--mode=cs", f"--stopTime={stop:g}", f"--resultFile={result}",
+                          f"--tempDir={workdir / 'tmp'}"], capture_output=True, text=True, cwd=workdir,
+                         env=omsimulator_environment(ssp), timeout=3600)
+    if res.returncode != 0 or not result.exists():
+        raise SystemExit(f"OMSimulator failed ({res.returncode}):\n{res.stdout[-3000:]}{res.stderr[-3000:]}")
+    rows = list(csv.reader(result.open()))
+    head, last = rows[0], rows[-1]
+    # columns "<System>.<System>.<instance>.<variable>"
+    return {h.split(".", 2)[2]: float(v) for h, v in zip(head[1:], last[1:])}
+
+
+class OmsimulatorStepping(master_module.Master):
+    """Gauss-Seidel, except that the components named in ``oms_like`` are stepped as OMSimulator steps
+    them: first, with the inputs of t; then, in their place in the order, given the inputs of t + h and read."""
+
+    oms_like: set[str] = set()
+
+    def step(self, h: float) -> None:
+        k = self.time_index
+        t = self.system.start_time + k * h
+        for name in self.order:
+            if name in self.oms_like:
+                self._do_step(self.components[name], t, h)
+        for name in self.order:
+            rt = self.components[name]
+            self._set_inputs(rt)
+            if name not in self.oms_like:
+                self._do_step(rt, t, h)
+            self._get_outputs(rt)
+        self.time_index = k + 1
+
+
+def run_master(ssp: Path, stop: float, oms_like: list[str]) -> dict[str, float]:
+    if oms_like:
+        OmsimulatorStepping.oms_like = set(oms_like)
+        saved, master_module.Master = master_module.Master, OmsimulatorStepping
+    try:
+        final = run_system(ssp, stop=stop, algorithm="gauss-seidel", progress=False).final
+    finally:
+        if oms_like:
+            master_module.Master = saved
+    return {f"{c}.{v}": x for c, values in final.items() for v, x in values.items()}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("ssp", type=Path)
+    ap.add_argument("--stop", type=float, default=600.0)
+    ap.add_argument("--oms", type=Path, default=Path("/tmp/oms/bin/OMSimulator-ssvstring"),
+                    help="the OMSimulator binary (the ssvstring variant applies ssv:String parameters)")
+    ap.add_argument("--as-omsimulator", nargs="*", default=[], metavar="COMPONENT")
+    ap.add_argument("--show", type=int, default=6, help="how many of the largest differences to print")
+    args = ap.parse_args(argv)
+    with tempfile.TemporaryDirectory(prefix="oms_compare_") as tmp:
+        oms = run_omsimulator(args.oms, args.ssp.resolve(), args.stop, Path(tmp))
+    ours = run_master(args.ssp, args.stop, args.as_omsimulator)
+    # relative to the larger of the value and 1 unit: OMSimulator writes 12 significant digits
+    diffs = sorted(((abs(v - oms[k]) / max(1.0, abs(v)), k, v, oms[k]) for k, v in ours.items() if k in oms),
+                   reverse=True)
+    print(f"{args.ssp.name}, {args.stop:g} s, {len(diffs)} values compared"
+          + (f", {', '.join(args.as_omsimulator)} stepped as OMSimulator steps" if args.as_omsimulator else ""))
+    for d, k, v, o in diffs[:args.show]:
+        print(f"  {d:9.3g}  {k}: master {v!r}, OMSimulator {o!r}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
