@@ -10,6 +10,7 @@ import numpy as np
 from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, body_gravity, matrix, vector
 from coulombfmu.physics import airless_body as ab
 from coulombfmu.physics.field_grid import FieldGridError, load_field_grid
+from coulombfmu.physics.floats import norm3
 
 #: a 1 km, 2000 kg/m3 asteroid (the seed 002 report's plant): mu = G rho 4/3 pi R^3
 DEFAULT_MU = 6.6743e-11 * 2000.0 * 4.0 / 3.0 * np.pi * 1000.0**3
@@ -63,6 +64,7 @@ class AirlessBody(Fmi2Slave):
     summary = ("Environment of a small airless body in its RIC frame: point-mass gravity and gradient, shadow, "
                "solar flux and the plasma-sheath potential, field and field gradient from an axisymmetric grid.")
     experiment = (0.0, 3600.0, 1.0)
+    native_resources = ("gravity", "fields")
     direct_feedthrough = True
 
     def initialize(self):
@@ -93,7 +95,7 @@ class AirlessBody(Fmi2Slave):
         p = self.values
         if self.harmonics is None:
             return ab.point_mass_gravity(r, p["mu"])
-        if not np.linalg.norm(r) > self.inner_radius:
+        if not norm3(r.tolist()) > self.inner_radius:
             raise FmuError(f"r = {r.tolist()} m is inside the reference sphere of the spherical-harmonics field "
                            f"(radius {self.harmonics.inner_radius:g} m), where the expansion diverges: valid range "
                            f"is |r| > {self.inner_radius:g} m")
@@ -110,7 +112,7 @@ class AirlessBody(Fmi2Slave):
     def evaluate(self):
         p = self.values
         r = self.vec("r", 3)
-        dist = float(np.linalg.norm(r))
+        dist = norm3(r.tolist())
         if not dist > p["radius"]:
             raise FmuError(f"r = {r.tolist()} m is inside the body (|r| = {dist:.6g} m, radius = {p['radius']:g} m): "
                            "valid range is |r| > radius")

@@ -11,7 +11,7 @@ import numpy as np
 from coulombfmu.constants import MU_EARTH, R_GEO
 from coulombfmu.fmi import Fmi2Slave, Variable, matrix, vector
 from coulombfmu.physics import rigid_body as rb
-from coulombfmu.physics.rotations import dcm_from_quaternion, dcm_from_quaternion_list
+from coulombfmu.physics.rotations import dcm_from_quaternion_list
 
 #: Allowed drift of |q| within one communication step before renormalization;
 #: more means the integrator tolerance is too loose for the motion.
@@ -52,20 +52,22 @@ class Attitude(Fmi2Slave):
         if why is not None:
             self.fail(f"J = {J.tolist()} kg.m2 is invalid: the inertia tensor {why} "
                       "(valid range: symmetric positive definite with triangle inequality)")
-        self.J, self.J_inv = J, np.linalg.inv(J)
-        self._J, self._J_inv = J.tolist(), self.J_inv.tolist()
-        q0 = self.vec("q0", 4)
-        norm = float(np.linalg.norm(q0))
+        # plain floats in a fixed order throughout (no BLAS): the native twin's bits on every CPU
+        self._J = J.tolist()
+        self._J_inv = rb.inverse_3x3_list(self._J)
+        q0 = self.vec("q0", 4).tolist()
+        norm = math.sqrt(q0[0] * q0[0] + q0[1] * q0[1] + q0[2] * q0[2] + q0[3] * q0[3])
         if not (norm > 0.0 and math.isfinite(norm)):
-            self.fail(f"q0 = {q0.tolist()} is invalid: valid range is any non-zero quaternion of finite norm")
+            self.fail(f"q0 = {q0} is invalid: valid range is any non-zero quaternion of finite norm")
         if abs(norm - 1.0) > 1e-9:
             self.warn(f"q0 has norm {norm:.12g}; it was normalized")
         self.gravity_gradient = bool(p["gravity_gradient"])
         self.mu = p["mu"]
         self.rtol = p["tolerance"]
-        w_scale = max(float(np.linalg.norm(self.vec("omega0", 3))), 1e-6)
-        self.atol = np.concatenate((np.full(4, self.rtol), np.full(3, self.rtol * w_scale)))
-        self.state = np.concatenate((q0 / norm, self.vec("omega0", 3)))
+        w0 = self.vec("omega0", 3).tolist()
+        w_scale = max(math.sqrt(w0[0] * w0[0] + w0[1] * w0[1] + w0[2] * w0[2]), 1e-6)
+        self.atol = [self.rtol] * 4 + [self.rtol * w_scale] * 3
+        self.state = np.array([x / norm for x in q0] + w0)
         self._publish()
 
     def _rhs(self, t, y, L_B, R_N):
@@ -88,22 +90,22 @@ class Attitude(Fmi2Slave):
             # at rest with no torque: q' = 0 and omega' = 0 exactly (seed 002 Eq. 4.22-4.23), and the
             # outputs, functions of the state alone, stand as published
             return
-        x = np.array(self.integrate(self._rhs, t, h, self.state.tolist(), (L_B, R_N),
-                                    self.rtol, self.atol, floats=True))
-        drift = abs(float(np.linalg.norm(x[0:4])) - 1.0)
+        x = self.integrate(self._rhs, t, h, self.state.tolist(), (L_B, R_N), self.rtol, self.atol)
+        n = math.sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3])
+        drift = abs(n - 1.0)
         if drift > QUATERNION_NORM_DRIFT_LIMIT:
             self.fail(f"quaternion norm drifted by {drift:.3g} in one step (limit "
                       f"{QUATERNION_NORM_DRIFT_LIMIT:g}): reduce tolerance or the step size")
-        x[0:4] /= np.linalg.norm(x[0:4])
-        self.state = x
+        self.state = np.array([x[0] / n, x[1] / n, x[2] / n, x[3] / n] + x[4:7])
         self._publish()
 
     def _publish(self):
-        q, w = self.state[0:4], self.state[4:7]
-        C_BN = dcm_from_quaternion(q)
-        Jw = self.J @ w
+        q, w = self.state[0:4].tolist(), self.state[4:7].tolist()
+        C = dcm_from_quaternion_list(q)
+        J = self._J
+        Jw = [J[i][0] * w[0] + J[i][1] * w[1] + J[i][2] * w[2] for i in range(3)]
         self.set_vec("q", q)
         self.set_vec("omega", w)
-        self.set_mat("C_BN", C_BN)
-        self.set_vec("H_N", C_BN.T @ Jw)
-        self.values["energy"] = 0.5 * float(w @ Jw)
+        self.set_mat("C_BN", C)
+        self.set_vec("H_N", [C[0][i] * Jw[0] + C[1][i] * Jw[1] + C[2][i] * Jw[2] for i in range(3)])   # [BN]^T J w
+        self.values["energy"] = 0.5 * (w[0] * Jw[0] + w[1] * Jw[1] + w[2] * Jw[2])

@@ -13,6 +13,7 @@ import numpy as np
 from coulombfmu.constants import N_GEO
 from coulombfmu.control import charge_control as cc
 from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, vector
+from coulombfmu.physics.floats import distance3
 from coulombfmu.physics.periodic_orbits import InadmissibleOrbit, TwoCraft, full_state_orbit, in_plane_orbit
 
 MAX_CRAFT = 8
@@ -89,7 +90,7 @@ class ChargeController(Fmi2Slave):
     def _two_craft_command(self):
         p = self.values
         r1, r2 = [p[n] for n in self._r_names[0]], [p[n] for n in self._r_names[1]]
-        self._separation = math.dist(r1, r2)
+        self._separation = distance3(r1, r2)
         if not self._separation > 0:
             raise FmuError("body[1].r and body[2].r coincide: the separation is zero (valid range: > 0)")
         if self.law == 2:

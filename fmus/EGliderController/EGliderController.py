@@ -10,7 +10,8 @@ import numpy as np
 from coulombfmu.control import eglider
 from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, matrix, vector
 from coulombfmu.physics.relative_motion import hill_dcm_NH
-from coulombfmu.physics.rotations import dcm_from_quaternion
+from coulombfmu.physics.floats import matmul3
+from coulombfmu.physics.rotations import dcm_from_quaternion_list
 
 DEFAULT = eglider.EGliderParams()
 
@@ -76,7 +77,7 @@ class EGliderController(Fmi2Slave):
         q = self.vec("q", 4)
         if not np.linalg.norm(q) > 0.0:
             raise FmuError(f"q = {q.tolist()} is invalid: valid range is any non-zero quaternion")
-        C_BW = dcm_from_quaternion(q) @ hill_dcm_NH(v["frame_theta"])     # [BW] = [BN][NW]
+        C_BW = np.array(matmul3(dcm_from_quaternion_list(q.tolist()), hill_dcm_NH(v["frame_theta"]).tolist()))  # [BN][NW]
         return eglider.planar_attitude(C_BW, self.vec("omega", 3), v["frame_rate"])
 
     def _errors(self):

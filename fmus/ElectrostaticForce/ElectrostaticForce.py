@@ -11,10 +11,11 @@ import numpy as np
 
 from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, vector
 from coulombfmu.physics.body_models import load_body_model
+from coulombfmu.physics.floats import distance3, matmul3
 from coulombfmu.physics.interaction import (AfmModel, GeometryError, MsmModel, PointChargeModel, separation_message,
                                             check_separation, check_sphere_overlap)
 from coulombfmu.physics.relative_motion import hill_dcm_NH
-from coulombfmu.physics.rotations import dcm_from_quaternion
+from coulombfmu.physics.rotations import dcm_from_quaternion_list
 
 MAX_BODIES = 8
 
@@ -83,6 +84,7 @@ class ElectrostaticForce(Fmi2Slave):
                "charges, the Multi-Sphere Method or Appropriate Fidelity Measures.")
     experiment = (0.0, 3600.0, 10.0)
     direct_feedthrough = True
+    native_resources = ("bodies",)
 
     def initialize(self):
         p = self.values
@@ -124,9 +126,9 @@ class ElectrostaticForce(Fmi2Slave):
         if isinstance(self.model, PointChargeModel):
             return None
         if self.values["attitude_frame"] == 2:
-            frame = hill_dcm_NH(self.values["theta"])
-            return [dcm_from_quaternion(q) @ frame for q in quats]   # [BW] = [BN][NW]
-        return [dcm_from_quaternion(q) for q in quats]              # W = N
+            frame = hill_dcm_NH(self.values["theta"]).tolist()
+            return [np.array(matmul3(dcm_from_quaternion_list(q.tolist()), frame)) for q in quats]   # [BW] = [BN][NW]
+        return [np.array(dcm_from_quaternion_list(q.tolist())) for q in quats]                   # W = N
 
     def _evaluate_two_points(self, debye: float) -> None:
         """Two point charges on plain floats (the two-craft hot path): the same checks and equations
@@ -137,7 +139,7 @@ class ElectrostaticForce(Fmi2Slave):
             q = [v[n] for n in qn]
             if not q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 0.0:
                 raise zero_quaternion(b, q)
-        d = math.dist(r1, r2)
+        d = distance3(r1, r2)
         if not d > self._two_limit:
             raise FmuError(separation_message(1, 2, d, self._two_limit, EXPANSION_LIMIT))
         F2, q1, q2 = self.model.two_on_floats(r1, r2, v["body[1].V"], v["body[2].V"], debye)

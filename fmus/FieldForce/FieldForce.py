@@ -15,7 +15,8 @@ from coulombfmu.physics.afm import Measures
 from coulombfmu.physics.body_models import load_body_model
 from coulombfmu.physics.field_grid import FieldGridError, load_field_grid
 from coulombfmu.physics.relative_motion import hill_dcm_NH
-from coulombfmu.physics.rotations import dcm_from_quaternion
+from coulombfmu.physics.floats import matmul3
+from coulombfmu.physics.rotations import dcm_from_quaternion_list
 
 VARIABLES = [
     Variable("geometry", "parameter", "String", start="cylinder_3x1_vmsm3",
@@ -62,6 +63,7 @@ class FieldForce(Fmi2Slave):
                "linear field or part by part in the field model, charges from the body's MSM at its potential "
                "or on the E-Glider's four electrodes.")
     experiment = (0.0, 3600.0, 1.0)
+    native_resources = ("bodies", "fields")
     direct_feedthrough = True
 
     def initialize(self):
@@ -100,9 +102,10 @@ class FieldForce(Fmi2Slave):
         q = self.vec("q", 4)
         if not np.linalg.norm(q) > 0.0:
             raise FmuError(f"q = {q.tolist()} is invalid: valid range is any non-zero quaternion")
-        C_BW = dcm_from_quaternion(q)
+        C_BW = dcm_from_quaternion_list(q.tolist())
         if p["attitude_frame"] == 2:
-            C_BW = C_BW @ hill_dcm_NH(p["theta"])        # [BW] = [BN][NW]
+            C_BW = matmul3(C_BW, hill_dcm_NH(p["theta"]).tolist())       # [BW] = [BN][NW]
+        C_BW = np.array(C_BW)
         positions, charges, m = self._charges()
         if self.grid is None:
             F, L = ff.moments_force_torque(m, self.vec("E", 3), self.mat("G_e", 3, 3), C_BW)

@@ -12,6 +12,7 @@ import numpy as np
 from coulombfmu.constants import MU_EARTH, N_GEO, SOLAR_FLUX_1AU
 from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, body_gravity, vector
 from coulombfmu.physics import cw, relative_motion as rm
+from coulombfmu.physics.floats import norm3
 from coulombfmu.physics.srp import SUN_DIRECTION_SEED004, srp_force
 
 
@@ -65,6 +66,7 @@ class OrbitalPropagator(Fmi2Slave):
     summary = ("Relative orbital motion of one craft in the Hill frame: exact CW, nonlinear "
                "circular or eccentric chief, or inertial two-body with SRP.")
     experiment = (0.0, 86400.0, 10.0)
+    native_resources = ("gravity",)
 
     def initialize(self):
         p = self.values
@@ -91,10 +93,10 @@ class OrbitalPropagator(Fmi2Slave):
                 self.srp_accel_N = srp_force(p["srp_area"], p["srp_reflectivity"], sun, p["solar_flux"]) / self.mass
         r0, v0 = self.vec("r0", 3), self.vec("v0", 3)
         self.body_field, self.body_radius = self._body_gravity(), p["body_radius"]
-        if self.model == 5 and not np.linalg.norm(r0) > self.inner_radius:
+        if self.model == 5 and not norm3(r0.tolist()) > self.inner_radius:
             self.fail(f"r0 = {r0.tolist()} m is inside the body or its gravity field's reference sphere "
                       f"(radius = {self.inner_radius:g} m): valid range is |r0| > {self.inner_radius:g} m")
-        scale = max(float(np.linalg.norm(r0)), 1.0)
+        scale = max(norm3(r0.tolist()), 1.0)      # plain floats: the same bits on every CPU
         tol = p["tolerance"]
         self.rtol = tol
         self.atol = np.concatenate((np.full(3, tol * scale), np.full(3, tol * scale * self.n)))
@@ -127,12 +129,12 @@ class OrbitalPropagator(Fmi2Slave):
             self.state = cw.propagate(self.state, self.n, h, a_H)
         elif self.model == 2:
             self.state = np.array(self.integrate(rm.rotating_frame_rhs_list, t, h, self.state.tolist(),
-                                                 (self.chief, a_H.tolist()), self.rtol, self.atol, floats=True))
+                                                 (self.chief, a_H.tolist()), self.rtol, self.atol))
         elif self.model == 5:
             X = self.integrate(rm.body_centred_rhs_list, t, h, self.state.tolist() + [self.theta],
                                (self.chief, a_H.tolist(), self.body_field, self.body_radius, self.srp_1au),
-                               self.rtol, self.atol_anomaly, floats=True)
-            if not math.dist(X[0:3], (0.0, 0.0, 0.0)) > self.inner_radius:
+                               self.rtol, self.atol_anomaly)
+            if not norm3(X[0:3]) > self.inner_radius:
                 what = ("the craft hit its surface" if self.inner_radius == self.body_radius else
                         "the craft entered the gravity field's reference sphere, where the expansion diverges")
                 raise FmuError(f"r = {X[0:3]} m at t = {t + h:.9g} s is inside the body or its gravity field's "
@@ -142,7 +144,7 @@ class OrbitalPropagator(Fmi2Slave):
             # the chief's true anomaly rides along as a state, started from the exact (Kepler) value
             # that the last output used: one Kepler solve per step instead of one per evaluation
             X = self.integrate(rm.rotating_frame_anomaly_rhs_list, t, h, self.state.tolist() + [self.theta],
-                               (self.chief, a_H.tolist()), self.rtol, self.atol_anomaly, floats=True)
+                               (self.chief, a_H.tolist()), self.rtol, self.atol_anomaly)
             self.state = np.array(X[0:6])
         else:
             ax, ay, az = a_H.tolist()
@@ -153,13 +155,13 @@ class OrbitalPropagator(Fmi2Slave):
                 return [c * ax - s * ay + srp[0], s * ax + c * ay + srp[1], az + srp[2]]
             self.state = np.array(self.integrate(rm.encke_rhs_list, t, h, self.state.tolist(),
                                                  (self.chief.mu, self.radius, self.n, self.chief.M0, accel_N),
-                                                 self.rtol, self.atol, floats=True))
+                                                 self.rtol, self.atol))
         self._publish(t + h)
 
     def _publish(self, t):
         if self.model == 4:
             theta = self.chief.M0 + self.n * t
-            r, v = rm.inertial_to_hill(self.state[0:3], self.state[3:6], theta, self.n)
+            r, v = rm.inertial_to_hill_list(self.state[0:3].tolist(), self.state[3:6].tolist(), theta, self.n)
             R_ref, V_ref = rm.reference_state_N(t, self.chief.mu, self.radius, self.chief.M0)
             R_N, V_N = R_ref + self.state[0:3], V_ref + self.state[3:6]
         else:

@@ -56,6 +56,7 @@ class PlasmaEnvironment(Fmi2Slave):
     summary = ("Ambient plasma versus time: GEO, SEE and solar-wind environments, Debye length (constant or "
                "local-time/Kp model) and sunlit/eclipse flag.")
     experiment = (0.0, 86400.0, 60.0)
+    native_resources = ("environments",)
 
     def initialize(self):
         p = self.values

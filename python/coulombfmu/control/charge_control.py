@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..constants import K_COULOMB, N_GEO
+from ..physics.floats import distance3
 from ..physics.periodic_orbits import PeriodicOrbit
 
 
@@ -52,8 +53,8 @@ def feed_forward_potentials(orbit: PeriodicOrbit, r1: np.ndarray, r2: np.ndarray
     if schedule == "time":
         Qt = orbit.Q_schedule(sysm.omega * t)
     else:
-        Qt = orbit.Q_of_r(sysm.M * float(np.linalg.norm(np.asarray(r1) - np.asarray(r2))))
-    Q12 = Qt * sysm.omega**2 / K_COULOMB              # Eq. 11 inverted, physical constant
+        Qt = orbit.Q_of_r(sysm.M * distance3([float(x) for x in r2], [float(x) for x in r1]))
+    Q12 = Qt * (sysm.omega * sysm.omega) / K_COULOMB              # Eq. 11 inverted, physical constant
     V1, V2, sat = split_charge_product(Q12, sysm.R_sc if radius1 is None else radius1,
                                        sysm.R_sc if radius2 is None else radius2, V_max)
     return V1, V2, Q12, sat
@@ -71,8 +72,8 @@ def tether_charge_product(L: float, L_dot: float, m1: float, m2: float, omega: f
     """Law 3: the commanded charge product q1 q2 [C^2] (see module docstring)."""
     mu = m1 * m2 / (m1 + m2)
     f = (1.0 + L / debye) * math.exp(-L / debye)
-    accel = -3.0 * omega**2 * L - g.Kp * (L - g.L_ref) - g.Kd * L_dot
-    return mu * L**2 * accel / (K_COULOMB * f)
+    accel = -3.0 * (omega * omega) * L - g.Kp * (L - g.L_ref) - g.Kd * L_dot
+    return mu * (L * L) * accel / (K_COULOMB * f)
 
 
 def tether_potentials(r1, v1, r2, v2, m1, m2, radius1, radius2, omega, debye, g: TetherGains, V_max):

@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..physics.floats import solve3
+
 
 @dataclass(frozen=True)
 class EGliderParams:
@@ -53,10 +55,13 @@ def eglider_charges(accel: np.ndarray, s: np.ndarray, theta: float, E: np.ndarra
         dQ = p.mass * ax / E[0]
         S = np.array([0.0, -p.inertia * ath / E[0]])
     else:                                                         # Eq. 3.5 inverted
-        M = np.array([[E[0] / p.mass, G[0, 0] / p.mass, G[0, 1] / p.mass],
-                      [E[1] / p.mass, G[1, 0] / p.mass, G[1, 1] / p.mass],
-                      [0.0, E[1] / p.inertia, -E[0] / p.inertia]])   # S_q x E (Eq. 3.2b)
-        dQ, Sx, Sr = np.linalg.solve(M, [ax, ar, ath])
+        M = [[E[0] / p.mass, G[0, 0] / p.mass, G[0, 1] / p.mass],
+             [E[1] / p.mass, G[1, 0] / p.mass, G[1, 1] / p.mass],
+             [0.0, E[1] / p.inertia, -E[0] / p.inertia]]             # S_q x E (Eq. 3.2b)
+        try:                                    # a fixed-order elimination: the native twin's bits
+            dQ, Sx, Sr = solve3(M, [float(ax), float(ar), float(ath)])
+        except ZeroDivisionError:
+            raise np.linalg.LinAlgError("Singular matrix") from None
         S = np.array([Sx, Sr])
     c, sn = math.cos(theta), math.sin(theta)
     q1 = (c * S[0] + sn * S[1]) / p.arm                            # Eq. 3.7, R(-theta) S / L

@@ -69,12 +69,17 @@ class Measures:
 
 
 def measures(positions: np.ndarray, charges: np.ndarray) -> Measures:
-    """Measures of a set of point charges at ``positions`` relative to the CM (seed 000 Eq. 6, 44, 49)."""
-    r = np.asarray(positions, dtype=float)
-    c = np.asarray(charges, dtype=float)
-    r2 = np.einsum("ij,ij->i", r, r)
-    QT = np.einsum("i,jk->jk", c * r2, np.eye(3)) - np.einsum("i,ij,ik->jk", c, r, r)  # -[r~][r~] = r^2 I - r r^T
-    return Measures(float(c.sum()), c @ r, QT)
+    """Measures of a set of point charges at ``positions`` relative to the CM (seed 000 Eq. 6, 44, 49):
+    ``-[r~][r~] = r^2 I - r r^T``, summed charge by charge in a fixed order (the native twin's bits)."""
+    Q, q, QT = 0.0, [0.0, 0.0, 0.0], [[0.0] * 3 for _ in range(3)]
+    for (x, y, z), c in zip(np.asarray(positions, dtype=float).tolist(), np.asarray(charges, dtype=float).tolist()):
+        r, r2 = (x, y, z), x * x + y * y + z * z
+        Q += c
+        for a in range(3):
+            q[a] += c * r[a]
+            for b in range(3):
+                QT[a][b] += c * ((r2 if a == b else 0.0) - r[a] * r[b])
+    return Measures(Q, np.array(q), np.array(QT))
 
 
 def force_terms(R: list, Q1: float, q1: list, T1R: list, tr1: float, Q2: float, q2: list, T2R: list,
@@ -94,8 +99,8 @@ def force_terms(R: list, Q1: float, q1: list, T1R: list, tr1: float, Q2: float, 
         c_q1, c_q2 = -Q2, Q1
     if order >= 2:
         c_R += (1.5 * (Q2 * tr1 + Q1 * tr2) / R2
-                - 7.5 * (Q2 * _dot(R, T1R) + Q1 * _dot(R, T2R)) / R2**2
-                + 3.0 * _dot(q1, q2) / R2 - 15.0 * Rq1 * Rq2 / R2**2)
+                - 7.5 * (Q2 * _dot(R, T1R) + Q1 * _dot(R, T2R)) / (R2 * R2)
+                + 3.0 * _dot(q1, q2) / R2 - 15.0 * Rq1 * Rq2 / (R2 * R2))
         c_q1 += 3.0 * Rq2 / R2
         c_q2 += 3.0 * Rq1 / R2
         c_T1, c_T2 = 3.0 * Q2 / R2, 3.0 * Q1 / R2

@@ -38,7 +38,8 @@ from . import kepler
 from . import spherical_harmonics as sh
 from .field_grid import FieldGrid
 from .rigid_body import gravity_gradient_tensor
-from .rotations import dcm_from_quaternion, quaternion_from_axis_angle
+from .floats import mat_t_vec3, matvec3, norm3
+from .rotations import dcm_from_quaternion_list
 
 #: astronomical unit [m] (IAU 2012, exact)
 AU = 149_597_870_700.0
@@ -61,12 +62,26 @@ def point_mass_gravity(r: np.ndarray, mu: float) -> tuple[np.ndarray, np.ndarray
     return np.array(point_mass_gravity_list(r.tolist(), mu)), gravity_gradient_tensor(r, mu)
 
 
-def body_fixed_dcm(t: float, nu: float, rate: float, axis_N: np.ndarray, angle0: float) -> np.ndarray:
+def _axis_angle_dcm_list(axis, angle: float) -> list[list[float]]:
+    """[BN] of a rotation by angle about axis (seed 002 Eq. A1.1), on floats in a fixed order."""
+    n = math.sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2])
+    c, s = math.cos(0.5 * angle), math.sin(0.5 * angle)
+    return dcm_from_quaternion_list([c, s * (axis[0] / n), s * (axis[1] / n), s * (axis[2] / n)])
+
+
+def body_fixed_dcm_list(t: float, nu: float, rate: float, axis_N, angle0: float) -> list[list[float]]:
     """[F RIC] at time t [s] and true anomaly nu [rad]: the body-fixed frame F turning at rate [rad/s]
-    about the unit vector axis_N (in the perifocal frame N), at angle0 [rad] from N at t = 0."""
-    C_FN = dcm_from_quaternion(quaternion_from_axis_angle(np.asarray(axis_N, dtype=float), angle0 + rate * t))
-    C_RIC_N = dcm_from_quaternion(quaternion_from_axis_angle(np.array([0.0, 0.0, 1.0]), nu))
-    return C_FN @ C_RIC_N.T
+    about the unit vector axis_N (in the perifocal frame N), at angle0 [rad] from N at t = 0:
+    [FN][N RIC] = [FN][RIC N]^T, summed in a fixed order (the native twin's bits)."""
+    C_FN = _axis_angle_dcm_list(axis_N, angle0 + rate * t)
+    C_RN = _axis_angle_dcm_list((0.0, 0.0, 1.0), nu)
+    return [[C_FN[i][0] * C_RN[j][0] + C_FN[i][1] * C_RN[j][1] + C_FN[i][2] * C_RN[j][2] for j in range(3)]
+            for i in range(3)]
+
+
+def body_fixed_dcm(t: float, nu: float, rate: float, axis_N: np.ndarray, angle0: float) -> np.ndarray:
+    """:func:`body_fixed_dcm_list` as an array."""
+    return np.array(body_fixed_dcm_list(t, nu, rate, [float(a) for a in axis_N], angle0))
 
 
 @dataclass(frozen=True)
@@ -85,17 +100,21 @@ class RotatingBodyGravity:
         """The expansion converges outside its reference sphere only (seed 002 §4.4.2)."""
         return self.field.R
 
-    def gravity(self, t: float, nu: float, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(g [m/s^2], G_g [1/s^2]) in RIC at r [m] in RIC, time t [s], true anomaly nu [rad]."""
-        C = body_fixed_dcm(t, nu, self.rate, np.array(self.axis), self.angle0)
-        g_F, G_F = sh.gravity(self.field, C @ np.asarray(r, dtype=float))
-        return C.T @ g_F, C.T @ G_F @ C
+    def gravity(self, t: float, nu: float, r) -> tuple[np.ndarray, np.ndarray]:
+        """(g [m/s^2], G_g [1/s^2]) in RIC at r [m] in RIC, time t [s], true anomaly nu [rad]:
+        g = [F RIC]^T g_F, G_g = [F RIC]^T G_F [F RIC], summed in a fixed order."""
+        C = body_fixed_dcm_list(t, nu, self.rate, self.axis, self.angle0)
+        g_F, G_F = sh.gravity(self.field, np.array(matvec3(C, [float(x) for x in r])))
+        G_F = G_F.tolist()
+        CtG = [[C[0][i] * G_F[0][j] + C[1][i] * G_F[1][j] + C[2][i] * G_F[2][j] for j in range(3)] for i in range(3)]
+        G = [[CtG[i][0] * C[0][j] + CtG[i][1] * C[1][j] + CtG[i][2] * C[2][j] for j in range(3)] for i in range(3)]
+        return np.array(mat_t_vec3(C, g_F.tolist())), np.array(G)
 
     def acceleration_list(self, t: float, nu: float, r) -> list[float]:
         """g alone, as a list (a right-hand side's need)."""
-        C = body_fixed_dcm(t, nu, self.rate, np.array(self.axis), self.angle0)
-        g_F, _ = sh.gravity(self.field, C @ np.asarray(r, dtype=float), hessian=False)
-        return (C.T @ g_F).tolist()
+        C = body_fixed_dcm_list(t, nu, self.rate, self.axis, self.angle0)
+        g_F, _ = sh.gravity(self.field, np.array(matvec3(C, r)), hessian=False)
+        return mat_t_vec3(C, g_F.tolist())
 
 
 @dataclass(frozen=True)
@@ -111,20 +130,21 @@ class HeliocentricOrbit:
         """(nu, d [m], nu' [rad/s], nu'' [rad/s^2]) at t [s] (seed 002 Eq. A2.1-A2.3, 4.12-4.14)."""
         n = math.sqrt(self.mu_sun / self.a**3)
         nu = kepler.true_anomaly(self.M0 + n * t, self.e)
-        p = self.a * (1.0 - self.e**2)
+        p = self.a * (1.0 - self.e * self.e)
         c = 1.0 + self.e * math.cos(nu)
         d = p / c
-        nu_dot = math.sqrt(self.mu_sun * p) / d**2
-        return nu, d, nu_dot, -2.0 * self.e * math.sin(nu) / c * nu_dot**2
+        nu_dot = math.sqrt(self.mu_sun * p) / (d * d)
+        return nu, d, nu_dot, -2.0 * self.e * math.sin(nu) / c * (nu_dot * nu_dot)
 
     def solar_flux(self, d: float, flux_1au: float = SOLAR_FLUX_1AU) -> float:
         """Solar flux [W/m^2] at distance d [m] from the Sun, inverse square from its value at 1 AU."""
-        return flux_1au * (AU / d) ** 2
+        ratio = AU / d
+        return flux_1au * (ratio * ratio)
 
 
 def sunlit(r: np.ndarray, radius: float) -> bool:
     """False in the body's cylindrical shadow: X > 0 and sqrt(Y^2 + Z^2) < radius (RIC)."""
-    return not (r[0] > 0.0 and math.hypot(r[1], r[2]) < radius)
+    return not (r[0] > 0.0 and math.sqrt(r[1] * r[1] + r[2] * r[2]) < radius)   # not hypot: the C twin's bits
 
 
 def yukawa_potential(d: float, phi_s: float, R: float, lam: float) -> tuple[float, float]:
@@ -137,10 +157,10 @@ def yukawa_sheath(r: np.ndarray, phi_s: float, R: float, lam: float) -> tuple[fl
     """(phi [V], E [V/m], G_e [V/m^2]) of the Yukawa sheath at r [m] from the body's centre:
     ``E = f(d) r`` with ``f = -phi'/d`` and ``G_e = f I + (f'/d) r r^T``."""
     r = np.asarray(r, dtype=float)
-    d = float(np.linalg.norm(r))
+    d = norm3(r.tolist())
     phi, dphi = yukawa_potential(d, phi_s, R, lam)
     f = -dphi / d
-    f_prime = -phi * ((lam + d) ** 2 + lam * (d + 2.0 * lam)) / (lam * lam * d**3)
+    f_prime = -phi * ((lam + d) * (lam + d) + lam * (d + 2.0 * lam)) / (lam * lam * d**3)
     return phi, f * r, f * np.eye(3) + (f_prime / d) * np.outer(r, r)
 
 

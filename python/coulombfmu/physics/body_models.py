@@ -211,17 +211,27 @@ MAX_SPHERES = 2000
 
 def body_model_from_dict(data: dict, source: str = "") -> BodyModel:
     try:
+        if not isinstance(data, dict) or not isinstance(data.get("spheres"), list):
+            raise KeyError("spheres")
         spheres = data["spheres"]
+        for s in spheres:
+            if not isinstance(s, dict) or "position" not in s:
+                raise KeyError("position")
+            if "radius" not in s:
+                raise KeyError("radius")
         pos = [s["position"] for s in spheres]
         rad = [s["radius"] for s in spheres]
-    except (KeyError, TypeError) as exc:
+    except KeyError as exc:
         raise ValueError(f"body model {source}: expected {{'name': ..., 'spheres': [{{'position': [x, y, z], "
                          f"'radius': R}}, ...]}} ({exc!r} missing or malformed)") from None
-    if any(len(p) != 3 for p in pos):
+    if any(not isinstance(p, list) or len(p) != 3 for p in pos):
         raise ValueError(f"body model {source}: every sphere position needs 3 coordinates")
     if len(rad) > MAX_SPHERES:
         raise ValueError(f"body model {source}: {len(rad)} spheres, more than the {MAX_SPHERES} a body may have "
                          f"(the MSM solve grows as the cube of the sphere count: use fewer, larger spheres)")
+    for i, (p, r) in enumerate(zip(pos, rad), 1):
+        if not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in (*p, r)):
+            raise ValueError(f"body model {source}: sphere {i}: its position and radius must be numbers")
     return BodyModel(data.get("name", source), np.array(pos, dtype=float), np.array(rad, dtype=float))
 
 

@@ -3,7 +3,7 @@
 - Circuit: ``dV/dt = (I_plasma(V) + I_beam) / C`` (seed 001 Eq. 22, with the
   plasma current of :mod:`plasma`). The time constant ``C / (dI/dV)`` is
   milliseconds at GEO, so it is integrated with an implicit, error-controlled
-  method (Radau) that is stable for any step.
+  method (Radau IIA, :class:`integrators.Radau5Scalar`, the native twin's) that is stable for any step.
 - Floating potential: the root of ``I_plasma(V) = 0`` (bracketed, brentq).
 - Emitter: an electron gun (beam current > 0, it removes electrons) and an ion
   gun (< 0); the beam the control needs decides which one fires, limited to
@@ -33,6 +33,7 @@ from scipy.optimize import brentq
 
 from ..constants import ELECTRON_MASS, ELEMENTARY_CHARGE, PROTON_MASS, STANDARD_GRAVITY
 from . import electrostatics as es
+from .integrators import IntegrationError, Radau5Scalar
 from .plasma import Collector, Environment, plasma_current
 
 
@@ -106,7 +107,8 @@ EXPONENTIAL_PATH_SAMPLES = 24
 SHORT_PATH_V = 100.0
 #: the fractions of the path checked, end first, as Python floats: with np.linspace per call the sampled
 #: potentials became numpy scalars and every plasma-current evaluation numpy scalar arithmetic (3x slower)
-_PATH_POINTS = {n: tuple(float(x) for x in np.linspace(1.0, 0.0, n)) for n in (1, 3, EXPONENTIAL_PATH_SAMPLES)}
+_PATH_POINTS = {n: tuple(1.0 + i * (-1.0 / (n - 1)) if i < n - 1 else (0.0 if n > 1 else 1.0) for i in range(n))
+                for n in (1, 3, EXPONENTIAL_PATH_SAMPLES)}   # np.linspace(1, 0, n)'s values, written as the C twin's
 
 
 def _exponential_step(V0: float, h: float, env, col, C, em, V_cmd, sunlit, debye) -> tuple[float, float] | None:
@@ -141,7 +143,7 @@ def propagate_potential(V0: float, h: float, env: Environment, col: Collector, C
     """Potential after h [s] from V0 with constant environment and command.
 
     The potential-command loop within the emitter limits is integrated exactly
-    (exponential); everything else with the implicit, error-controlled Radau method.
+    (exponential); everything else with the implicit, error-controlled Radau IIA method.
     """
     if mode == 2:
         exact = _exponential_step(V0, h, env, col, C, em, command, sunlit, debye)
@@ -149,11 +151,11 @@ def propagate_potential(V0: float, h: float, env: Environment, col: Collector, C
             V, Ip = exact
             Ib, sat = potential_control_beam(command, V, Ip, C, em)      # charging_rhs's mode 2, Ip known
             return ChargingStep(V, Ip, Ib, sat)
-    fun = lambda t, y: [charging_rhs(y[0], env, col, C, em, mode, command, sunlit, debye)[0]]
-    sol = solve_ivp(fun, (0.0, h), [V0], method="Radau", rtol=rtol, atol=atol)
-    if not sol.success:
-        raise RuntimeError(f"charging integration failed: {sol.message}")
-    V = float(sol.y[0, -1])
+    try:
+        V = Radau5Scalar(rtol, atol).integrate(
+            lambda v: charging_rhs(v, env, col, C, em, mode, command, sunlit, debye)[0], float(V0), float(h))
+    except IntegrationError as exc:
+        raise RuntimeError(f"charging integration failed: {exc}") from None
     _, Ib, sat = charging_rhs(V, env, col, C, em, mode, command, sunlit, debye)
     return ChargingStep(V, plasma_current(V, env, col, sunlit, debye), Ib, sat)
 

@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from ..constants import K_COULOMB
+from .floats import norm3
 
 LAWS = ("gradient", "king")
 
@@ -33,7 +34,10 @@ def shielded_elastance(distance: np.ndarray | float, debye_length: float = math.
     """Mutual elastance [V/C] of two point charges at ``distance`` [m]: ``k_c e^{-d/lambda_D} / d``
     (seed 000 Eq. 32; Debye-shielded as seed 001 Eq. 3; vacuum for an infinite Debye length)."""
     S = K_COULOMB / distance
-    return S * np.exp(-distance / debye_length) if math.isfinite(debye_length) else S
+    if not math.isfinite(debye_length):
+        return S
+    # math.exp on a float (numpy's SIMD exp rounds differently on some CPUs; the C twin calls libm's)
+    return S * (math.exp(-distance / debye_length) if isinstance(distance, float) else np.exp(-distance / debye_length))
 
 
 def pair_force_weight(q_i, q_j, r, debye_length: float, law: str = "gradient"):
@@ -61,7 +65,7 @@ def shielded_potential(q: float, r: float, debye_length: float) -> float:
 
 def pair_force(q_i: float, q_j: float, r_ij: np.ndarray, debye_length: float, law: str = "gradient") -> np.ndarray:
     """Force [N] on charge j from charge i, r_ij = r_j - r_i [m] (:func:`pair_force_weight`)."""
-    r = float(np.linalg.norm(r_ij))
+    r = norm3([float(x) for x in r_ij])
     if not r > 0.0:
         raise ValueError("two point charges at the same position: the force is singular")
     return pair_force_weight(float(q_i), float(q_j), r, debye_length, law) * np.asarray(r_ij, dtype=float)

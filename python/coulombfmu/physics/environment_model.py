@@ -33,8 +33,10 @@ class LocalTimeDebye:
     kp_sensitivity: float = DEFAULT_FOURIER["kp_sensitivity"]
 
     def __call__(self, M: float, Kp: float = 0.0) -> float:
-        shape = 1.0 + sum(a * math.cos(k * M) + b * math.sin(k * M)
-                          for k, (a, b) in enumerate(zip(self.cos, self.sin), start=1))
+        harmonics = 0.0                 # a plain sum in order (sum() compensates): the native twin's bits
+        for k, (a, b) in enumerate(zip(self.cos, self.sin), start=1):
+            harmonics += a * math.cos(k * M) + b * math.sin(k * M)
+        shape = 1.0 + harmonics
         value = self.lambda_mean * (1.0 + self.kp_sensitivity * Kp) * shape
         if not value > 0.0:
             raise ValueError(f"the local-time Debye model gives lambda_D = {value:.6g} m at M = {M:.6g} rad, "

@@ -31,6 +31,7 @@ from collections.abc import Callable
 import numpy as np
 
 from . import afm
+from . import floats as fl
 from . import rigid_body as rb
 
 
@@ -53,22 +54,31 @@ def moments_force_torque(m: afm.Measures, E_W: np.ndarray, G_W: np.ndarray,
                          C_BW: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Method 1: (F in W [N], L about the CM in B [N m]) from the field E [V/m] and its gradient
     G_e [V/m^2] at the CM, both in W (seed 002 Eq. 4.58, 4.61-4.62)."""
-    C = np.asarray(C_BW, dtype=float)
-    E, G = np.asarray(E_W, dtype=float), np.asarray(G_W, dtype=float)
-    F = m.Q * E + G @ (C.T @ m.q)                       # Eq. 4.58 with S_q rotated into W
-    E_B, G_B = C @ E, C @ G @ C.T
-    L = np.cross(m.q, E_B) + rb.gravity_gradient_torque(G_B, m.QT)   # Eq. 4.61, T_eG of Eq. 4.62
-    return F, L
+    C = np.asarray(C_BW, dtype=float).tolist()
+    E, G = np.asarray(E_W, dtype=float).tolist(), np.asarray(G_W, dtype=float).tolist()
+    S = m.q.tolist()
+    GS = fl.matvec3(G, fl.mat_t_vec3(C, S))              # G_e [WB] S_q: Eq. 4.58 with S_q rotated into W
+    F = [m.Q * E[i] + GS[i] for i in range(3)]
+    E_B = fl.matvec3(C, E)
+    CG = fl.matmul3(C, G)
+    G_B = [[CG[i][0] * C[j][0] + CG[i][1] * C[j][1] + CG[i][2] * C[j][2] for j in range(3)] for i in range(3)]
+    a, b = fl.cross3(S, E_B), rb.gravity_gradient_torque_list(G_B, m.QT.tolist())   # Eq. 4.61, T_eG of Eq. 4.62
+    return np.array(F), np.array([a[0] + b[0], a[1] + b[1], a[2] + b[2]])
 
 
 def parts_force_torque(positions_B: np.ndarray, charges: np.ndarray, r_W: np.ndarray, C_BW: np.ndarray,
                        field: Callable[[np.ndarray], np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """Method 2: (F in W, L about the CM in B) with the field evaluated at every part,
     ``field(points_W) -> E_W`` for an (n x 3) array of positions in W (seed 002 Eq. 4.59, 4.63)."""
-    C = np.asarray(C_BW, dtype=float)
-    q = np.asarray(charges, dtype=float)
-    dr_W = np.asarray(positions_B, dtype=float) @ C     # rows: [BW]^T p_k
-    E = np.asarray(field(np.asarray(r_W, dtype=float) + dr_W), dtype=float)
-    F = q @ E                                           # Eq. 4.59
-    L_W = (q[:, None] * np.cross(dr_W, E)).sum(axis=0)  # Eq. 4.63
-    return F, C @ L_W
+    C = np.asarray(C_BW, dtype=float).tolist()
+    q = np.asarray(charges, dtype=float).tolist()
+    r = np.asarray(r_W, dtype=float).tolist()
+    dr_W = [fl.mat_t_vec3(C, p) for p in np.asarray(positions_B, dtype=float).tolist()]   # [BW]^T p_k
+    E = np.asarray(field(np.array([[r[i] + d[i] for i in range(3)] for d in dr_W])), dtype=float).tolist()
+    F, L_W = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+    for qk, d, e in zip(q, dr_W, E):                   # Eq. 4.59 and 4.63, part by part in a fixed order
+        t = fl.cross3(d, e)
+        for i in range(3):
+            F[i] += qk * e[i]
+            L_W[i] += qk * t[i]
+    return np.array(F), np.array(fl.matvec3(C, L_W))

@@ -15,7 +15,9 @@ x is along the Sun direction from the body's centre (x > 0 on the day side), r t
 that axis. phi is the potential relative to the undisturbed plasma; E_x, E_r the field components
 (used only to check the file: :meth:`FieldGrid.column_mismatch`).
 
-Interpolation: a bicubic spline of phi on the grid mirrored to r < 0 (axisymmetry makes phi even in
+Interpolation: the interpolating bicubic spline (not-a-knot, :mod:`splines`; the function
+scipy's ``RectBivariateSpline(s=0)`` computes, built here on plain floats so that the native twin
+gives the same bits) of phi on the grid mirrored to r < 0 (axisymmetry makes phi even in
 r, so the spline has phi_r = 0 on the axis); ``E = -grad phi`` and ``G_e = -grad grad phi`` are the
 spline's derivatives, so E is continuous (C^2 inside the grid) and G_e is exactly its gradient.
 In 3D, with ``rho = sqrt(y^2 + z^2)`` and ``u = (y, z)/rho``: ``E = -(phi_x, phi_r u)`` and the Hessian
@@ -35,9 +37,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import RectBivariateSpline
 
 from .. import library
+from .splines import BicubicSpline
 
 
 class FieldGridError(ValueError):
@@ -55,7 +57,7 @@ class FieldGrid:
     E_r: np.ndarray
     decay_length: float = 100.0
     source: str = ""
-    _spline: RectBivariateSpline = field(init=False, repr=False)
+    _spline: BicubicSpline = field(init=False, repr=False)
 
     def __post_init__(self):
         if len(self.x) < 4 or len(self.r) < 3:
@@ -67,23 +69,22 @@ class FieldGrid:
             raise FieldGridError(f"decay_length = {self.decay_length!r} m is invalid: valid range is (0, inf)")
         r_mirror = np.concatenate((-self.r[:0:-1], self.r))
         phi_mirror = np.concatenate((self.phi[:, :0:-1], self.phi), axis=1)
-        self._spline = RectBivariateSpline(self.x, r_mirror, phi_mirror, kx=3, ky=3, s=0)
+        self._spline = BicubicSpline(self.x.tolist(), r_mirror.tolist(), phi_mirror.tolist())
 
     # -- evaluation ---------------------------------------------------------------------------------
 
     def _local(self, x: float, rho: float) -> tuple[float, float, float, float, float, float]:
         """phi and its x, r derivatives (phi, phi_x, phi_r, phi_xx, phi_xr, phi_rr) at (x, rho) inside."""
-        s = self._spline
-        ev = lambda dx, dy: float(s(x, rho, dx=dx, dy=dy, grid=False))
-        return ev(0, 0), ev(1, 0), ev(0, 1), ev(2, 0), ev(1, 1), ev(0, 2)
+        return self._spline.evaluate(x, rho)
 
     def evaluate(self, p: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
         """(phi [V], E [V/m], G_e = dE/dp [V/m^2]) at p = (x, y, z) [m] in the Sun-aligned frame."""
         px, py, pz = (float(v) for v in p)
-        rho = math.hypot(py, pz)
+        rho = math.sqrt(py * py + pz * pz)          # not hypot: the C twin's bits
         xc = min(max(px, self.x[0]), self.x[-1])
         rc = min(rho, self.r[-1])
-        outside = math.hypot(px - xc, rho - rc)
+        ox, orr = px - xc, rho - rc
+        outside = math.sqrt(ox * ox + orr * orr)
         phi, fx, fr, fxx, fxr, frr = self._local(xc, rc)
         if rho > 0.0:
             u = np.array([py, pz]) / rho
@@ -103,21 +104,23 @@ class FieldGrid:
     def field(self, p: np.ndarray) -> np.ndarray:
         """E [V/m] alone at p (Sun-aligned frame): :meth:`evaluate` without the potential and gradient."""
         px, py, pz = (float(v) for v in p)
-        rho = math.hypot(py, pz)
+        rho = math.sqrt(py * py + pz * pz)          # not hypot: the C twin's bits
         xc, rc = min(max(px, self.x[0]), self.x[-1]), min(rho, self.r[-1])
-        s = self._spline
-        fx, fr = float(s(xc, rc, dx=1, grid=False)), float(s(xc, rc, dy=1, grid=False))
+        _, fx, fr, _, _, _ = self._spline.evaluate(xc, rc)
         u = (py / rho, pz / rho) if rho > 0.0 else (1.0, 0.0)
-        outside = math.hypot(px - xc, rho - rc)
+        ox, orr = px - xc, rho - rc
+        outside = math.sqrt(ox * ox + orr * orr)
         scale = math.exp(-outside / self.decay_length) if outside > 0.0 else 1.0
         return -scale * np.array([fx, fr * u[0], fr * u[1]])
 
     def column_mismatch(self) -> float:
         """Largest |E(file) - E(interpolant)| at the grid nodes over the largest |E(file)|: how well the
         file's field columns agree with its potential (a check of the file, not used for evaluation)."""
-        X, R = np.meshgrid(self.x, self.r, indexing="ij")
-        Ex = -self._spline(X.ravel(), R.ravel(), dx=1, grid=False).reshape(X.shape)
-        Er = -self._spline(X.ravel(), R.ravel(), dy=1, grid=False).reshape(X.shape)
+        Ex, Er = np.empty((len(self.x), len(self.r))), np.empty((len(self.x), len(self.r)))
+        for i, xv in enumerate(self.x.tolist()):
+            for j, rv in enumerate(self.r.tolist()):
+                _, fx, fr, _, _, _ = self._spline.evaluate(xv, rv)
+                Ex[i, j], Er[i, j] = -fx, -fr
         scale = max(float(np.max(np.hypot(self.E_x, self.E_r))), 1e-300)
         return float(max(np.max(np.abs(Ex - self.E_x)), np.max(np.abs(Er - self.E_r)))) / scale
 

@@ -31,6 +31,7 @@ from scipy.spatial.distance import cdist
 from ..constants import K_COULOMB
 from . import afm, electrostatics as es, msm
 from .body_models import BodyModel
+from .floats import distance3
 
 
 @dataclass
@@ -69,7 +70,7 @@ def _check_two_spheres(models, positions, dcms_BW) -> None:
     for m, r, C in zip(models, positions, dcms_BW):
         p, A, x = m.positions[0].tolist(), np.asarray(C).tolist(), np.asarray(r, float).tolist()
         c.append([x[i] + A[0][i] * p[0] + A[1][i] * p[1] + A[2][i] * p[2] for i in range(3)])
-    gap = math.dist(c[0], c[1]) - float(models[0].radii[0]) - float(models[1].radii[0])
+    gap = distance3(c[0], c[1]) - float(models[0].radii[0]) - float(models[1].radii[0])
     if not gap > 0.0:
         raise GeometryError(f"sphere 1 of body 1 and sphere 1 of body 2 overlap: their surfaces are {gap:.6g} m "
                             "apart (valid range: > 0)")

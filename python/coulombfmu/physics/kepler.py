@@ -7,8 +7,10 @@ e -> 1, where the Eq. A2.5 series starter is poor:
 
 - for e > 0.8 the start is Danby's ``E0 = M + 0.85 e sign(sin M)``;
 - if the iteration has not met the tolerance after ``max_iter`` steps, a
-  bracketing root finder (scipy ``brentq`` on ``[M - e, M + e]``, which always
-  contains the root because ``|E - M| = e |sin E| <= e``) finishes the job.
+  bracketing root finder (Brent, :func:`roots.brent_root`, on ``[M - e, M + e]``,
+  which always contains the root because ``|E - M| = e |sin E| <= e``) finishes the job.
+
+The native twin is ``fmus/native/kepler.c`` (the same operations in the same order).
 
 The true anomaly is computed with the half-angle form
 ``nu = 2 atan2(sqrt(1+e) sin(E/2), sqrt(1-e) cos(E/2))`` instead of the
@@ -19,7 +21,7 @@ from __future__ import annotations
 
 import math
 
-from scipy.optimize import brentq
+from .roots import brent_root
 
 
 class KeplerError(ValueError):
@@ -63,8 +65,8 @@ def eccentric_anomaly(M: float, e: float, tol: float = 1e-14, max_iter: int = 20
             break
     residual = x - e * math.sin(x) - m
     if not abs(residual) <= max(tol, 4e-16 * abs(m)) * 10:
-        x = brentq(lambda E: E - e * math.sin(E) - m, m - e - 1e-12, m + e + 1e-12,
-                   xtol=1e-15, rtol=4.5e-16, maxiter=200)
+        x = brent_root(lambda E: E - e * math.sin(E) - m, m - e - 1e-12, m + e + 1e-12,
+                       xtol=1e-15, rtol=4.5e-16, max_iter=200)
     return x + 2.0 * math.pi * turns
 
 

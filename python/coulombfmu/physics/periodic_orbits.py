@@ -29,7 +29,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.optimize import brentq
+
+from .floats import norm3
+from .roots import brent_root
 
 #: seed 004 Table 2
 TABLE2 = {"R_cm": 4.227e7, "R_sc": 1.0, "lambda_d": 180.0, "m": 150.0, "omega": 7.2593e-5, "k_c": 8.99e9}
@@ -55,7 +57,7 @@ class TwoCraft:
     def psi(self, r: float) -> float:
         """Psi(r) of seed 004 Eq. 13b."""
         M, lam = self.M, self.lambda_d
-        return M**2 * (1.0 + r / (M * lam)) / (self.m1 * r**3 * math.exp(r / (M * lam)))
+        return M * M * (1.0 + r / (M * lam)) / (self.m1 * r**3 * math.exp(r / (M * lam)))
 
     def rhs(self, tau: float, X: np.ndarray, Q_of: "callable") -> np.ndarray:
         """Eq. 13a for the state X = [r, r'] (tau units); ``Q_of(tau, r_vec)`` gives Q~."""
@@ -86,7 +88,7 @@ class TwoCraft:
 
 def ellipse_ratio(theta: float, case: str) -> float:
     """A_y/A_x of seed 004 Eq. 25; case 'A' the + root (A_x major), 'B' the - root."""
-    s = math.sqrt(9.0 + 16.0 * theta**2)
+    s = math.sqrt(9.0 + 16.0 * (theta * theta))
     return (-3.0 + s) / (4.0 * theta) if case == "A" else (-3.0 - s) / (4.0 * theta)
 
 
@@ -94,6 +96,20 @@ def _sign(case: str) -> float:
     if case not in ("A", "B"):
         raise InadmissibleOrbit(f"case = {case!r} is invalid: valid values are 'A' (+ root) and 'B' (- root)")
     return 1.0 if case == "A" else -1.0
+
+
+def geometric_grid(a: float, b: float, n: int) -> list[float]:
+    """n points from a to b in geometric progression, as ``np.geomspace`` places them (10 to the power of
+    equally spaced logarithms, the ends exact), written out on floats so that the native twin (law 2 of
+    ChargeController) brackets the same root."""
+    lo, hi = math.log10(a), math.log10(b)
+    step = (hi - lo) / (n - 1)
+    return [a] + [10.0 ** (i * step + lo) for i in range(1, n - 1)] + [b]
+
+
+def _sign_changes(f, grid) -> list[int]:
+    vals = [f(t) for t in grid]
+    return [k for k in range(len(vals) - 1) if math.copysign(1.0, vals[k]) != math.copysign(1.0, vals[k + 1])]
 
 
 def full_state_theta(Bz: float, case: str) -> float:
@@ -104,24 +120,21 @@ def full_state_theta(Bz: float, case: str) -> float:
                                 "(seed 004 Eq. 27, §4.2)")
     if not float(Bz).is_integer():
         # Eq. 29 has no real root for fractional B_z (seed 004 §4.2); confirm rather than assume.
-        f = lambda th: 8 * th**2 + (-3 + pm * math.sqrt(9 + 16 * th**2)) * (th**2 * (1 - Bz**2) + 1)
-        grid = np.geomspace(1e-4, 1e4, 4000)
-        vals = np.array([f(t) for t in grid])
-        if np.any(np.sign(vals[1:]) != np.sign(vals[:-1])):
+        f = lambda th: 8 * (th * th) + (-3 + pm * math.sqrt(9 + 16 * (th * th))) * ((th * th) * (1 - Bz * Bz) + 1)
+        if _sign_changes(f, geometric_grid(1e-4, 1e4, 4000)):
             raise InadmissibleOrbit(f"B_z = {Bz!r}: Eq. 29 has a root, but seed 004 §4.2 admits only even integer B_z")
         raise InadmissibleOrbit(f"B_z = {Bz!r} is inadmissible: for fractional B_z, Eq. 29 has no real theta "
                                 "(seed 004 §4.2); use an even integer")
     if int(Bz) % 2:
         raise InadmissibleOrbit(f"B_z = {Bz!r} is inadmissible: seed 004 §4.2 limits full-state orbits to even "
                                 "integer B_z (the z oscillation must repeat within the in-plane period)")
-    f = lambda th: 8 * th**2 + (-3 + pm * math.sqrt(9 + 16 * th**2)) * (th**2 * (1 - Bz**2) + 1)
-    grid = np.geomspace(1e-4, 1e3, 20000)
-    vals = np.array([f(t) for t in grid])
-    idx = np.flatnonzero(np.sign(vals[1:]) != np.sign(vals[:-1]))
-    if len(idx) == 0:
+    f = lambda th: 8 * (th * th) + (-3 + pm * math.sqrt(9 + 16 * (th * th))) * ((th * th) * (1 - Bz * Bz) + 1)
+    grid = geometric_grid(1e-4, 1e3, 20000)
+    idx = _sign_changes(f, grid)
+    if not idx:
         raise InadmissibleOrbit(f"B_z = {Bz!r}, case {case}: Eq. 29 has no real root")
     k = idx[0]
-    return brentq(f, grid[k], grid[k + 1], xtol=1e-15, rtol=1e-15)
+    return brent_root(f, grid[k], grid[k + 1], xtol=1e-15, rtol=1e-15)
 
 
 @dataclass
@@ -153,13 +166,13 @@ class PeriodicOrbit:
     def Q_of_r(self, r: float) -> float:
         """Feed-forward Q~ as a function of the craft-1 distance from the CM (Eq. 26 / Eq. 28)."""
         if self.Az:
-            return (1.0 - self.Bz**2 * self.theta**2) / self.system.psi(r)
+            return (1.0 - (self.Bz * self.Bz) * (self.theta * self.theta)) / self.system.psi(r)
         th, pm = self.theta, _sign(self.case)
-        return -(th**2 + 3 + (-3 + pm * math.sqrt(9 + 16 * th**2)) / 2) / self.system.psi(r)
+        return -(th * th + 3 + (-3 + pm * math.sqrt(9 + 16 * (th * th))) / 2) / self.system.psi(r)
 
     def Q_schedule(self, tau: float) -> float:
         """Q~ on the time schedule: from the nominal orbit's distance at tau."""
-        return self.Q_of_r(float(np.linalg.norm(self.state(tau)[0:3])))
+        return self.Q_of_r(norm3(self.state(tau)[0:3].tolist()))
 
     def potential_history(self, samples: int = 73) -> tuple[np.ndarray, np.ndarray]:
         """(time [s], craft-1 potential [V]) over one period (Eq. 14)."""

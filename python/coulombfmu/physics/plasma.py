@@ -93,7 +93,9 @@ def thermal_current_density(p: Population) -> float:
 
 def debye_length(env: Environment) -> float:
     """Debye length [m] of all populations together (seed 002 Eq. 2.1)."""
-    s = sum(p.density / p.temperature for p in env.populations)
+    s = 0.0
+    for p in env.populations:          # a plain sum in order (sum() compensates): the native twin's bits
+        s += p.density / p.temperature
     return math.sqrt(EPSILON_0 / (E * s)) if s > 0 else math.inf
 
 
@@ -132,7 +134,7 @@ class Collector:
         if self.model == 4:
             r, length = self.wire
             return 2.0 * math.pi * r * length
-        return 4.0 * math.pi * self.radius**2
+        return 4.0 * math.pi * (self.radius * self.radius)
 
 
 def _attracted(p: Population, X: float, col: Collector, debye: float) -> float:
@@ -142,7 +144,8 @@ def _attracted(p: Population, X: float, col: Collector, debye: float) -> float:
     if col.model == 4:
         return A * J * 2.0 / math.sqrt(math.pi) * math.sqrt(1.0 + X)
     if col.model == 2 and p.charge_number < 0:
-        return A * J * (1.0 + col.flow_factor) * (1.0 + 0.83 * (debye / col.radius) ** (2 / 3) * math.sqrt(X)) ** 2
+        s = 1.0 + 0.83 * (debye / col.radius) ** (2 / 3) * math.sqrt(X)
+        return A * J * (1.0 + col.flow_factor) * (s * s)
     if col.model == 3 and p.charge_number < 0:
         a, b, c = col.cuboid
         return A * J * (1.0 + col.flow_factor) * (
@@ -166,7 +169,7 @@ def plasma_current(V: float, env: Environment, col: Collector, sunlit: bool = Fa
             _repelled(p, X, col) if V != 0 else col.area * thermal_current_density(p))
         total += math.copysign(mag, p.charge_number)
     if sunlit and env.photo_current_density > 0:
-        I0 = env.photo_current_density * math.pi * col.radius**2
+        I0 = env.photo_current_density * math.pi * (col.radius * col.radius)
         Xp = V / env.photo_temperature
         total += I0 if V <= 0 else I0 * (1.0 + Xp) * math.exp(-Xp)
     return total
@@ -186,17 +189,58 @@ def environment_names() -> list[str]:
     return sorted(library.names("environments") + ["solar_wind"])
 
 
+#: populations per species a file may give (the FMUs use one or two)
+MAX_POPULATIONS = 4
+
+
+def _json_type_name(value) -> str:
+    return {type(None): "null", bool: "a boolean", int: "a number", float: "a number", str: "a string",
+            list: "a list"}.get(type(value), "an object")
+
+
+def _file_float(value) -> float | None:
+    """A number as an environment file may write it (a number, a boolean, a numeric string), else None."""
+    if isinstance(value, (bool, int, float)):
+        return float(value)
+    if isinstance(value, str):
+        try:
+            return float(value.strip(" \t"))
+        except ValueError:
+            return None
+    return None
+
+
 def environment_from_dict(data: dict, source: str = "") -> Environment:
-    try:
-        def pops(key, default_mass, charge):
-            return tuple(Population(float(s["density"]), float(s["temperature_eV"]),
-                                    float(s.get("mass", default_mass)), charge) for s in data[key])
-        return Environment(data.get("name", source), pops("electrons", ELECTRON_MASS, -1),
-                           pops("ions", PROTON_MASS, +1), float(data.get("photo_current_density", 0.0)),
-                           float(data.get("photo_temperature_eV", 2.0)), data.get("source", source))
-    except (KeyError, TypeError) as exc:
-        raise ValueError(f"environment {source}: expected 'electrons' and 'ions' lists of "
-                         f"{{'density': ..., 'temperature_eV': ...}} ({exc!r} missing or malformed)") from None
+    """The environment of a parsed file, refusing what it cannot be (the messages of the native twin,
+    fmus/native/plasma.c, word for word)."""
+    shape = "expected 'electrons' and 'ions' lists of {'density': ..., 'temperature_eV': ...}"
+    if not isinstance(data, dict):
+        raise ValueError(f"environment {source}: expected an object with 'electrons' and 'ions' lists, not "
+                         f"{_json_type_name(data)}")
+
+    def pops(key, default_mass, charge):
+        items = data.get(key)
+        if not isinstance(items, list):
+            raise ValueError(f"environment {source}: {shape} ({key!r} missing or malformed)")
+        if len(items) > MAX_POPULATIONS:
+            raise ValueError(f"environment {source}: {len(items)} {key} populations, more than the "
+                             f"{MAX_POPULATIONS} a file may have")
+        out = []
+        for i, s in enumerate(items, 1):
+            values = [_file_float(s.get(k)) if isinstance(s, dict) else None for k in ("density", "temperature_eV")]
+            mass = _file_float(s["mass"]) if isinstance(s, dict) and "mass" in s else default_mass
+            if None in values or mass is None:
+                raise ValueError(f"environment {source}: {shape} ({key} {i} missing or malformed)")
+            out.append(Population(values[0], values[1], mass, charge))
+        return tuple(out)
+
+    electrons, ions = pops("electrons", ELECTRON_MASS, -1), pops("ions", PROTON_MASS, +1)
+    j = _file_float(data["photo_current_density"]) if "photo_current_density" in data else 0.0
+    T = _file_float(data["photo_temperature_eV"]) if "photo_temperature_eV" in data else 2.0
+    if j is None or T is None:
+        raise ValueError(f"environment {source}: photo_current_density and photo_temperature_eV must be numbers")
+    name = data.get("name")
+    return Environment(name if isinstance(name, str) else source, electrons, ions, j, T, data.get("source", source))
 
 
 def solar_wind(distance_au: float) -> Environment:
@@ -204,9 +248,9 @@ def solar_wind(distance_au: float) -> Environment:
     d = float(distance_au)
     if not (math.isfinite(d) and d > 0):
         raise ValueError(f"distance_au = {d!r} is invalid: valid range is (0, inf)")
-    n = 5e6 / d**2
+    n = 5e6 / (d * d)
     return Environment(f"solar wind at {d:g} AU", (Population(n, 15.0 / d ** (2 / 3), ELECTRON_MASS, -1),),
-                       (Population(n, 10.0 / d ** (2 / 3), PROTON_MASS, +1),), 5e-6 / d**2, 2.0,
+                       (Population(n, 10.0 / d ** (2 / 3), PROTON_MASS, +1),), 5e-6 / (d * d), 2.0,
                        "seed 002 §2.2.1")
 
 

@@ -73,11 +73,11 @@ class ChiefOrbit:
 
     @property
     def semi_major_axis(self) -> float:
-        return (self.mu / self.mean_motion**2) ** (1.0 / 3.0)
+        return (self.mu / (self.mean_motion * self.mean_motion)) ** (1.0 / 3.0)
 
     @property
     def semilatus_rectum(self) -> float:
-        return self.semi_major_axis * (1.0 - self.eccentricity**2)
+        return self.semi_major_axis * (1.0 - self.eccentricity * self.eccentricity)
 
     def anomaly_rates(self, t: float) -> tuple[float, float, float, float]:
         """(nu, d, nu', nu'') at time t: seed 002 Eq. A2.1-A2.3 and Eq. 4.12-4.14."""
@@ -179,7 +179,8 @@ def body_centred_rhs_list(t: float, X, chief: ChiefOrbit, accel_H, body_gravity,
         g = body_gravity.acceleration_list(t, X[6], r)
     a = [a[0] + g[0], a[1] + g[1], a[2] + g[2]]
     if srp_1au and airless_body.sunlit(r, body_radius):
-        a[0] += srp_1au * (airless_body.AU / d) ** 2
+        ratio = airless_body.AU / d
+        a[0] += srp_1au * (ratio * ratio)
     return X[3:6] + a + [w]
 
 
@@ -212,12 +213,19 @@ def hill_to_inertial_list(r_H, v_H, theta: float, omega: float) -> tuple[list, l
             [c * ux - s * uy, s * ux + c * uy, v_H[2]])
 
 
+def inertial_to_hill_list(dR_N, dV_N, theta: float, omega: float) -> tuple[list, list]:
+    """Inverse of :func:`hill_to_inertial_list` (seed 004 Eq. 37-38 for the nominal frame), on floats:
+    ``r = [HN] dR``, ``v = [HN] dV - w x r``."""
+    c, s = math.cos(theta), math.sin(theta)
+    r = [c * dR_N[0] + s * dR_N[1], -s * dR_N[0] + c * dR_N[1], dR_N[2]]
+    v0, v1 = c * dV_N[0] + s * dV_N[1], -s * dV_N[0] + c * dV_N[1]
+    return r, [v0 + omega * r[1], v1 - omega * r[0], dV_N[2]]
+
+
 def inertial_to_hill(dR_N: np.ndarray, dV_N: np.ndarray, theta: float, omega: float) -> tuple[np.ndarray, np.ndarray]:
-    """Inverse of :func:`hill_to_inertial` (seed 004 Eq. 37-38 for the nominal frame)."""
-    C_HN = hill_dcm_NH(theta).T
-    r_H = C_HN @ dR_N
-    w_cross_r = np.array([-omega * r_H[1], omega * r_H[0], 0.0])
-    return r_H, C_HN @ dV_N - w_cross_r
+    """:func:`inertial_to_hill_list` on arrays."""
+    r, v = inertial_to_hill_list([float(x) for x in dR_N], [float(x) for x in dV_N], theta, omega)
+    return np.array(r), np.array(v)
 
 
 def encke_rhs(t: float, Y: np.ndarray, mu: float, radius: float, omega: float, theta0: float,

@@ -84,6 +84,19 @@ def gravity_gradient_torque(G: np.ndarray, J: np.ndarray) -> np.ndarray:
     return np.array(gravity_gradient_torque_list(np.asarray(G).tolist(), np.asarray(J).tolist()))
 
 
+def inverse_3x3_list(A) -> list[list[float]]:
+    """A^-1 of a 3x3 matrix (nested lists) by its adjugate over its determinant, in a fixed order: the same
+    bits on every CPU (a LAPACK inverse's depend on the BLAS kernel) and in the native twin. For an inertia
+    tensor (symmetric positive definite, well conditioned) as accurate as a factorization."""
+    c00 = A[1][1] * A[2][2] - A[1][2] * A[2][1]
+    c01 = A[1][2] * A[2][0] - A[1][0] * A[2][2]
+    c02 = A[1][0] * A[2][1] - A[1][1] * A[2][0]
+    det = A[0][0] * c00 + A[0][1] * c01 + A[0][2] * c02
+    return [[c00 / det, (A[0][2] * A[2][1] - A[0][1] * A[2][2]) / det, (A[0][1] * A[1][2] - A[0][2] * A[1][1]) / det],
+            [c01 / det, (A[0][0] * A[2][2] - A[0][2] * A[2][0]) / det, (A[0][2] * A[1][0] - A[0][0] * A[1][2]) / det],
+            [c02 / det, (A[0][1] * A[2][0] - A[0][0] * A[2][1]) / det, (A[0][0] * A[1][1] - A[0][1] * A[1][0]) / det]]
+
+
 def validate_inertia(J: np.ndarray) -> str | None:
     """Return None if J is a physical inertia tensor, else a sentence saying why not.
 

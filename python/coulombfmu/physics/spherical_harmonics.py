@@ -43,8 +43,13 @@ MAX_DEGREE = 50
 
 
 def normalization(n: int, m: int) -> float:
-    """N_nm of the full normalization: C_nm = N_nm Cbar_nm (module docstring)."""
-    return math.sqrt(math.factorial(n - m) * (2 * n + 1) * (1 if m == 0 else 2) / math.factorial(n + m))
+    """N_nm of the full normalization: C_nm = N_nm Cbar_nm (module docstring), as
+    sqrt((2n + 1)(2 - delta_0m) / ((n - m + 1) ... (n + m))), the divisions in that order on floats (the
+    native twin's; within 2m roundings of the exact ratio of factorials)."""
+    q = float((2 * n + 1) * (1 if m == 0 else 2))
+    for k in range(n - m + 1, n + m + 1):
+        q /= k
+    return math.sqrt(q)
 
 
 @dataclass(frozen=True)
@@ -137,7 +142,7 @@ def gravity(field: GravityField, r_F: np.ndarray, hessian: bool = True) -> tuple
     if not hessian:
         return g * scale / field.R, None
     G = G + np.triu(G, 1).T                                  # the Hessian of U is symmetric
-    return g * scale / field.R, G * scale / field.R**2
+    return g * scale / field.R, G * scale / (field.R * field.R)
 
 
 def potential(field: GravityField, r_F: np.ndarray) -> float:
@@ -172,6 +177,14 @@ def library_fields() -> list[str]:
     return library.names("gravity")
 
 
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _json_type_name(value) -> str:
+    return {type(None): "null", bool: "a boolean", str: "a string", list: "a list"}.get(type(value), "an object")
+
+
 def load_gravity_field(name_or_path: str, mu: float, degree: int | None = None) -> GravityField:
     """The field of a library name or JSON file (module docstring), with gravitational parameter mu,
     truncated to ``degree`` (default: the file's). Raises ValueError naming the file and the fault."""
@@ -180,19 +193,22 @@ def load_gravity_field(name_or_path: str, mu: float, degree: int | None = None) 
         raise ValueError(f"neither a library gravity field ({', '.join(library_fields())}) nor a readable file")
     try:
         data = json.loads(path.read_text())
+        if not isinstance(data, dict):
+            raise KeyError("reference_radius")
         R, normalized, C, S = data["reference_radius"], data["normalized"], data["C"], data["S"]
-    except (json.JSONDecodeError, KeyError, TypeError) as exc:
+    except (json.JSONDecodeError, KeyError) as exc:
         raise ValueError(f"{path}: not a gravity coefficient file ({type(exc).__name__}: {exc}); it needs "
                          "reference_radius, normalized, C and S (coulombfmu.physics.spherical_harmonics)") from None
-    n_file = len(C) - 1
-    if not (isinstance(R, (int, float)) and R > 0 and math.isfinite(R)):
-        raise ValueError(f"{path}: reference_radius = {R!r} is invalid: valid range is (0, inf) m")
-    if not 0 <= n_file <= MAX_DEGREE or len(S) != len(C):
+    if not (_is_number(R) and R > 0 and math.isfinite(R)):
+        shown = repr(float(R)) if _is_number(R) else _json_type_name(R)
+        raise ValueError(f"{path}: reference_radius = {shown} is invalid: valid range is (0, inf) m")
+    if not (isinstance(C, list) and isinstance(S, list) and 0 <= len(C) - 1 <= MAX_DEGREE and len(S) == len(C)):
         raise ValueError(f"{path}: C and S must have the same 1 to {MAX_DEGREE + 1} rows (degree 0 to {MAX_DEGREE})")
     for name, rows in (("C", C), ("S", S)):
         for n, row in enumerate(rows):
-            if len(row) != n + 1 or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in row):
+            if not isinstance(row, list) or len(row) != n + 1 or not all(_is_number(v) and math.isfinite(v) for v in row):
                 raise ValueError(f"{path}: row {n} of {name} must hold {n + 1} finite numbers (orders 0 to {n})")
+    n_file = len(C) - 1
     degree = n_file if degree is None else degree
     if not 0 <= degree <= n_file:
         raise ValueError(f"degree {degree} is invalid for {path}: valid range is [0, {n_file}]")

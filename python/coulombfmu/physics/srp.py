@@ -24,8 +24,9 @@ SUN_DIRECTION_SEED004 = np.array([math.cos(math.radians(OBLIQUITY_DEG)), 0.0,
 def srp_force(area: float, reflectivity: float, sun_direction: np.ndarray,
               flux: float = SOLAR_FLUX_1AU) -> np.ndarray:
     """Cannonball SRP force [N]; ``sun_direction`` points from the craft to the Sun (normalized here)."""
-    s = np.asarray(sun_direction, dtype=float)
-    norm = float(np.linalg.norm(s))
+    s = [float(x) for x in sun_direction]
+    norm = math.sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2])     # a fixed order: the native twin's bits
     if not norm > 0.0:
-        raise ValueError(f"sun direction {s.tolist()} has zero length")
-    return -(reflectivity * area * flux / SPEED_OF_LIGHT) * (s / norm)
+        raise ValueError(f"sun direction {s} has zero length")
+    k = -(reflectivity * area * flux / SPEED_OF_LIGHT)
+    return np.array([k * (s[0] / norm), k * (s[1] / norm), k * (s[2] / norm)])
