@@ -1,0 +1,121 @@
+/* AirlessBody, native flavor: gravity, sunlight and the plasma-sheath field around a small airless main body
+ * (README.md beside this file). The twin of AirlessBody.py: airless_body.c, the rotating spherical-harmonics
+ * field of body_gravity.c and the grid of field_grid.c. */
+#include "numerics.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "airless_body.h"
+#include "body_gravity.h"
+#include "model.h"
+#include "pyformat.h"
+#include "variables.h"
+
+typedef struct {
+    RotatingBodyGravity *harmonics;
+    FieldGrid *grid;
+} Setup;
+
+typedef struct {
+    HeliocentricOrbit orbit;
+    double time, inner_radius;
+} ModelState;
+
+const size_t model_state_size = sizeof(ModelState);
+
+#define R(name) (inst->real[VR_##name])
+
+void model_release(Instance *inst) {
+    Setup *s = inst->setup;
+    if (!s) return;
+    rotating_body_gravity_free(s->harmonics);
+    if (s->grid) field_grid_free(s->grid);
+    free(s->grid);
+    free(s);
+    inst->setup = NULL;
+}
+
+Status model_initialize(Instance *inst) {
+    ModelState *st = inst->state;
+    memset(st, 0, sizeof *st);
+    Setup *s = model_alloc(inst, 1, sizeof(Setup));
+    if (!s) return STATUS_ERROR;
+    inst->setup = s;
+    st->orbit = (HeliocentricOrbit){R(orbit_sma), R(orbit_eccentricity), R(orbit_M0), MU_SUN};
+    st->inner_radius = R(radius);
+    if (inst->integer[VR_gravity_model] == 2) {
+        double inner = R(radius);
+        Status r = body_gravity_setup(inst, "", R(mu), 0, &s->harmonics, &inner);
+        if (r != STATUS_OK) return r;
+        st->inner_radius = inner;
+    }
+    if (inst->integer[VR_field_model] == 1) {
+        char why[4096], quoted[4200];
+        s->grid = model_alloc(inst, 1, sizeof(FieldGrid));
+        if (!s->grid) return STATUS_ERROR;
+        if (field_grid_load(inst->resource_dir, inst->string[VR_field_file], R(field_decay_length), s->grid, why,
+                            sizeof why) != 0) {
+            free(s->grid);
+            s->grid = NULL;
+            py_repr_string(inst->string[VR_field_file], quoted, sizeof quoted);
+            return model_fail(inst, "field_file = %s is invalid: %s", quoted, why);
+        }
+    }
+    st->time = 0.0;
+    inst->real[VR_sun_dir_1] = -1.0;   /* the Sun is along -X of RIC by the frame's definition */
+    inst->real[VR_sun_dir_1 + 1] = 0.0;
+    inst->real[VR_sun_dir_1 + 2] = 0.0;
+    return STATUS_OK;
+}
+
+Status model_evaluate(Instance *inst) {
+    Setup *s = inst->setup;
+    ModelState *st = inst->state;
+    const double *r = &inst->real[VR_r_1];
+    double dist = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    char v[300], g1[40], g2[40];
+    if (!(dist > R(radius))) {
+        py_repr_vector(r, 3, v, sizeof v);
+        text_set(g1, sizeof g1, "%g", R(radius));
+        return model_fail(inst, "r = %s m is inside the body (|r| = %.6g m, radius = %s m): valid range is |r| > radius",
+                          v, dist, g1);
+    }
+    double nu, d, nu_dot, nu_ddot, g[3], G[3][3], phi = 0.0, E[3] = {0.0, 0.0, 0.0}, Ge[3][3] = {{0.0}};
+    heliocentric_state(&st->orbit, st->time, &nu, &d, &nu_dot, &nu_ddot);
+    if (!s->harmonics) {
+        point_mass_gravity(r, R(mu), g, G);
+    } else {
+        if (!(dist > st->inner_radius)) {
+            py_repr_vector(r, 3, v, sizeof v);
+            text_set(g1, sizeof g1, "%g", s->harmonics->field.R);
+            text_set(g2, sizeof g2, "%g", st->inner_radius);
+            return model_fail(inst, "r = %s m is inside the reference sphere of the spherical-harmonics field (radius %s "
+                              "m), where the expansion diverges: valid range is |r| > %s m", v, g1, g2);
+        }
+        rotating_body_gravity(s->harmonics, st->time, nu, r, g, G);
+    }
+    if (s->grid) sheath_field(s->grid, r, &phi, E, Ge);
+    else if (inst->integer[VR_field_model] == 2) yukawa_sheath(r, R(sheath_potential), R(radius), R(sheath_length), &phi, E, Ge);
+    for (int i = 0; i < 3; i++) {
+        inst->real[VR_g_1 + i] = g[i];
+        inst->real[VR_E_1 + i] = E[i];
+        for (int j = 0; j < 3; j++) {
+            inst->real[VR_G_g_1_1 + 3 * i + j] = G[i][j];
+            inst->real[VR_G_e_1_1 + 3 * i + j] = Ge[i][j];
+        }
+    }
+    R(phi) = phi;
+    R(sunlit) = sunlit_ric(r, R(radius)) ? 1.0 : 0.0;
+    R(solar_flux) = solar_flux_at(d);
+    R(sun_distance) = d;
+    R(frame_rate) = nu_dot;
+    R(frame_acceleration) = nu_ddot;
+    return STATUS_OK;
+}
+
+Status model_step(Instance *inst, double t, double h) {
+    ModelState *st = inst->state;
+    st->time = t + h;
+    return model_evaluate(inst);
+}

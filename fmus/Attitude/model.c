@@ -1,0 +1,141 @@
+/* Attitude, native flavor: rigid-body rotation of one craft, quaternion N->B and body rate (README.md
+ * beside this file). The twin of Attitude.py, step for step: DOP853 (dop853.c) on rigid_body.c. */
+#include "numerics.h"
+
+#include <string.h>
+
+#include "dop853.h"
+#include "model.h"
+#include "pyformat.h"
+#include "rigid_body.h"
+#include "rotations.h"
+#include "variables.h"
+
+/* allowed drift of |q| within one step before renormalization: more means the tolerance is too loose */
+#define QUATERNION_NORM_DRIFT_LIMIT 1e-6
+
+typedef struct {
+    double J[3][3], J_inv[3][3];
+    double y[7];               /* q_BN, w_BN_B */
+    int gravity_gradient;
+    double mu;
+    Dop853 integrator;
+} ModelState;
+
+const size_t model_state_size = sizeof(ModelState);
+
+#define R(name) (inst->real[VR_##name])
+
+typedef struct {
+    const ModelState *s;
+    double L[3], R_N[3];
+} AttitudeArgs;
+
+static void rhs(double t, const double *y, double *dy, void *ctx) {
+    (void)t;
+    const AttitudeArgs *a = ctx;
+    double torque[3] = {a->L[0], a->L[1], a->L[2]};
+    if (a->s->gravity_gradient) {
+        double C[3][3], R_B[3], G[3][3], gg[3];
+        dcm_from_quaternion(y, C);
+        matvec3(C, a->R_N, R_B);
+        gravity_gradient_tensor(R_B, a->s->mu, G);
+        gravity_gradient_torque(G, a->s->J, gg);
+        torque[0] = a->L[0] + gg[0];
+        torque[1] = a->L[1] + gg[1];
+        torque[2] = a->L[2] + gg[2];
+    }
+    attitude_rhs(y, a->s->J, a->s->J_inv, torque, dy);
+}
+
+static void publish(Instance *inst) {
+    ModelState *s = inst->state;
+    const double *q = s->y, *w = s->y + 4;
+    double C[3][3], Jw[3], H[3];
+    dcm_from_quaternion(q, C);
+    matvec3(s->J, w, Jw);
+    matTvec3(C, Jw, H);
+    for (int i = 0; i < 4; i++) inst->real[VR_q_1 + i] = q[i];
+    for (int i = 0; i < 3; i++) inst->real[VR_omega_1 + i] = w[i];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) inst->real[VR_C_BN_1_1 + 3 * i + j] = C[i][j];
+    for (int i = 0; i < 3; i++) inst->real[VR_H_N_1 + i] = H[i];
+    R(energy) = 0.5 * (w[0] * Jw[0] + w[1] * Jw[1] + w[2] * Jw[2]);
+}
+
+Status model_initialize(Instance *inst) {
+    ModelState *s = inst->state;
+    memset(s, 0, sizeof *s);
+    double J[3][3], moments[3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) J[i][j] = inst->real[VR_J_1_1 + 3 * i + j];
+    const char *why = validate_inertia(J, moments);
+    if (why) {
+        char rows[3][256], list[900], extra[400] = "";
+        for (int i = 0; i < 3; i++) py_repr_vector(J[i], 3, rows[i], sizeof rows[i]);
+        text_set(list, sizeof list, "[%s, %s, %s]", rows[0], rows[1], rows[2]);
+        if (strstr(why, "positive definite") || strstr(why, "triangle")) {
+            char m[256];
+            py_repr_vector(moments, 3, m, sizeof m);
+            text_set(extra, sizeof extra, strstr(why, "positive") ? " (principal moments %s kg m2)" : " (%s kg m2)", m);
+        }
+        return model_fail(inst, "J = %s kg.m2 is invalid: the inertia tensor %s%s (valid range: symmetric positive "
+                          "definite with triangle inequality)", list, why, extra);
+    }
+    memcpy(s->J, J, sizeof J);
+    inverse_3x3(J, s->J_inv);
+    const double *q0 = &inst->real[VR_q0_1];
+    double norm = sqrt(q0[0] * q0[0] + q0[1] * q0[1] + q0[2] * q0[2] + q0[3] * q0[3]);
+    if (!(norm > 0.0 && isfinite(norm))) {
+        char v[256];
+        py_repr_vector(q0, 4, v, sizeof v);
+        return model_fail(inst, "q0 = %s is invalid: valid range is any non-zero quaternion of finite norm", v);
+    }
+    if (fabs(norm - 1.0) > 1e-9) model_warn(inst, "q0 has norm %.12g; it was normalized", norm);
+    s->gravity_gradient = inst->integer[VR_gravity_gradient] != 0;
+    s->mu = R(mu);
+    double rtol = R(tolerance);
+    const double *w0 = &inst->real[VR_omega0_1];
+    double w_scale = fmax(sqrt(w0[0] * w0[0] + w0[1] * w0[1] + w0[2] * w0[2]), 1e-6);
+    double atol[7] = {rtol, rtol, rtol, rtol, rtol * w_scale, rtol * w_scale, rtol * w_scale};
+    dop853_init(&s->integrator, 7, rtol, atol);
+    for (int i = 0; i < 4; i++) s->y[i] = q0[i] / norm;
+    for (int i = 0; i < 3; i++) s->y[4 + i] = w0[i];
+    publish(inst);
+    return STATUS_OK;
+}
+
+Status model_evaluate(Instance *inst) {
+    (void)inst;
+    return STATUS_OK;
+}
+
+Status model_step(Instance *inst, double t, double h) {
+    ModelState *s = inst->state;
+    AttitudeArgs a = {s, {0}, {0}};
+    for (int i = 0; i < 3; i++) {
+        a.L[i] = inst->real[VR_L_1 + i];
+        a.R_N[i] = inst->real[VR_R_N_1 + i];
+    }
+    if (s->gravity_gradient && a.R_N[0] == 0.0 && a.R_N[1] == 0.0 && a.R_N[2] == 0.0)
+        return model_fail(inst, "R_N = [0, 0, 0] m is invalid with gravity_gradient: valid range is any non-zero vector");
+    if (!s->gravity_gradient && a.L[0] == 0.0 && a.L[1] == 0.0 && a.L[2] == 0.0 && s->y[4] == 0.0 && s->y[5] == 0.0 &&
+        s->y[6] == 0.0)
+        return STATUS_OK;   /* at rest with no torque: q' = 0 and omega' = 0 exactly, the outputs stand */
+    double x[7];
+    memcpy(x, s->y, sizeof x);
+    char reason[256];
+    if (dop853_integrate(&s->integrator, rhs, &a, t, x, t + h, reason, sizeof reason) != 0)
+        return model_fail(inst, "integrator failed: %s", reason);
+    double n = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
+    double drift = fabs(n - 1.0);
+    if (drift > QUATERNION_NORM_DRIFT_LIMIT)
+        return model_fail(inst, "quaternion norm drifted by %.3g in one step (limit %g): reduce tolerance or the step size",
+                          drift, QUATERNION_NORM_DRIFT_LIMIT);
+    for (int i = 0; i < 4; i++) s->y[i] = x[i] / n;
+    for (int i = 4; i < 7; i++) s->y[i] = x[i];
+    publish(inst);
+    return STATUS_OK;
+}
+
+void model_release(Instance *inst) { (void)inst; }

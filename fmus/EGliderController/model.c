@@ -1,0 +1,117 @@
+/* EGliderController, native flavor: the seed 002 §3.1 E-Glider 2D charge controller (README.md beside this
+ * file). The twin of EGliderController.py; the law is eglider.c (control/eglider.py). The state is the
+ * integral of the X error, clipped to +-integral_limit (anti-windup). */
+#include "numerics.h"
+
+#include <string.h>
+
+#include "eglider.h"
+#include "model.h"
+#include "pyformat.h"
+#include "rotations.h"
+#include "variables.h"
+
+typedef struct {
+    EGliderParams params;
+    double integral;           /* of the X error [m s] */
+} ModelState;
+
+const size_t model_state_size = sizeof(ModelState);
+
+#define R(name) (inst->real[VR_##name])
+
+Status model_initialize(Instance *inst) {
+    ModelState *s = inst->state;
+    memset(s, 0, sizeof *s);
+    EGliderParams *p = &s->params;
+    p->mass = R(mass);
+    p->inertia = R(inertia);
+    p->arm = R(arm);
+    p->Q0 = R(Q0);
+    for (int i = 0; i < 3; i++) {
+        p->target[i] = inst->real[VR_target_1 + i];
+        p->kp[i] = inst->real[VR_kp_1 + i];
+        p->ki[i] = inst->real[VR_ki_1 + i];
+        p->kd[i] = inst->real[VR_kd_1 + i];
+    }
+    p->integral_limit = R(integral_limit);
+    p->Q_max = R(Q_max);
+    p->q_max = R(q_max);
+    p->deadband = R(deadband);
+    s->integral = 0.0;
+    return STATUS_OK;
+}
+
+/* (theta, theta') from the inputs attitude_input selects */
+static Status attitude(Instance *inst, double *theta, double *theta_dot) {
+    if (inst->integer[VR_attitude_input] == 1) {
+        *theta = R(theta);
+        *theta_dot = R(theta_dot);
+        return STATUS_OK;
+    }
+    const double *q = &inst->real[VR_q_1];
+    if (!(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 0.0)) {
+        char v[256];
+        py_repr_vector(q, 4, v, sizeof v);
+        return model_fail(inst, "q = %s is invalid: valid range is any non-zero quaternion", v);
+    }
+    double C_BN[3][3], C_NW[3][3], C_BW[3][3];
+    dcm_from_quaternion(q, C_BN);
+    hill_dcm_NH(R(frame_theta), C_NW);
+    matmul3(C_BN, C_NW, C_BW);
+    planar_attitude(C_BW, &inst->real[VR_omega_1], R(frame_rate), theta, theta_dot);
+    return STATUS_OK;
+}
+
+/* errors of (X, R, theta) from the target, their rates, and theta */
+static Status errors(Instance *inst, double err[3], double rates[3], double *theta) {
+    const ModelState *s = inst->state;
+    double theta_dot;
+    Status st = attitude(inst, theta, &theta_dot);
+    if (st != STATUS_OK) return st;
+    double state[3] = {R(s_1), R(s_2), *theta};
+    rates[0] = R(s_dot_1);
+    rates[1] = R(s_dot_2);
+    rates[2] = theta_dot;
+    for (int i = 0; i < 3; i++) err[i] = state[i] - s->params.target[i];
+    return STATUS_OK;
+}
+
+static Status command(Instance *inst, const double err[3], const double rates[3], double theta) {
+    const ModelState *s = inst->state;
+    const double *E = &inst->real[VR_E_1];
+    if (!(E[0] * E[0] + E[1] * E[1] > 0))
+        return model_fail(inst, "E = [0, 0] V/m is invalid: the E-Glider law needs a non-zero local field");
+    double integral[3] = {s->integral, 0.0, 0.0}, accel[3];
+    eglider_accelerations(err, rates, integral, &s->params, accel);
+    const double G[2][2] = {{R(G_1_1), R(G_1_2)}, {R(G_2_1), R(G_2_2)}};
+    double Q, q1, q2;
+    int sat;
+    if (eglider_charges(accel, &inst->real[VR_s_1], theta, E, G, &s->params, &Q, &q1, &q2, &sat) != 0)
+        return model_fail(inst, "the E-Glider control matrix (seed 002 Eq. 3.5) is singular for this field and "
+                          "gradient; increase deadband");
+    R(charge_cmd_1) = Q;
+    R(charge_cmd_2) = q1;
+    R(charge_cmd_3) = q2;
+    inst->integer[VR_saturated] = sat != 0;
+    return STATUS_OK;
+}
+
+Status model_evaluate(Instance *inst) {
+    double err[3], rates[3], theta;
+    Status st = errors(inst, err, rates, &theta);
+    return st != STATUS_OK ? st : command(inst, err, rates, theta);
+}
+
+Status model_step(Instance *inst, double t, double h) {
+    (void)t;
+    ModelState *s = inst->state;
+    double err[3], rates[3], theta;
+    Status st = errors(inst, err, rates, &theta);   /* the inputs do not change within the call: once */
+    if (st != STATUS_OK) return st;
+    double lim = s->params.integral_limit;
+    s->integral = fmin(fmax(s->integral + err[0] * h, -lim), lim);
+    return command(inst, err, rates, theta);
+}
+
+void model_release(Instance *inst) { (void)inst; }

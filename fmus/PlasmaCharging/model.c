@@ -1,0 +1,158 @@
+/* PlasmaCharging, native flavor: the potential of one craft in a plasma with a charge-control beam
+ * (README.md beside this file). The twin of PlasmaCharging.py; the physics is charging.c and plasma.c. */
+#include "numerics.h"
+
+#include <string.h>
+
+#include "charging.h"
+#include "model.h"
+#include "pyformat.h"
+#include "variables.h"
+
+typedef struct {
+    double V;                  /* the state: the craft potential */
+} ModelState;
+
+const size_t model_state_size = sizeof(ModelState);
+
+#define R(name) (inst->real[VR_##name])
+#define CAPACITANCE_MIN 1e-15
+#define CAPACITANCE_MAX 1.0
+
+static void collector(Instance *inst, Collector *c) {
+    c->model = inst->integer[VR_collection_model];
+    c->radius = R(radius);
+    for (int k = 0; k < 3; k++) c->cuboid[k] = inst->real[VR_cuboid_1 + k];
+    c->wire_radius = R(wire_radius);
+    c->wire_length = R(wire_length);
+    c->flow_factor = R(flow_factor);
+}
+
+static void emitter(Instance *inst, Emitter *e) {
+    e->I_max = R(I_max);
+    e->P_max = R(P_max);
+    e->ion_mass = R(ion_mass);
+    e->response_time = R(response_time);
+}
+
+/* the ambient plasma from the inputs, with the Python twin's checks */
+static Status environment(Instance *inst, Environment *env) {
+    memset(env, 0, sizeof *env);
+    text_set(env->name, sizeof env->name, "input");
+    env->n_electrons = env->n_ions = 2;
+    for (int k = 0; k < 2; k++) {
+        env->electrons[k] = (Population){inst->real[VR_n_e_1 + k], inst->real[VR_T_e_1 + k], ELECTRON_MASS, -1};
+        env->ions[k] = (Population){inst->real[VR_n_i_1 + k], inst->real[VR_T_i_1 + k], PROTON_MASS, +1};
+    }
+    char why[256], a[40], b[40];
+    for (int k = 0; k < 4; k++) {
+        const Population *p = k < 2 ? &env->electrons[k] : &env->ions[k - 2];
+        if (population_problem(p, why, sizeof why))
+            return model_fail(inst, "environment input invalid: %s (check n_e, T_e, n_i, T_i)", why);
+    }
+    env->photo_current_density = fmax(R(j_ph), 0.0);
+    env->photo_temperature = R(T_ph);
+    if (!(R(lambda_D) > 0)) {
+        py_repr_double(R(lambda_D), a, sizeof a);
+        return model_fail(inst, "lambda_D = %s m is invalid: valid range is (0, inf)", a);
+    }
+    if (R(j_ph) < 0 || !(R(T_ph) > 0)) {
+        py_repr_double(R(j_ph), a, sizeof a);
+        py_repr_double(R(T_ph), b, sizeof b);
+        return model_fail(inst, "j_ph = %s A/m2, T_ph = %s eV are invalid: valid ranges are [0, inf), (0, inf)", a, b);
+    }
+    return STATUS_OK;
+}
+
+static double capacitance(Instance *inst) {
+    if (R(capacitance) > 0) return R(capacitance);
+    if (inst->integer[VR_sheath_capacitance]) return sphere_capacitance_sheath(R(radius), R(lambda_D));
+    return sphere_capacitance(R(radius));
+}
+
+/* a charge command is the potential command Q_cmd / C (mode 3) */
+static int physics_mode(Instance *inst) { return inst->integer[VR_mode] == 3 ? CHARGING_POTENTIAL : inst->integer[VR_mode]; }
+
+static double command(Instance *inst, double C) {
+    int mode = inst->integer[VR_mode];
+    if (mode == 3) return R(Q_cmd) / C;
+    return mode == 2 ? R(V_cmd) : R(I_cmd);
+}
+
+static void publish(Instance *inst, const ChargingStep *r) {
+    Emitter em;
+    emitter(inst, &em);
+    double C = capacitance(inst);
+    R(V) = r->V;
+    R(Q) = C * r->V;
+    R(C) = C;
+    R(I_plasma) = r->I_plasma;
+    R(I_beam) = r->I_beam;
+    R(P_beam) = fabs(r->V * r->I_beam);
+    R(mdot) = beam_mass_flow(r->I_beam, &em);
+    inst->integer[VR_saturated] = r->saturated != 0;
+}
+
+/* the step's result: at h = 0 the currents at the present potential */
+static Status step_result(Instance *inst, double h, ChargingStep *r) {
+    ModelState *s = inst->state;
+    Environment env;
+    Status st = environment(inst, &env);
+    if (st != STATUS_OK) return st;
+    Collector col;
+    Emitter em;
+    collector(inst, &col);
+    emitter(inst, &em);
+    double C = capacitance(inst);
+    int mode = physics_mode(inst), sunlit = R(sunlit) >= 0.5;
+    double cmd = command(inst, C);
+    if (h == 0.0) {
+        r->V = s->V;
+        charging_rhs(s->V, &env, &col, C, &em, mode, cmd, sunlit, R(lambda_D), &r->I_beam, &r->saturated);
+        r->I_plasma = plasma_current(s->V, &env, &col, sunlit, R(lambda_D));
+        return STATUS_OK;
+    }
+    char why[512];
+    if (propagate_potential(s->V, h, &env, &col, C, &em, mode, cmd, sunlit, R(lambda_D), r, why, sizeof why))
+        return model_fail(inst, "%s", why);
+    return STATUS_OK;
+}
+
+Status model_initialize(Instance *inst) {
+    ModelState *s = inst->state;
+    double C = R(capacitance);
+    if (C != 0.0 && !(CAPACITANCE_MIN <= C && C <= CAPACITANCE_MAX)) {
+        char v[40];
+        py_repr_double(C, v, sizeof v);
+        return model_fail(inst, "capacitance = %s F is invalid: valid range is 0 (from the radius) or [1e-15, 1] F", v);
+    }
+    s->V = R(V0);
+    ChargingStep r;
+    if (step_result(inst, 0.0, &r) != STATUS_OK) {
+        /* masters differ in what inputs hold at initialization (libcosim passes the environment's
+         * not-yet-initialized zeros): report it, start from V0 with no current, check again at doStep */
+        model_warn(inst, "environment inputs not valid at initialization (%s); currents are zero until they are",
+                   inst->message);
+        r = (ChargingStep){R(V0), 0.0, 0.0, 0};
+    }
+    publish(inst, &r);
+    return STATUS_OK;
+}
+
+Status model_evaluate(Instance *inst) {
+    (void)inst;
+    return STATUS_OK;
+}
+
+Status model_step(Instance *inst, double t, double h) {
+    (void)t;
+    ModelState *s = inst->state;
+    ChargingStep r;
+    Status st = step_result(inst, h, &r);
+    if (st != STATUS_OK) return st;
+    s->V = r.V;
+    publish(inst, &r);
+    return STATUS_OK;
+}
+
+void model_release(Instance *inst) { (void)inst; }

@@ -1,0 +1,91 @@
+/* PlasmaEnvironment, native flavor: the ambient plasma versus time (README.md beside this file).
+ * The twin of PlasmaEnvironment.py; the physics is plasma.c (physics/plasma.py, environment_model.py). */
+#include "numerics.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "model.h"
+#include "plasma.h"
+#include "pyformat.h"
+#include "variables.h"
+
+typedef struct {
+    Environment env;
+    double debye_const;
+    LocalTimeDebye debye_model;
+    int fixed;
+} ModelState;
+
+const size_t model_state_size = sizeof(ModelState);
+
+#define R(name) (inst->real[VR_##name])
+
+static Status publish(Instance *inst, double t) {
+    ModelState *s = inst->state;
+    double M = R(M0) + R(mean_motion) * t;
+    if (s->fixed) {
+        R(lambda_D) = s->debye_const;
+    } else {
+        double value = local_time_debye(&s->debye_model, M, R(Kp));
+        if (!(value > 0.0)) {
+            char v[40], m[40], kp[40];
+            snprintf(v, sizeof v, "%.6g", value);
+            snprintf(m, sizeof m, "%.6g", M);
+            snprintf(kp, sizeof kp, "%g", R(Kp));
+            return model_fail(inst, "the local-time Debye model gives lambda_D = %s m at M = %s rad, Kp = %s: valid "
+                              "range is (0, inf); reduce the Fourier coefficients", v, m, kp);
+        }
+        R(lambda_D) = value;
+    }
+    int lit = is_sunlit(t, R(eclipse_start), R(eclipse_duration), R(eclipse_period));
+    R(sunlit) = lit ? 1.0 : 0.0;
+    R(j_ph) = lit ? s->env.photo_current_density : 0.0;
+    return STATUS_OK;
+}
+
+Status model_initialize(Instance *inst) {
+    ModelState *s = inst->state;
+    char why[4096], quoted[4200];
+    memset(s, 0, sizeof *s);
+    if (load_environment(inst->resource_dir, inst->string[VR_environment], R(distance_au), &s->env, why, sizeof why)) {
+        py_repr_string(inst->string[VR_environment], quoted, sizeof quoted);
+        return model_fail(inst, "environment = %s is invalid: %s", quoted, why);
+    }
+    const char *kinds[2] = {"electron", "ion"};
+    int counts[2] = {s->env.n_electrons, s->env.n_ions};
+    for (int k = 0; k < 2; k++) {
+        if (counts[k] < 1 || counts[k] > 2) {
+            py_repr_string(s->env.name, quoted, sizeof quoted);
+            return model_fail(inst, "environment %s has %d %s populations: valid range is 1 to 2", quoted, counts[k],
+                              kinds[k]);
+        }
+    }
+    s->debye_const = debye_length(&s->env);
+    s->debye_model.lambda_mean = R(lambda_mean);
+    for (int k = 0; k < 3; k++) {
+        s->debye_model.cos_k[k] = inst->real[VR_lambda_cos_1 + k];
+        s->debye_model.sin_k[k] = inst->real[VR_lambda_sin_1 + k];
+    }
+    s->debye_model.kp_sensitivity = R(kp_sensitivity);
+    s->fixed = inst->integer[VR_debye_model] == 0;
+    for (int k = 0; k < 2; k++) {
+        const Population *e = k < s->env.n_electrons ? &s->env.electrons[k] : NULL;
+        const Population *i = k < s->env.n_ions ? &s->env.ions[k] : NULL;
+        inst->real[VR_n_e_1 + k] = e ? e->density : 0.0;
+        inst->real[VR_T_e_1 + k] = e ? e->temperature : s->env.electrons[0].temperature;
+        inst->real[VR_n_i_1 + k] = i ? i->density : 0.0;
+        inst->real[VR_T_i_1 + k] = i ? i->temperature : s->env.ions[0].temperature;
+    }
+    R(T_ph) = s->env.photo_temperature;
+    return publish(inst, 0.0);
+}
+
+Status model_evaluate(Instance *inst) {
+    (void)inst;
+    return STATUS_OK;
+}
+
+Status model_step(Instance *inst, double t, double h) { return publish(inst, t + h); }
+
+void model_release(Instance *inst) { (void)inst; }

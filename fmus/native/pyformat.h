@@ -1,0 +1,45 @@
+/* pyformat.h: numbers and strings in messages written as the Python twin writes them.
+ *
+ * The pythonfmu flavor's messages use repr() (`mass = -1.0 kg is invalid`, `geometry = 'x'`); the
+ * native flavor's must read the same, so that a user (and a test) sees one message for one fault.
+ * Output is locale-independent ('.' as the decimal point whatever LC_NUMERIC the host set).
+ */
+#ifndef COULOMBFMU_PYFORMAT_H
+#define COULOMBFMU_PYFORMAT_H
+
+#include <stddef.h>
+
+/* repr(float): the shortest digits that read back to x, fixed notation for 1e-4 <= |x| < 1e16
+ * ("1.0", "0.001", "123456.5"), else exponent notation ("1e-05", "1.5e+16"); "inf", "-inf", "nan". */
+void py_repr_double(double x, char *buf, size_t size);
+
+/* repr(list of floats): "[1.0, 0.0, 0.0]" */
+void py_repr_vector(const double *x, int n, char *buf, size_t size);
+
+/* repr(str) for the usual strings: single quotes, backslash escapes for \, ', \n, \t, \r */
+void py_repr_string(const char *s, char *buf, size_t size);
+
+/* format(x, '.9g') and friends use printf; this makes printf's output locale-independent too */
+void py_fix_decimal_point(char *text);
+
+/* append printf-formatted text to buf (size total), always terminated; returns the new length */
+size_t text_append(char *buf, size_t size, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* a malloc'ed copy of s (strdup is POSIX, not C99); NULL if out of memory */
+char *text_copy(const char *s);
+
+/* set buf to printf-formatted text (a message: truncated to size, always terminated) */
+void text_set(char *buf, size_t size, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* strtod that reads '.' as the decimal point whatever the locale; *end as strtod's */
+double parse_double(const char *text, char **end);
+
+#endif

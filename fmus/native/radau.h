@@ -1,0 +1,22 @@
+/* radau.h: three-stage Radau IIA for one stiff state, the twin of physics/integrators.py (Radau5Scalar),
+ * step for step and bit for bit (its coefficients in radau_tableau.h, written from the Python module's). */
+#ifndef COULOMBFMU_RADAU_H
+#define COULOMBFMU_RADAU_H
+
+#include <stddef.h>
+
+typedef double (*ScalarRhs)(double y, void *ctx);
+
+typedef struct {
+    double rtol, atol, newton_tol;
+    int has_h;
+    double h;
+    long steps, evaluations;
+} Radau5Scalar;
+
+void radau_init(Radau5Scalar *R, double rtol, double atol);
+
+/* y(span) of y' = f(y) from y(0) = *y, in place; 0, or -1 with the reason in why */
+int radau_integrate(Radau5Scalar *R, ScalarRhs f, void *ctx, double *y, double span, char *why, size_t why_size);
+
+#endif
