@@ -11,11 +11,13 @@ does not decode ``%XX`` in the resource URI and dies when the path holds ``#``,
 from __future__ import annotations
 
 import atexit
+import itertools
 import os
 import re
 import shutil
 import sys
 import tempfile
+from ctypes import byref
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -42,6 +44,34 @@ class UnsupportedFmu(ValueError):
 _deferred: set[str] = set()
 _never_freed: list = []
 atexit.register(lambda: [shutil.rmtree(d, ignore_errors=True) for d in sorted(_deferred)])
+
+
+#: componentEnvironment -> the log list of the third-party FMU instance it belongs to (see LoadedFmu)
+_logs: dict[int, list] = {}
+_environment_ids = itertools.count(1)
+
+
+def _dispatch(env, instance, status, category, message):
+    log = _logs.get(env or 0)
+    if log is not None:
+        log.append((int(status), message.decode("utf-8", "replace") if message else ""))
+
+
+#: module-level, so that it outlives every instance whose logger it is
+_DISPATCH_FOR_PROXY = fmi2CallbackLoggerTYPE(_dispatch)
+
+
+def _proxied_dispatch():
+    """FMPy's formatting proxy in front of the dispatcher (for third-party FMUs, which log printf formats
+    with arguments), or None where FMPy has no proxy library for the platform."""
+    try:
+        from fmpy.logging import addLoggerProxy
+    except Exception:
+        return None
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = _DISPATCH_FOR_PROXY
+    addLoggerProxy(byref(callbacks))
+    return callbacks.logger
 
 
 def _in_use(folder: str) -> bool:
@@ -121,16 +151,37 @@ class LoadedFmu:
         self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self._dir,
                                modelIdentifier=self.md.coSimulation.modelIdentifier,
                                instanceName=self.instance_name)
-        def logger(env, instance, status, category, message):
-            self.log.append((int(status), message.decode("utf-8", "replace") if message else ""))
+        # FMI 2.0's logger takes a printf format and arguments, which a ctypes callback cannot receive.
+        # coulombfmu's native FMUs pass their text as the format with '%' doubled and no arguments, and
+        # pythonfmu 0.7.0 passes its plain text: neither needs formatting, and each instance gets a logger of
+        # its own. A third-party FMU goes through FMPy's formatting proxy, which keeps one logger for the
+        # whole process (the last one registered): those instances share one dispatcher that files each
+        # message under the instance's componentEnvironment.
+        unescape = self.flavor == "native"
 
-        # keep references: ctypes callbacks must outlive the instance
-        self._logger = fmi2CallbackLoggerTYPE(logger)
+        def logger(env, instance, status, category, message):
+            text = message.decode("utf-8", "replace") if message else ""
+            self.log.append((int(status), text.replace("%%", "%") if unescape else text))
+
         self._callbacks = fmi2CallbackFunctions()
-        self._callbacks.logger = self._logger
+        self._logger = fmi2CallbackLoggerTYPE(logger)   # keep a reference: it must outlive the instance
+        self._env = next(_environment_ids)
+        proxied = _proxied_dispatch() if self.flavor == "other" else None
+        if proxied is not None:
+            _logs[self._env] = self.log
+            self._callbacks.logger = proxied
+            self._callbacks.componentEnvironment = self._env
+        else:
+            self._callbacks.logger = self._logger
         self._callbacks.allocateMemory = defaultCallbacks.allocateMemory
         self._callbacks.freeMemory = defaultCallbacks.freeMemory
         self.slave.instantiate(loggingOn=True, callbacks=self._callbacks)
+
+    @property
+    def flavor(self) -> str:
+        """"native" for coulombfmu's C FMUs, "python" for its pythonfmu flavor, "other" for anyone else's."""
+        tool = (self.md.generationTool or "").lower()
+        return "native" if "native c" in tool else ("python" if "pythonfmu" in tool else "other")
 
     def messages(self, min_status: int = 0) -> str:
         """The FMU's log, without pythonfmu's wrapper preamble ("Fatal py exception encountered: ...")."""
@@ -186,7 +237,10 @@ class LoadedFmu:
                 return
             try:
                 self.slave.terminate()
+            except FMICallException:
+                pass    # not allowed in this state (initialization mode, after an error): freeing is
             finally:
                 self.slave.freeInstance()
         finally:
+            _logs.pop(self._env, None)
             _remove_unpacked(self._dir)

@@ -50,7 +50,7 @@ from pythonfmu import Fmi2Slave as _PythonFmuSlave
 from pythonfmu.default_experiment import DefaultExperiment
 from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
-from ..physics.integrators import Dop853, Dop853Floats, IntegrationError
+from ..physics.integrators import Dop853, IntegrationError
 from .exit_guard import guard_library
 from .variables import Variable
 
@@ -76,6 +76,9 @@ class Fmi2Slave(_PythonFmuSlave):
     #: recomputed by :meth:`evaluate` whenever inputs changed and outputs are read,
     #: and modelDescription.xml declares the dependency on the inputs.
     direct_feedthrough: ClassVar[bool] = False
+    #: the kinds of library data (coulombfmu/data/<kind>/) the native flavor's C code reads, shipped in
+    #: its resources/ (the pythonfmu flavor bundles the whole runtime, data included)
+    native_resources: ClassVar[tuple[str, ...]] = ()
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -153,19 +156,18 @@ class Fmi2Slave(_PythonFmuSlave):
             for j, x in enumerate(row, start=1):
                 self.values[f"{name}[{i},{j}]"] = float(x)
 
-    def integrate(self, rhs, t: float, h: float, y0: np.ndarray, args: tuple, rtol: float,
-                  atol, floats: bool = False):
+    def integrate(self, rhs, t: float, h: float, y0, args: tuple, rtol: float, atol):
         """Integrate ``y' = rhs(t, y, *args)`` over [t, t + h] with DOP853 and error control.
 
         The one embedded Runge-Kutta used inside the FMUs (exact discretization where it exists,
         otherwise an error-controlled method inside each doStep, so that results do not depend on
         the communication step): :class:`~coulombfmu.physics.integrators.Dop853`, whose step size
-        is carried from one communication step to the next (one integrator per instance);
-        ``floats``: ``rhs`` takes and returns lists of floats (:class:`Dop853Floats`).
+        is carried from one communication step to the next (one integrator per instance); ``rhs``
+        takes and returns lists of floats.
         """
-        key = (rtol, tuple(np.atleast_1d(atol)), floats)
+        key = (rtol, tuple(np.atleast_1d(atol).tolist()))
         if getattr(self, "_integrator_key", None) != key:
-            self._integrator, self._integrator_key = (Dop853Floats if floats else Dop853)(rtol, atol), key
+            self._integrator, self._integrator_key = Dop853(rtol, list(key[1])), key
         try:
             return self._integrator.integrate(rhs, t, y0, t + h, args)
         except IntegrationError as exc:
@@ -263,8 +265,15 @@ class Fmi2Slave(_PythonFmuSlave):
         try:
             return [names[vr] for vr in vrs]
         except KeyError as exc:
-            raise FmuError(f"{self.label}: {call}{kind}: value reference {exc.args[0]} is not a {kind} variable "
-                           "of this FMU (see modelDescription.xml)") from None
+            vr = exc.args[0]
+            other = self.vars.get(vr)
+            if other is None:
+                raise FmuError(f"{self.label}: {call}{kind}: value reference {vr} is not a variable of this FMU "
+                               f"(valid range: 0 to {len(self.vars) - 1}, see modelDescription.xml)") from None
+            t = type(other).__name__
+            a = lambda word: "an" if word[0] in "AEIOU" else "a"
+            raise FmuError(f"{self.label}: {call}{kind}: value reference {vr} is {other.name}, {a(t)} {t} variable, "
+                           f"not {a(kind)} {kind} (use the {t} functions)") from None
 
     def _set(self, vrs, values, kind: str) -> None:
         """Bulk write into ``self.values`` (pythonfmu would call one Python setter per variable), within

@@ -226,11 +226,38 @@ def _check_value_references(pythonfmu_xml: bytes, ours: bytes, name: str) -> Non
 
 
 def build_all(root: Path | None = None, force: bool = False, only: list[str] | None = None, log=print) -> list[Path]:
+    """Both flavors of every FMU: ``build/fmus-python/<Name>.fmu`` (pythonfmu) and ``build/fmus/<Name>.fmu``
+    (native, from ``fmus/<Name>/model.c``; the pythonfmu flavor where an FMU has no native model or the
+    machine has no C compiler, said in one line). Returns the ``build/fmus`` paths."""
+    from . import native
+
     root = root or project_root()
-    out_dir = root / "build" / "fmus"
+    out_dir, python_dir = root / "build" / "fmus", root / "build" / "fmus-python"
     built = []
+    try:
+        native.compiler()
+        no_compiler = None
+    except native.CompilerMissing as exc:
+        no_compiler = str(exc)
+        log(f"  {no_compiler}: build/fmus/ gets the pythonfmu flavor (set COULOMBFMU_CC to use another compiler)")
     for src in discover(root):
         if only and src.name not in only:
             continue
-        built.append(build_fmu(src, out_dir, force=force, log=log))
+        python_fmu = build_fmu(src, python_dir, force=force, log=lambda m: log(m + " (pythonfmu)"))
+        if no_compiler is None and native.has_native_model(src.path.parent):
+            built.append(native.build_native_fmu(root, src.path.parent, load_slave_class(src), out_dir, force, log))
+        else:
+            built.append(_copy_flavor(python_fmu, out_dir, log))
     return built
+
+
+def _copy_flavor(fmu: Path, out_dir: Path, log) -> Path:
+    """build/fmus/<Name>.fmu as a copy of the pythonfmu flavor (no native model or no compiler)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    target, stamp = out_dir / fmu.name, out_dir / f".{fmu.stem}.fingerprint"
+    want = "pythonfmu " + (fmu.parent / f".{fmu.stem}.fingerprint").read_text()
+    if not (target.exists() and stamp.exists() and stamp.read_text() == want):
+        shutil.copyfile(fmu, target)
+        stamp.write_text(want)
+        log(f"  {fmu.stem}: {target} is the pythonfmu flavor")
+    return target

@@ -33,9 +33,9 @@ LOG_CATEGORIES = {
 }
 
 COSIMULATION_CAPABILITIES = {
-    # The FMU runs inside the importing process (see README, "Using a built FMU
-    # elsewhere"): it needs a Python interpreter with numpy and scipy in that
-    # process, not a separate simulation tool, so needsExecutionTool is false.
+    # Both flavors run inside the importing process, neither needs a separate simulation tool (the
+    # pythonfmu flavor needs a Python interpreter with numpy and scipy in that process, README "Using a
+    # built FMU in another tool"); the native flavor adds FMU state get/set/serialize (packaging.native).
     "needsExecutionTool": "false",
     "canHandleVariableCommunicationStepSize": "true",
     "canInterpolateInputs": "false",
@@ -46,9 +46,10 @@ COSIMULATION_CAPABILITIES = {
 }
 
 
-def interface_guid(model_name: str, variables: list[Variable]) -> str:
-    """GUID that depends only on the interface of the FMU."""
-    h = hashlib.sha256(model_name.encode())
+def interface_guid(model_name: str, variables: list[Variable], flavor: str = "") -> str:
+    """GUID that depends only on the interface of the FMU (and its flavor: the native and the pythonfmu
+    flavor of one interface get different GUIDs, as hosts such as libcosim cache unpacked FMUs by GUID)."""
+    h = hashlib.sha256((model_name + (f"|{flavor}" if flavor else "")).encode())
     for vr, v in enumerate(variables):
         h.update(f"|{v.name}|{vr}|{v.type}|{v.causality}|{v.fmi_variability}|"
                  f"{v.unit if v.type == 'Real' else ''}".encode())
@@ -57,11 +58,11 @@ def interface_guid(model_name: str, variables: list[Variable]) -> str:
 
 def model_description_xml(model_name: str, summary: str, variables: list[Variable],
                           experiment: tuple[float, float, float], version: str,
-                          generation_tool: str, direct_feedthrough: bool = False) -> bytes:
+                          generation_tool: str, direct_feedthrough: bool = False, flavor: str = "") -> bytes:
     root = etree.Element("fmiModelDescription", {
         "fmiVersion": "2.0",
         "modelName": model_name,
-        "guid": interface_guid(model_name, variables),
+        "guid": interface_guid(model_name, variables, flavor),
         "description": summary,
         "version": version,
         "generationTool": generation_tool,

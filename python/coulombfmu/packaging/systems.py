@@ -51,11 +51,19 @@ def _system_fingerprint(folder: Path, fmu_dir: Path) -> str:
 
 def build_systems(root: Path | None = None, log=print, generate: bool = True) -> list[Path]:
     """Regenerate ``ssp/`` from the specs (unless ``generate`` is false) and pack every
-    ``ssp/<System>`` whose fingerprint changed into ``build/ssp/<System>.ssp``."""
+    ``ssp/<System>`` whose fingerprint changed into ``build/ssp/<System>.ssp`` with the FMUs of
+    ``build/fmus/`` (native), and into ``build/ssp-python/`` with those of ``build/fmus-python/``
+    (the same files, the other flavor: what the twin comparisons run). Returns the build/ssp paths."""
     root = root or project_root()
     if generate:
         generate_systems(root)
-    fmu_dir, out_dir = root / "build" / "fmus", root / "build" / "ssp"
+    python_fmus = root / "build" / "fmus-python"
+    if python_fmus.is_dir():
+        _pack_all(root, python_fmus, root / "build" / "ssp-python", lambda m: log(m + " (pythonfmu)"))
+    return _pack_all(root, root / "build" / "fmus", root / "build" / "ssp", log)
+
+
+def _pack_all(root: Path, fmu_dir: Path, out_dir: Path, log) -> list[Path]:
     out = []
     for folder in sorted((root / "ssp").iterdir()) if (root / "ssp").is_dir() else []:
         if not (folder / "SystemStructure.ssd").is_file():
