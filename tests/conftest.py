@@ -1,7 +1,15 @@
-"""Shared fixtures: the built FMUs, loaded through FMPy exactly as a user would."""
+"""Shared fixtures: the built FMUs, loaded through FMPy exactly as a user would.
+
+Every FMU comes in two flavors with one interface (README, "FMU catalogue"): the native C FMU in
+``build/fmus/`` and the pythonfmu FMU in ``build/fmus-python/``. The ``load`` fixture runs a test on
+both: each must meet the same physical facts; where FMI lets them differ (the native flavor reports a bad
+parameter with fmi2Error, pythonfmu 0.7.0 can only say fmi2Fatal) the test asks ``fmu.flavor``.
+"""
 
 from __future__ import annotations
 
+import os
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -11,26 +19,90 @@ from coulombfmu.cosim.fmu import LoadedFmu
 
 ROOT = Path(__file__).resolve().parents[1]
 FMU_DIR = ROOT / "build" / "fmus"
+PYTHON_FMU_DIR = ROOT / "build" / "fmus-python"
+#: COULOMBFMU_FLAVORS=native runs the tests on the native flavor alone (the sanitizer run: no pythonfmu
+#: in a process with the AddressSanitizer runtime preloaded)
+FLAVORS = tuple(os.environ.get("COULOMBFMU_FLAVORS", "native,python").split(","))
+OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
+
+
+def is_native(path: Path) -> bool:
+    with zipfile.ZipFile(path) as z:
+        return b"(native C)" in z.read("modelDescription.xml")
+
+
+def init_failure(fmu: LoadedFmu) -> int:
+    """The status of an initialization refused for bad parameters: fmi2Error where FMI 2.0 allows the host
+    to go on (native), fmi2Fatal where pythonfmu 0.7.0 offers nothing else."""
+    return ERROR if fmu.flavor == "native" else FATAL
+
+
+def sequence_failure(fmu: LoadedFmu) -> int:
+    """The status of a call FMI 2.0 forbids at that moment (a step that jumps back, after fmi2Terminate):
+    fmi2Error natively, fmi2Discard from pythonfmu 0.7.0 (a falsy do_step is all it maps)."""
+    return ERROR if fmu.flavor == "native" else DISCARD
 
 
 @pytest.fixture(scope="session")
 def fmu_paths() -> dict[str, Path]:
-    """Build (incrementally: a no-op after `./run test`'s build) and return {name: path}."""
+    """Build (incrementally: a no-op after `./run test`'s build) and return {name: build/fmus path}: the
+    FMUs the systems use (native where the FMU has a native model).
+
+    COULOMBFMU_TEST_FMUS=<folder> runs the tests on the native FMUs in that folder instead (the
+    sanitizer builds of tests/test_sanitizers.py)."""
     paths = build_all(ROOT, log=lambda *_: None)
+    other = os.environ.get("COULOMBFMU_TEST_FMUS")
+    if other:
+        return {p.stem: Path(other) / p.name for p in paths}
     return {p.stem: p for p in paths}
 
 
-@pytest.fixture
-def load(fmu_paths):
-    """Factory: load(name, instance_name) -> LoadedFmu; every instance is closed afterwards."""
-    opened: list[LoadedFmu] = []
+@pytest.fixture(scope="session")
+def python_fmu_paths(fmu_paths) -> dict[str, Path]:
+    """{name: build/fmus-python path}: the pythonfmu flavor (built with the native one)."""
+    return {name: PYTHON_FMU_DIR / path.name for name, path in fmu_paths.items()}
 
+
+def _loader(paths: dict[str, Path], opened: list, native_only: bool = False):
     def _load(name: str, instance: str = "instance") -> LoadedFmu:
-        fmu = LoadedFmu(fmu_paths[name], instance)
+        if native_only and not is_native(paths[name]):
+            pytest.skip(f"{name} has no native model yet: build/fmus/{name}.fmu is the pythonfmu flavor")
+        fmu = LoadedFmu(paths[name], instance)
         opened.append(fmu)
         return fmu
+    return _load
 
-    yield _load
+
+@pytest.fixture(params=FLAVORS)
+def flavor(request) -> str:
+    return request.param
+
+
+@pytest.fixture
+def load(flavor, fmu_paths, python_fmu_paths):
+    """Factory: load(name, instance_name) -> LoadedFmu of this test's flavor; every instance is closed afterwards."""
+    opened: list[LoadedFmu] = []
+    yield _loader(fmu_paths if flavor == "native" else python_fmu_paths, opened, native_only=flavor == "native")
+    _close(opened)
+
+
+@pytest.fixture
+def load_native(fmu_paths):
+    opened: list[LoadedFmu] = []
+    yield _loader(fmu_paths, opened, native_only=True)
+    _close(opened)
+
+
+@pytest.fixture
+def load_python(python_fmu_paths):
+    if "python" not in FLAVORS:
+        pytest.skip("the pythonfmu flavor is not under test (COULOMBFMU_FLAVORS)")
+    opened: list[LoadedFmu] = []
+    yield _loader(python_fmu_paths, opened)
+    _close(opened)
+
+
+def _close(opened: list) -> None:
     for fmu in opened:
         try:
             fmu.close()

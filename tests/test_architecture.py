@@ -50,8 +50,8 @@ def test_imports_between_first_level_parts_flow_one_way():
     assert set(edges) <= set(LAYERS), f"a first-level part the layout does not name: {set(edges) - set(LAYERS)}"
 
 
-def test_an_fmu_bundles_the_runtime_only(fmu_paths):
-    with zipfile.ZipFile(fmu_paths["Attitude"]) as z:
+def test_an_fmu_bundles_the_runtime_only(python_fmu_paths):
+    with zipfile.ZipFile(python_fmu_paths["Attitude"]) as z:
         names = z.namelist()
     tag = next(re.match(r"resources/(coulombfmu_[0-9a-f]{10})/", n).group(1) for n in names
                if re.match(r"resources/coulombfmu_[0-9a-f]{10}/", n))

@@ -19,6 +19,8 @@ from coulombfmu.packaging.docs_update import update_docs
 from coulombfmu.packaging.model_description import interface_guid
 from coulombfmu.fmi.units import UNITS
 
+from conftest import FLAVORS, is_native
+
 ROOT = Path(__file__).resolve().parents[1]
 FMU_NAMES = [s.name for s in discover(ROOT)]
 
@@ -28,24 +30,33 @@ CATALOGUE = {"AirlessBody", "Attitude", "ChargeController", "EGliderController",
              "PlasmaCharging", "PlasmaEnvironment"}
 
 
-def test_every_fmu_of_the_catalogue_is_built_and_listed(fmu_paths):
+def test_every_fmu_of_the_catalogue_is_built_and_listed(fmu_paths, python_fmu_paths):
     assert set(fmu_paths) == CATALOGUE
     assert all((ROOT / "build" / "fmus" / f"{n}.fmu").is_file() for n in CATALOGUE)
+    assert all(python_fmu_paths[n].is_file() for n in CATALOGUE)
     readme = (ROOT / "README.md").read_text()
     assert all(f"[{n}](fmus/{n}/README.md)" in readme for n in CATALOGUE)
 
 
-@pytest.mark.parametrize("name", FMU_NAMES)
-def test_fmu_passes_fmpy_validation(fmu_paths, name):
-    assert validate_fmu(str(fmu_paths[name])) == []
+def flavor_path(fmu_paths, python_fmu_paths, name, flavor):
+    path = (fmu_paths if flavor == "native" else python_fmu_paths)[name]
+    if flavor == "native" and not is_native(path):
+        pytest.skip(f"{name} has no native model yet")
+    return path
 
 
+@pytest.mark.parametrize("flavor", FLAVORS)
 @pytest.mark.parametrize("name", FMU_NAMES)
-def test_model_description_is_enriched(fmu_paths, name):
-    with zipfile.ZipFile(fmu_paths[name]) as z:
+def test_fmu_passes_fmpy_validation(fmu_paths, python_fmu_paths, name, flavor):
+    assert validate_fmu(str(flavor_path(fmu_paths, python_fmu_paths, name, flavor))) == []
+
+
+@pytest.mark.parametrize("flavor", FLAVORS)
+@pytest.mark.parametrize("name", FMU_NAMES)
+def test_model_description_is_enriched(fmu_paths, python_fmu_paths, name, flavor):
+    with zipfile.ZipFile(flavor_path(fmu_paths, python_fmu_paths, name, flavor)) as z:
         root = etree.fromstring(z.read("modelDescription.xml"))
         files = set(z.namelist())
-        slave_module = z.read("resources/slavemodule.txt").decode()
     assert root.get("variableNamingConvention") == "structured"
     assert root.find("CoSimulation").get("needsExecutionTool") == "false"
     assert root.find("DefaultExperiment").get("stepSize")
@@ -68,7 +79,18 @@ def test_model_description_is_enriched(fmu_paths, name):
     if newton:
         b = newton[0].find("BaseUnit")
         assert (b.get("kg"), b.get("m"), b.get("s")) == ("1", "1", "-2")
-    # isolation layout: build-unique slave module and package, host requirements
+    assert "documentation/README.md" in files
+    if flavor == "native":
+        # the source-code FMU: every listed file in sources/, the binary, the state capabilities
+        listed = [f.get("name") for f in root.iter("File")]
+        assert listed and all(f"sources/{f}" in files for f in listed) and "model.c" in listed
+        assert f"binaries/linux64/{name}.so" in files
+        cs = root.find("CoSimulation")
+        assert cs.get("canGetAndSetFMUstate") == "true" and cs.get("canSerializeFMUstate") == "true"
+        return
+    # pythonfmu: isolation layout, build-unique slave module and package, host requirements
+    with zipfile.ZipFile(python_fmu_paths[name]) as z:
+        slave_module = z.read("resources/slavemodule.txt").decode()
     assert re.fullmatch(rf"{name}_[0-9a-f]{{10}}", slave_module)
     assert f"resources/{slave_module}.py" in files and f"resources/{slave_module}_slave.py" in files
     assert any(f.startswith(f"resources/coulombfmu_{slave_module[-10:]}/physics/") for f in files)
@@ -86,11 +108,14 @@ def test_guid_changes_only_with_the_interface():
 
 
 @pytest.mark.parametrize("name", FMU_NAMES)
-def test_built_guid_is_reproducible(fmu_paths, name):
+def test_built_guid_is_reproducible(fmu_paths, python_fmu_paths, name):
+    # the interface's GUID, one per flavor (hosts such as libcosim cache unpacked FMUs by GUID)
     from coulombfmu.packaging.fmus import load_slave_class
     src = next(s for s in discover(ROOT) if s.name == name)
     cls = load_slave_class(src)
-    assert read_model_description(str(fmu_paths[name])).guid == interface_guid(name, cls.variables)
+    assert read_model_description(str(python_fmu_paths[name])).guid == interface_guid(name, cls.variables)
+    if is_native(fmu_paths[name]):
+        assert read_model_description(str(fmu_paths[name])).guid == interface_guid(name, cls.variables, "native")
 
 
 def test_readmes_are_generated_from_the_variable_tables():
@@ -139,7 +164,7 @@ HOST_WITH_OTHER_VERSION = textwrap.dedent("""
 """)
 
 
-def test_fmu_runs_its_own_physics_when_host_has_another_coulombfmu(fmu_paths, tmp_path):
+def test_fmu_runs_its_own_physics_when_host_has_another_coulombfmu(python_fmu_paths, tmp_path):
     other = tmp_path / "other" / "coulombfmu"
     (other / "physics").mkdir(parents=True)
     (other / "__init__.py").write_text('__version__ = "0.0-other"\n')
@@ -149,7 +174,7 @@ def test_fmu_runs_its_own_physics_when_host_has_another_coulombfmu(fmu_paths, tm
     (other / "fmi" / "__init__.py").write_text("raise ImportError('host version of coulombfmu.fmi')\n")
     script = tmp_path / "host.py"
     script.write_text(HOST_WITH_OTHER_VERSION)
-    res = subprocess.run([sys.executable, str(script), str(tmp_path / "other"), str(fmu_paths["OrbitalPropagator"])],
+    res = subprocess.run([sys.executable, str(script), str(tmp_path / "other"), str(python_fmu_paths["OrbitalPropagator"])],
                          capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
     import json, math
@@ -160,7 +185,7 @@ def test_fmu_runs_its_own_physics_when_host_has_another_coulombfmu(fmu_paths, tm
     assert abs(json.loads(res.stdout.strip().splitlines()[-1])[0] - expected) < 1e-12
 
 
-def test_fmus_built_from_different_versions_work_side_by_side(fmu_paths, tmp_path, load):
+def test_fmus_built_from_different_versions_work_side_by_side(tmp_path, load_python):
     # A second build from a modified package (its CW adds 1 m radial per step)
     # loaded in the same process as the regular build: each runs its own physics.
     variant_pkg = tmp_path / "pkg" / "coulombfmu"
@@ -175,7 +200,7 @@ def test_fmus_built_from_different_versions_work_side_by_side(fmu_paths, tmp_pat
     assert fingerprint(src, variant_pkg) != fingerprint(src)
     variant = build_fmu(src, tmp_path / "fmus", package_dir=variant_pkg, log=lambda *_: None)
     from coulombfmu.cosim.fmu import LoadedFmu
-    a = load("OrbitalPropagator", "regular")
+    a = load_python("OrbitalPropagator", "regular")
     b = LoadedFmu(variant, "variant")
     try:
         for f in (a, b):
@@ -194,7 +219,7 @@ def test_fmus_built_from_different_versions_work_side_by_side(fmu_paths, tmp_pat
     assert 4.9 < rb - exact < 5.1  # five steps of the variant's +1 m
 
 
-def test_instantiate_and_free_leave_no_slave_class_behind(fmu_paths):
+def test_instantiate_and_free_leave_no_slave_class_behind(python_fmu_paths):
     """pythonfmu 0.7.0 re-executes the entry module at every fmi2Instantiate and never releases the
     classes that execution defines (13 kB per cycle before the entry module became an import); its
     over-release of the module namespace must not break the second instantiation either."""
@@ -204,7 +229,7 @@ def test_instantiate_and_free_leave_no_slave_class_behind(fmu_paths):
 
     cycles = 12
     for i in range(cycles):
-        fmu = LoadedFmu(fmu_paths["PlasmaEnvironment"], f"cycle{i}")
+        fmu = LoadedFmu(python_fmu_paths["PlasmaEnvironment"], f"cycle{i}")
         fmu.initialize()
         fmu.step(0.0, 1.0)
         fmu.close()

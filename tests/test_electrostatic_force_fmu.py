@@ -11,6 +11,8 @@ from coulombfmu.physics.interaction import AfmModel, MsmModel, PointChargeModel
 from coulombfmu.physics.relative_motion import hill_dcm_NH
 from coulombfmu.physics.rotations import dcm_from_quaternion, quaternion_from_dcm, quaternion_multiply
 
+from conftest import init_failure, sequence_failure
+
 GEOMETRIES = ["sphere_r1m", "cylinder_3x1_vmsm3", "sphere_d1m", "box_panel_smsm"]
 
 
@@ -66,7 +68,10 @@ def test_fmu_reproduces_the_physics_functions(load, n, model, params, make, kw):
     lam = 180.0 if params.get("debye_shielding", True) and model != 3 else math.inf
     ref = make([load_body_model(g) for g in geo]).evaluate(r, dcms, V, lam, **kw)
     assert np.allclose(F, ref.F_W, rtol=1e-12, atol=1e-15 * np.abs(ref.F_W).max())
-    assert np.allclose(L, ref.L_B, rtol=1e-12, atol=1e-15 * max(np.abs(ref.L_B).max(), 1e-30))
+    # torques to the round-off of their natural scale, force times body size (a body that is a sphere about
+    # its CM has none: what is left there is that round-off, which the twins need not share)
+    torque_scale = np.abs(ref.F_W).max() * max(load_body_model(g).bounding_radius for g in geo)
+    assert np.allclose(L, ref.L_B, rtol=1e-12, atol=1e-13 * torque_scale)
     assert np.allclose(Q, ref.Q, rtol=1e-12)
     assert np.linalg.norm(F.sum(axis=0)) < 1e-14 * np.abs(F).max() * n
 
@@ -134,7 +139,7 @@ def test_bad_parameters_fail_initialization(load, params, message):
     fmu = load("ElectrostaticForce")
     with pytest.raises(FMICallException) as info:
         fmu.initialize(params)
-    assert info.value.status == FATAL and message in fmu.messages()
+    assert info.value.status == init_failure(fmu) and message in fmu.messages()
 
 
 def test_user_body_model_file_with_a_bad_radius(load, tmp_path):

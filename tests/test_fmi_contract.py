@@ -16,6 +16,8 @@ from fmpy.fmi1 import FMICallException
 
 from coulombfmu.constants import K_COULOMB
 
+from conftest import init_failure, sequence_failure
+
 FATAL, DISCARD, ERROR = 4, 2, 3
 ROOT = Path(__file__).resolve().parents[1]
 EXE = Path(sys.executable).parent / "coulombfmu"
@@ -27,7 +29,7 @@ def test_the_fatal_message_survives_an_earlier_warning(load):
     fmu = load("Attitude", "att")
     with pytest.raises(FMICallException) as info:
         fmu.initialize({"q0[1]": 1e200})
-    assert info.value.status == FATAL
+    assert info.value.status == init_failure(fmu)
     assert "q0 = [1e+200, 0.0, 0.0, 0.0] is invalid" in fmu.messages() and "unknown error" not in fmu.messages()
 
 
@@ -43,7 +45,7 @@ def test_values_the_equations_cannot_take_are_outside_the_range(load, name, para
     fmu = load(name, "bad")
     with pytest.raises(FMICallException) as info:
         fmu.initialize(params)
-    assert info.value.status == FATAL and expected in fmu.messages(), fmu.messages()
+    assert info.value.status == init_failure(fmu) and expected in fmu.messages(), fmu.messages()
 
 
 def test_a_geometry_with_too_many_spheres_is_refused(load, tmp_path):
@@ -69,30 +71,46 @@ def test_a_nan_input_at_initialization_is_discarded_at_the_step(load):
 
 
 def test_an_unknown_value_reference_is_named_and_the_host_goes_on(load):
-    fmu = load("PlasmaEnvironment", "env")
-    fmu.initialize()
-    with pytest.raises(FMICallException):
-        fmu.slave.getReal([99999])
-    assert "value reference 99999 is not a Real variable" in fmu.messages()
-    fmu.step(0.0, 60.0)                       # the instance still works (pythonfmu kept it) ...
-    assert math.isfinite(fmu.get(["lambda_D"])[0])
+    probe = load("PlasmaEnvironment", "probe")
+    n, debye_model = len(probe.md.modelVariables), probe.vr["debye_model"]
+    for bad, message in [
+            (99999, f"getReal: value reference 99999 is not a variable of this FMU (valid range: 0 to {n - 1}"),
+            (debye_model, f"getReal: value reference {debye_model} is debye_model, an Integer variable, not a Real "
+                          "(use the Integer functions)")]:
+        fmu = load("PlasmaEnvironment", f"env{bad}")
+        fmu.initialize()
+        with pytest.raises(FMICallException) as info:
+            fmu.slave.getReal([bad])
+        assert message in fmu.messages()
+        if fmu.flavor == "python":              # pythonfmu 0.7.0 can only say fmi2Fatal: no further call
+            assert info.value.status == FATAL
+            fmu.fatal = True
+            continue
+        assert info.value.status == ERROR
+        fmu.step(0.0, 60.0)                     # the instance still works ...
+        assert math.isfinite(fmu.get(["lambda_D"])[0])
 
 
 def test_the_call_sequence_is_enforced(load):
     fmu = load("OrbitalPropagator", "seq")
     fmu.initialize({"r0[1]": 10.0})
-    fmu.slave.setReal([fmu.vr["mass"]], [999.0])                 # a fixed parameter after initialization
+    if fmu.flavor == "native":                                    # a fixed parameter after initialization:
+        with pytest.raises(FMICallException) as info:             # fmi2Error, nothing changed
+            fmu.slave.setReal([fmu.vr["mass"]], [999.0])
+        assert info.value.status == ERROR
+    else:                                                         # pythonfmu logs and ignores it
+        fmu.slave.setReal([fmu.vr["mass"]], [999.0])
     assert "mass is a fixed parameter" in fmu.messages(ERROR)
     fmu.step(0.0, 10.0)
     with pytest.raises(FMICallException) as info:                 # a communication point that jumps back
         fmu.step(0.0, 10.0)
-    assert info.value.status == DISCARD and "communication point 0 s is not where the last step ended (10 s)" \
-        in fmu.messages(ERROR)
+    assert info.value.status == sequence_failure(fmu) and \
+        "communication point 0 s is not where the last step ended (10 s)" in fmu.messages(ERROR)
     fmu.step(10.0, 10.0)
     fmu.slave.terminate()
     with pytest.raises(FMICallException) as info:                 # doStep after fmi2Terminate
         fmu.slave.doStep(20.0, 10.0)
-    assert info.value.status == DISCARD and "after fmi2Terminate" in fmu.messages(ERROR)
+    assert info.value.status == sequence_failure(fmu) and "after fmi2Terminate" in fmu.messages(ERROR)
     fmu.slave.freeInstance()
     fmu.fatal = True                                              # already freed: the fixture must not close it
 

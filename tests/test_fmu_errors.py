@@ -6,6 +6,8 @@ import math
 import pytest
 from fmpy.fmi1 import FMICallException
 
+from conftest import init_failure, sequence_failure
+
 FATAL, DISCARD, ERROR = 4, 2, 3
 
 
@@ -30,7 +32,7 @@ def test_bad_parameters_fail_initialization_with_a_clear_message(load, name, par
     fmu = load(name, "bad")
     with pytest.raises(FMICallException) as info:
         fmu.initialize(params)
-    assert info.value.status == FATAL
+    assert info.value.status == init_failure(fmu)
     messages = fmu.messages()
     assert expected in messages and "'bad'" in messages, messages
     # the host survives: a fresh instance of the same FMU works

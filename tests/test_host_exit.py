@@ -24,8 +24,8 @@ HERE = Path(__file__).parent
 ROOT = HERE.parent
 
 
-def test_exit_handlers_release_the_wrapper_state(fmu_paths):
-    res = subprocess.run([sys.executable, str(HERE / "host_exit_probe.py"), str(fmu_paths["PlasmaCharging"]),
+def test_exit_handlers_release_the_wrapper_state(python_fmu_paths):
+    res = subprocess.run([sys.executable, str(HERE / "host_exit_probe.py"), str(python_fmu_paths["PlasmaCharging"]),
                           "radius", "0"], capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
     probe = json.loads(res.stdout.strip().splitlines()[-1])

@@ -362,7 +362,8 @@ COMPONENT_CASES = [
     ("ef_afm1_three", "ElectrostaticForce", {"model": 3, "afm_order": 1, "n_bodies": 3,
                                              "body[2].geometry": "cylinder_3x1_vmsm3"},
      {**TWO_BODIES, **vector("body[3].r", (0.0, 9.0, -2.0)), "body[3].V": 5e3}, 1.0, 1,
-     ("body[1].F", "body[2].F", "body[3].F", "body[2].L", "body[3].Q", "body[2].dipole"), 1e-11, 1e-20, "rk-like"),
+     ("body[1].F", "body[2].F", "body[3].F", "body[2].L", "body[3].Q", "body[2].dipole"), 1e-11, 1e-19, "rk-like"),
+    # body[2].L[1] ~ 0 by symmetry: its round-off is ~1e-14 of |L| ~ 5e-7 N m (measured 1.05e-20 N m, native)
     ("env_local_time_eclipse", "PlasmaEnvironment", {"debye_model": 1, "Kp": 2.0, "M0": 0.7, "mean_motion": 1e-3,
                                                       "eclipse_start": 100.0, "eclipse_duration": 50.0,
                                                       "eclipse_period": 300.0}, {}, 7.0, 80,

@@ -1,11 +1,11 @@
 """The FMUs in a host that is not a Python program (README "Using a built FMU in another tool").
 
-tests/native_host/fmi2_host.c is a minimal C FMI 2.0 master. With only libpython
-preloaded (what the README tells users of C/C++ masters to do), every FMU must
-run the same calling sequence to the same numbers as under FMPy in this
-process: same code, same inputs, so the outputs must agree bit for bit. A bad
-parameter must come back as fmi2Fatal with the usual message, and the host
-must exit normally afterwards without having freed the instance.
+tests/native_host/fmi2_host.c is a minimal C FMI 2.0 master. A native FMU must run in it with nothing
+else in the process (no libpython mapped: the host reads its own /proc/self/maps); the pythonfmu flavor
+runs there with libpython preloaded, as its users must. Either way the host must reproduce FMPy's
+numbers bit for bit (same code, same inputs, same calling sequence). A bad parameter comes back as
+fmi2Error natively (the host then frees the instance) and as fmi2Fatal from pythonfmu; the host exits
+normally either way. 10,000 instantiate/free cycles of a native FMU leave the host's memory flat.
 """
 
 from __future__ import annotations
@@ -26,8 +26,8 @@ HERE = Path(__file__).parent
 CC = shutil.which("cc") or shutil.which("gcc")
 LIBPYTHON = Path(sysconfig.get_config_var("LIBDIR") or "") / (sysconfig.get_config_var("INSTSONAME") or "")
 
-pytestmark = pytest.mark.skipif(CC is None or not LIBPYTHON.is_file(),
-                                reason="needs a C compiler and a shared libpython")
+pytestmark = pytest.mark.skipif(CC is None, reason="needs a C compiler")
+needs_libpython = pytest.mark.skipif(not LIBPYTHON.is_file(), reason="the pythonfmu flavor needs a shared libpython")
 
 # Per FMU: start values that make the outputs non-trivial, the step size and the number of steps.
 CASES = {
@@ -46,56 +46,131 @@ CASES = {
 }
 
 
+def compile_host(out: Path, cflags: list[str] = ()) -> Path:
+    subprocess.run([CC, "-O1", "-Wall", "-Wextra", "-Werror", *cflags, "-o", str(out),
+                    str(HERE / "native_host" / "fmi2_host.c"), "-ldl"], check=True, capture_output=True, text=True)
+    return out
+
+
 @pytest.fixture(scope="module")
 def host(tmp_path_factory) -> Path:
-    exe = tmp_path_factory.mktemp("native") / "fmi2_host"
-    subprocess.run([CC, "-O1", "-Wall", "-o", str(exe), str(HERE / "native_host" / "fmi2_host.c"), "-ldl"],
-                   check=True, capture_output=True, text=True)
-    return exe
+    return compile_host(tmp_path_factory.mktemp("native") / "fmi2_host")
 
 
-def run_native(host: Path, fmu: Path, values: dict, h: float, steps: int, outputs: list[str], tmp: Path):
+def host_arguments(fmu: Path, values: dict, h: float, steps: int, outputs: list[str], tmp: Path) -> list[str]:
     md = read_model_description(str(fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     types = {v.name: v.type for v in md.modelVariables}
     unzipped = tmp / fmu.stem
-    extract(str(fmu), str(unzipped))
+    if not unzipped.exists():
+        extract(str(fmu), str(unzipped))
     library = unzipped / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"
-    sets = ",".join(f"I{vr[n]}={int(x)}" if types[n] == "Integer" else f"{vr[n]}={float(x)!r}"
+    prefix = {"Integer": "I", "Boolean": "B"}
+    sets = ",".join(f"{prefix[types[n]]}{vr[n]}={int(x)}" if types[n] in prefix else f"{vr[n]}={float(x)!r}"
                     for n, x in values.items()) or "-"
     gets = ",".join(str(vr[n]) for n in outputs) or "-"
-    env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON")}
-    env.update(LD_PRELOAD=str(LIBPYTHON), PYTHONHOME=sys.base_prefix,
-               PYTHONPATH=os.pathsep.join(sysconfig.get_paths()[k] for k in ("purelib", "platlib")))
-    res = subprocess.run([str(host), str(library), unzipped.joinpath("resources").as_uri(), md.guid,
-                          str(steps), repr(h), sets, gets], capture_output=True, text=True, env=env, timeout=300)
-    statuses = [tuple(line.split()[1:]) for line in res.stdout.splitlines() if line.startswith("status ")]
-    got = {int(line.split()[1]): float(line.split()[2]) for line in res.stdout.splitlines() if line.startswith("real ")}
+    return [str(library), unzipped.joinpath("resources").as_uri(), md.guid, str(steps), repr(h), sets, gets]
+
+
+def host_environment(python: bool, extra: dict | None = None) -> dict:
+    """The environment of the host process: for a native FMU nothing of Python's (no PYTHON* variables,
+    no preload); for the pythonfmu flavor libpython preloaded with this interpreter's paths."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON") and k != "LD_PRELOAD"}
+    if python:
+        env.update(LD_PRELOAD=str(LIBPYTHON), PYTHONHOME=sys.base_prefix,
+                   PYTHONPATH=os.pathsep.join(sysconfig.get_paths()[k] for k in ("purelib", "platlib")))
+    env.update(extra or {})
+    return env
+
+
+def run_host(host: Path, fmu: Path, values: dict, h: float, steps: int, outputs: list[str], tmp: Path,
+             python: bool = False, cycles: int = 1, env: dict | None = None):
+    md = read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    args = host_arguments(fmu, values, h, steps, outputs, tmp)
+    if cycles > 1:
+        args = ["--cycles", str(cycles), *args]
+    res = subprocess.run([str(host), *args], capture_output=True, text=True, env=host_environment(python, env),
+                         timeout=900)
+    lines = res.stdout.splitlines()
+    statuses = [tuple(line.split()[1:]) for line in lines if line.startswith("status ")]
+    got = {int(line.split()[1]): float(line.split()[2]) for line in lines if line.startswith("real ")}
     return res, statuses, [got.get(vr[n]) for n in outputs]
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
-def test_native_host_reproduces_fmpy_bit_for_bit(host, fmu_paths, name, tmp_path):
-    values, h, steps = CASES[name]
-    fmu_path = fmu_paths[name]
+def fmpy_outputs(fmu_path: Path, values: dict, h: float, steps: int) -> tuple[list[str], list[float]]:
     reference = LoadedFmu(fmu_path, "native")
     try:
         outputs = [v.name for v in reference.md.modelVariables if v.causality == "output" and v.type == "Real"]
         reference.initialize(values)
         for k in range(steps):
             reference.step(k * h, h)
-        expected = reference.get(outputs)
+        return outputs, reference.get(outputs)
     finally:
         reference.close()
-    res, statuses, got = run_native(host, fmu_path, values, h, steps, outputs, tmp_path)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_a_native_fmu_runs_in_a_c_host_with_nothing_else_bit_for_bit_as_in_fmpy(host, fmu_paths, name, tmp_path):
+    values, h, steps = CASES[name]
+    outputs, expected = fmpy_outputs(fmu_paths[name], values, h, steps)
+    res, statuses, got = run_host(host, fmu_paths[name], values, h, steps, outputs, tmp_path)
     assert res.returncode == 0 and res.stdout.rstrip().endswith("done"), res.stdout[-2000:] + res.stderr[-2000:]
     assert all(code == "0" for _, code in statuses), statuses
+    assert "libpython no" in res.stdout, "a native FMU must not need (or load) Python"
     assert got == list(expected)
     assert any(x != 0.0 for x in got), "a case with all-zero outputs proves little"
 
 
-def test_native_host_gets_fatal_with_the_message_and_exits_normally(host, fmu_paths, tmp_path):
-    res, statuses, _ = run_native(host, fmu_paths["PlasmaCharging"], {"radius": 0.0}, 1.0, 1, [], tmp_path)
+@needs_libpython
+@pytest.mark.parametrize("name", ["OrbitalPropagator", "ElectrostaticForce", "EGliderController"])
+def test_the_pythonfmu_flavor_runs_in_the_c_host_with_libpython_preloaded(host, python_fmu_paths, name, tmp_path):
+    values, h, steps = CASES[name]
+    outputs, expected = fmpy_outputs(python_fmu_paths[name], values, h, steps)
+    res, statuses, got = run_host(host, python_fmu_paths[name], values, h, steps, outputs, tmp_path, python=True)
+    assert res.returncode == 0 and res.stdout.rstrip().endswith("done"), res.stdout[-2000:] + res.stderr[-2000:]
+    assert all(code == "0" for _, code in statuses), statuses
+    assert got == list(expected)
+
+
+def test_a_bad_parameter_is_an_error_the_c_host_can_free(host, fmu_paths, tmp_path):
+    res, statuses, _ = run_host(host, fmu_paths["PlasmaCharging"], {"radius": 0.0}, 1.0, 1, [], tmp_path)
+    assert statuses[-1] == ("fmi2ExitInitializationMode", "3"), statuses
+    assert "radius = 0.0 m is invalid: valid range is (0, inf)" in res.stdout
+    assert "freed" in res.stdout
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+
+
+@needs_libpython
+def test_pythonfmu_reports_a_bad_parameter_as_fatal_and_the_c_host_exits_normally(host, python_fmu_paths, tmp_path):
+    res, statuses, _ = run_host(host, python_fmu_paths["PlasmaCharging"], {"radius": 0.0}, 1.0, 1, [], tmp_path,
+                                python=True)
     assert statuses[-1] == ("fmi2ExitInitializationMode", "4"), statuses
     assert "radius = 0.0 m is invalid: valid range is (0, inf)" in res.stdout
     assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+
+
+# A leak of one pointer per cycle would add 8000 x 8 B = 62 kB between the two readings (cycles 2000 and
+# 10000); measured growth 0-16 kB (page-granular noise of glibc's heap: 0 kB over 40,000 further cycles),
+# so 48 kB flags any per-cycle leak of 6 bytes or more. (Leaks themselves: LeakSanitizer in
+# tests/test_sanitizers.py.)
+FLAT_KB = 48
+
+
+# cases that read every kind of data file the FMUs read (geometry, field grid, coefficients, environment)
+CYCLE_CASES = {
+    "ElectrostaticForce": ({"model": 2, "body[2].r[1]": 15.0, "body[1].V": 2e4}, 10.0),
+    "FieldForce": ({"method": 2, "V": -2000.0}, 1.0),
+    "AirlessBody": ({"gravity_model": 2, "field_model": 1, "r[1]": -1300.0, "r[2]": 500.0}, 60.0),
+    "PlasmaEnvironment": ({"Kp": 4.0}, 60.0),
+}
+
+
+@pytest.mark.parametrize("name", sorted(CYCLE_CASES))
+def test_ten_thousand_instantiate_free_cycles_leave_memory_flat(host, fmu_paths, name, tmp_path):
+    values, h = CYCLE_CASES[name]
+    res, statuses, _ = run_host(host, fmu_paths[name], values, h, 1, [], tmp_path, cycles=10_000)
+    assert all(code == "0" for _, code in statuses), statuses
+    assert res.returncode == 0 and res.stdout.rstrip().endswith("done"), res.stdout[-2000:] + res.stderr[-2000:]
+    rss = {int(line.split()[1]): int(line.split()[2]) for line in res.stdout.splitlines() if line.startswith("rss ")}
+    assert rss[10_000] - rss[2_000] <= FLAT_KB, rss

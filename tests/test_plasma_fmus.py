@@ -10,6 +10,8 @@ from fmpy.fmi1 import FMICallException
 from coulombfmu.physics import charging, plasma
 from coulombfmu.physics.environment_model import LocalTimeDebye
 
+from conftest import init_failure, sequence_failure
+
 ENV_OUT = ["n_e[1]", "n_e[2]", "T_e[1]", "T_e[2]", "n_i[1]", "n_i[2]", "T_i[1]", "T_i[2]", "lambda_D",
            "sunlit", "j_ph", "T_ph"]
 DISCARD, FATAL, ERROR = 2, 4, 3
@@ -144,7 +146,7 @@ def test_bad_plasma_parameters_fail_initialization(load, name, params, message):
     fmu = load(name)
     with pytest.raises(FMICallException) as info:
         fmu.initialize(params)
-    assert info.value.status == FATAL and message in fmu.messages()
+    assert info.value.status == init_failure(fmu) and message in fmu.messages()
 
 
 def test_a_charge_command_is_the_potential_command_Q_over_C(load):

@@ -70,6 +70,23 @@ def test_libcosim_gives_the_same_trajectories(ssp_paths, name):
     assert out["compared"] > 100 and out["worst"] == 0.0, out   # bit for bit (README)
 
 
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
+@pytest.mark.parametrize("name", sorted(SYSTEMS))
+def test_the_direct_loop_gives_the_general_loop_s_bits(ssp_paths, name, algorithm, monkeypatch, tmp_path):
+    """The zero-order-hold loop on the FMUs' own functions (master.Exchange) makes the calls of the general
+    loop in the same order, so every recorded value and the final outputs are the same bits."""
+    from coulombfmu.cosim.master import Master
+    runs = []
+    for direct in (True, False):
+        monkeypatch.setattr(Master, "direct", direct)
+        out = tmp_path / f"{direct}.mcap"
+        res = run_system(ssp_paths[name], stop=None, algorithm=algorithm, out=out, progress=False)
+        runs.append((res.final, load(out)))
+    (final_a, rec_a), (final_b, rec_b) = runs
+    assert final_a == final_b
+    assert rec_a.keys() == rec_b.keys() and all(np.array_equal(rec_a[k], rec_b[k], equal_nan=True) for k in rec_a)
+
+
 def test_tether_converges_to_the_monolithic_reference_at_first_order(ssp_paths, tmp_path):
     t_end = 7200.0
     ref = SYSTEMS["TwoCraftTether"].reference(t_end)

@@ -1,0 +1,448 @@
+"""The native flavor as an FMI tool sees it: a self-contained C library, a source-code FMU, the interface of
+its pythonfmu twin, and the FMI 2.0 behaviour pythonfmu cannot give (FMU state, reset, fmi2Error).
+
+The physics of each native FMU against its twin: the FMU tests run on both flavors (conftest ``load``),
+tests/test_native_kernels.py compares the C kernels with python/coulombfmu/physics/ on random inputs, and
+test_native_matches_the_pythonfmu_twin below flies each FMU's cases through both flavors.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import shutil
+import sys
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from elftools.elf.dynamic import DynamicSection
+from elftools.elf.elffile import ELFFile
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+
+from conftest import ERROR, DISCARD, is_native
+from coulombfmu.cosim.fmu import LoadedFmu
+
+NAMES = ["AirlessBody", "Attitude", "ChargeController", "EGliderController", "ElectrostaticForce", "FieldForce",
+         "OrbitalPropagator", "PlasmaCharging", "PlasmaEnvironment"]
+
+#: the FMI 2.0 Co-Simulation API (FMI 2.0.1 §2.1 and §4.2): what a native FMU exports, and nothing else
+FMI2_CS = {
+    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
+    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate",
+    "fmi2Reset", "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal",
+    "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
+    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus", "fmi2GetStringStatus"}
+
+#: Per FMU: parameters, inputs per step (a function of the step index), step size and number of steps; cases
+#: with state, so that a rolled-back step has something to restore.
+CASES = {
+    "OrbitalPropagator": ({"model": 2, "r0[1]": 100.0, "r0[2]": -40.0, "v0[2]": -0.02},
+                          lambda k: {"F[1]": 1e-3 * math.cos(0.1 * k)}, 10.0, 12),
+    "Attitude": ({"omega0[1]": 0.01, "omega0[3]": 0.002, "J[1,1]": 100.0, "J[1,2]": 3.0, "J[2,1]": 3.0},
+                 lambda k: {"L[2]": 1e-4 * math.sin(0.2 * k)}, 10.0, 12),
+    "PlasmaCharging": ({"mode": 1}, lambda k: {"V_cmd": 1e4 if k < 6 else -5e3}, 1.0, 12),
+    "PlasmaEnvironment": ({"Kp": 4.0}, lambda k: {}, 600.0, 12),
+    "ElectrostaticForce": ({"model": 2, "body[2].geometry": "cylinder_3x1_vmsm3"},
+                           lambda k: {"body[2].r[1]": 15.0 - 0.2 * k, "body[2].r[2]": 2.0, "body[1].V": 2e4,
+                                      "body[2].V": -5e3 + 100 * k}, 10.0, 12),
+    "ChargeController": ({"law": 3, "L_ref": 12.0},
+                         lambda k: {"body[2].r[1]": 12.0 + 0.1 * k, "body[2].v[1]": 0.01}, 10.0, 12),
+    "EGliderController": ({"target[1]": 100.0},
+                          lambda k: {"s[1]": 103.0 - 0.1 * k, "s[2]": 18.0, "E[1]": 2.0, "E[2]": 0.5,
+                                     "G[1,1]": -0.02, "G[2,2]": 0.01}, 5.0, 12),
+    "AirlessBody": ({"gravity_model": 2, "field_model": 1, "orbit_eccentricity": 0.1},
+                    lambda k: {"r[1]": -1300.0 - 10 * k, "r[2]": 500.0}, 3600.0, 12),
+    "FieldForce": ({"method": 2}, lambda k: {"r[1]": -1500.0 - 10 * k, "V": -2000.0, "q[1]": 0.9, "q[4]": 0.3},
+                   1.0, 12),
+}
+
+
+def outputs_of(fmu: LoadedFmu) -> list[str]:
+    return [v.name for v in fmu.md.modelVariables if v.causality == "output" and v.type == "Real"]
+
+
+def fly(fmu: LoadedFmu, inputs, h: float, steps: range) -> list[list[float]]:
+    names, out = outputs_of(fmu), []
+    for k in steps:
+        fmu.set(inputs(k))
+        fmu.step(k * h, h)
+        out.append(fmu.get(names))
+    return out
+
+
+@pytest.fixture
+def native(load_native):
+    return load_native
+
+
+# -- the binary --------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", NAMES)
+def test_the_binary_needs_only_libc_and_libm_and_exports_only_fmi(fmu_paths, name, tmp_path):
+    if os.environ.get("COULOMBFMU_SANITIZED") == "1":
+        pytest.skip("a sanitizer build needs the sanitizer runtimes")
+    if not is_native(fmu_paths[name]):
+        pytest.skip(f"{name}: build/fmus holds the pythonfmu flavor (no C compiler?)")
+    with zipfile.ZipFile(fmu_paths[name]) as z:
+        (tmp_path / "lib.so").write_bytes(z.read(f"binaries/linux64/{name}.so"))
+    with open(tmp_path / "lib.so", "rb") as f:
+        elf = ELFFile(f)
+        needed = {tag.needed for s in elf.iter_sections() if isinstance(s, DynamicSection)
+                  for tag in s.iter_tags() if tag.entry.d_tag == "DT_NEEDED"}
+        dynsym = elf.get_section_by_name(".dynsym")
+        exported = {s.name for s in dynsym.iter_symbols()
+                    if s["st_shndx"] != "SHN_UNDEF" and s["st_info"]["bind"] == "STB_GLOBAL"
+                    and s["st_info"]["type"] == "STT_FUNC"}
+    assert needed <= {"libc.so.6", "libm.so.6"}, needed
+    assert exported == FMI2_CS, exported ^ FMI2_CS
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_the_native_interface_is_the_pythonfmu_interface(fmu_paths, python_fmu_paths, name):
+    if not is_native(fmu_paths[name]):
+        pytest.skip(f"{name}: build/fmus holds the pythonfmu flavor")
+
+    def interface(path):
+        md = read_model_description(str(path))
+        return [(v.name, v.valueReference, v.type, v.causality, v.variability, v.initial, v.unit, v.start,
+                 v.min, v.max, v.description) for v in md.modelVariables], md.defaultExperiment.stepSize
+
+    assert interface(fmu_paths[name]) == interface(python_fmu_paths[name])
+
+
+# -- the source-code FMU -----------------------------------------------------------------------------------
+
+@pytest.mark.skipif(shutil.which("cmake", path=os.pathsep.join([str(Path(sys.executable).parent),
+                                                                 os.environ.get("PATH", "")])) is None,
+                    reason="FMPy builds source FMUs with CMake (installed by ./run setup: the cmake package)")
+@pytest.mark.parametrize("name", ["OrbitalPropagator", "ElectrostaticForce", "AirlessBody"])
+def test_fmpy_builds_a_working_binary_from_the_sources_alone(fmu_paths, name, tmp_path, monkeypatch):
+    from fmpy.build import build_platform_binary
+    if not is_native(fmu_paths[name]):
+        pytest.skip(f"{name}: build/fmus holds the pythonfmu flavor")
+    monkeypatch.setenv("PATH", os.pathsep.join([str(Path(sys.executable).parent), os.environ.get("PATH", "")]))
+    unzipped, build_dir = tmp_path / "unzipped", tmp_path / "cmake"
+    build_dir.mkdir()
+    extract(str(fmu_paths[name]), str(unzipped))
+    shutil.rmtree(unzipped / "binaries")
+    build_platform_binary(unzipped, build_dir=build_dir)
+    rebuilt = tmp_path / f"{name}.fmu"
+    with zipfile.ZipFile(rebuilt, "w") as z:
+        for f in sorted(unzipped.rglob("*")):
+            if f.is_file():
+                z.write(f, f.relative_to(unzipped).as_posix())
+    params, inputs, h, n = CASES[name]
+    results = []
+    for path in (fmu_paths[name], rebuilt):
+        fmu = LoadedFmu(path, "rebuilt")
+        try:
+            fmu.initialize(params)
+            results.append(fly(fmu, inputs, h, range(n)))
+        finally:
+            fmu.close()
+    assert results[0] == results[1]    # the same C, compiled with -O2 and no fast-math: the same bits
+
+
+# -- FMU state ---------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_a_rolled_back_step_repeats_exactly(native, name):
+    params, inputs, h, n = CASES[name]
+    fmu = native(name, "rollback")
+    fmu.initialize(params)
+    fly(fmu, inputs, h, range(4))
+    state = fmu.slave.getFMUstate()
+    first = fly(fmu, inputs, h, range(4, n))
+    fmu.slave.setFMUstate(state)
+    again = fly(fmu, inputs, h, range(4, n))
+    fmu.slave.freeFMUstate(state)
+    assert again == first
+    # a state can be taken again and overwritten in place (FMI 2.0 §2.1.8: a non-NULL state is reused)
+    fmu.slave.setFMUstate(state := fmu.slave.getFMUstate())
+    fmu.slave.freeFMUstate(state)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_a_serialized_state_continues_in_another_instance(native, name):
+    params, inputs, h, n = CASES[name]
+    a = native(name, "a")
+    a.initialize(params)
+    fly(a, inputs, h, range(4))
+    state = a.slave.getFMUstate()
+    blob = a.slave.serializeFMUstate(state)
+    a.slave.freeFMUstate(state)
+    expected = fly(a, inputs, h, range(4, n))
+    b = native(name, "b")
+    b.initialize(params)
+    restored = b.slave.deSerializeFMUstate(blob)
+    b.slave.setFMUstate(restored)
+    b.slave.freeFMUstate(restored)
+    assert fly(b, inputs, h, range(4, n)) == expected
+
+
+def test_a_corrupt_serialized_state_is_refused_with_the_reason(native):
+    params, inputs, h, _ = CASES["OrbitalPropagator"]
+    fmu = native("OrbitalPropagator", "corrupt")
+    fmu.initialize(params)
+    state = fmu.slave.getFMUstate()
+    blob = bytearray(fmu.slave.serializeFMUstate(state))
+    fmu.slave.freeFMUstate(state)
+    for bad in (bytes(blob[:-1]), b"not a state" + bytes(blob[11:]), bytes(blob[:8])):
+        with pytest.raises(FMICallException) as info:
+            fmu.slave.deSerializeFMUstate(bad)
+        assert info.value.status == ERROR
+    assert "serialized" in fmu.messages(ERROR).lower()
+    # the instance itself is untouched and goes on
+    fly(fmu, inputs, h, range(2))
+
+
+def test_a_state_of_another_fmu_is_refused(native):
+    a, b = native("Attitude", "a"), native("OrbitalPropagator", "b")
+    a.initialize()
+    b.initialize()
+    state = a.slave.getFMUstate()
+    blob = a.slave.serializeFMUstate(state)
+    a.slave.freeFMUstate(state)
+    with pytest.raises(FMICallException) as info:
+        b.slave.deSerializeFMUstate(blob)
+    assert info.value.status == ERROR and "belongs to another FMU" in b.messages(ERROR)
+
+
+# -- reset -------------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_reset_gives_a_fresh_instance(native, name):
+    params, inputs, h, n = CASES[name]
+    fresh = native(name, "fresh")
+    fresh.initialize(params)
+    expected = fly(fresh, inputs, h, range(n))
+    reused = native(name, "reused")
+    reused.initialize({})                      # other parameters first: the reset must forget them
+    fly(reused, inputs, h, range(3))
+    reused.slave.reset()
+    reused.initialize(params)
+    assert fly(reused, inputs, h, range(n)) == expected
+
+
+def test_an_instance_in_error_can_be_reset_and_reused(native):
+    fmu = native("PlasmaCharging", "again")
+    with pytest.raises(FMICallException) as info:
+        fmu.initialize({"radius": -1.0})
+    assert info.value.status == ERROR
+    fmu.slave.reset()
+    fmu.initialize({"radius": 0.5})
+    fmu.step(0.0, 1.0)
+
+
+# -- both flavors, the same numbers ------------------------------------------------------------------------
+
+#: Where the flavors may differ: ElectrostaticForce's MSM and FieldForce's body charges solve the elastance
+#: with LAPACK in Python and with the C runtime's Cholesky natively (different summation orders): a relative
+#: difference of a few ulp times the condition number of the elastance, relative to the largest component
+#: of the output vector (measured 1e-11 for cylinder_3x1_vmsm3 near a sphere, 1e-15 for FieldForce).
+#: Everything else is the same operations in the same order (physics/floats.py): the same bits.
+TWIN_RTOL = {"ElectrostaticForce": 1e-9, "FieldForce": 1e-12}
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_native_matches_the_pythonfmu_twin(native, load_python, name):
+    params, inputs, h, n = CASES[name]
+    results = []
+    for loader in (native, load_python):
+        fmu = loader(name, "twin")
+        fmu.initialize(params)
+        names = outputs_of(fmu)
+        results.append(np.array(fly(fmu, inputs, h, range(n))))
+    got, expected = results
+    if name not in TWIN_RTOL:
+        assert np.array_equal(got, expected)
+        return
+    vector = [re.sub(r"\[.*\]$", "", n) for n in names]       # body[2].F[3] -> body[2].F
+    scale = np.array([max(np.abs(expected[:, j]).max() for j in range(len(names)) if vector[j] == v)
+                      for v in vector])
+    if name == "FieldForce":
+        # S_q is zero by the body's symmetry: its round-off scale is |Q| times the body's half-length (1.5 m)
+        q = names.index("Q")
+        scale = np.where(np.array(vector) == "S_q", np.maximum(scale, np.abs(expected[:, q]).max() * 1.5), scale)
+    assert np.all(np.abs(got - expected) <= TWIN_RTOL[name] * scale)
+
+
+# -- hostile input -----------------------------------------------------------------------------------------
+
+def test_an_unknown_value_reference_is_an_error_naming_it(native):
+    fmu = native("Attitude", "vr")
+    fmu.initialize()
+    for call, args in [(fmu.slave.getReal, ([10_000],)), (fmu.slave.setReal, ([10_000], [1.0])),
+                       (fmu.slave.getInteger, ([10_000],)), (fmu.slave.getString, ([10_000],))]:
+        with pytest.raises(FMICallException) as info:
+            call(*args)
+        assert info.value.status == ERROR
+    assert "value reference 10000 is not a variable of this FMU (valid range: 0 to" in fmu.messages(ERROR)
+    fmu.step(0.0, 1.0)                          # an error in a get/set leaves the instance usable
+
+
+def test_a_value_reference_of_another_type_is_an_error(native):
+    fmu = native("ElectrostaticForce", "type")
+    fmu.initialize()
+    with pytest.raises(FMICallException) as info:
+        fmu.slave.getReal([fmu.vr["model"]])        # an Integer
+    assert info.value.status == ERROR
+    assert f"getReal: value reference {fmu.vr['model']} is model, an Integer variable, not a Real" in fmu.messages(ERROR)
+
+
+@pytest.mark.parametrize("sequence", ["step before initialization", "initialize twice", "step after terminate",
+                                      "set a fixed parameter while stepping", "negative step"])
+def test_calls_out_of_order_are_errors_not_crashes(native, sequence):
+    fmu = native("OrbitalPropagator", "order")
+    s = fmu.slave
+    with pytest.raises(FMICallException) as info:
+        if sequence == "step before initialization":
+            s.doStep(0.0, 1.0)
+        elif sequence == "initialize twice":
+            fmu.initialize()
+            s.enterInitializationMode()
+        elif sequence == "step after terminate":
+            fmu.initialize()
+            s.terminate()
+            s.doStep(0.0, 1.0)
+        elif sequence == "set a fixed parameter while stepping":
+            fmu.initialize()
+            s.setReal([fmu.vr["mass"]], [2.0])
+        else:
+            fmu.initialize()
+            s.doStep(0.0, -1.0)
+    assert info.value.status == ERROR
+    assert fmu.messages(ERROR)
+
+
+def test_a_string_parameter_is_copied_up_to_its_limit_and_refused_beyond(native):
+    fmu = native("FieldForce", "long")
+    fmu.slave.setupExperiment(startTime=0.0)
+    fmu.slave.enterInitializationMode()
+    longest = "x" * 65536                       # fmi2_glue.c MAX_STRING: a path or a name, not a document
+    fmu.slave.setString([fmu.vr["geometry"]], [longest])
+    assert fmu.slave.getString([fmu.vr["geometry"]]) == [longest.encode()]
+    with pytest.raises(FMICallException) as info:
+        fmu.slave.setString([fmu.vr["geometry"]], [longest + "x"])
+    assert info.value.status == ERROR
+    assert "geometry: a string of 65537 characters is invalid: valid range is at most 65536" in fmu.messages(ERROR)
+    with pytest.raises(FMICallException):        # the long name is no body model: refused, not overrun
+        fmu.slave.exitInitializationMode()
+    assert "geometry = 'xxxx" in fmu.messages(ERROR)
+
+
+#: (FMU, parameters, the file parameter, file content, what the refusal must say). Each FMU reads its files
+#: in C natively and in Python in its twin: the refusal must be the same text (file, line, reason).
+DATA_FILE_FAULTS = [
+    ("ElectrostaticForce", {"model": 2}, "body[2].geometry", "{", "invalid JSON (Expecting property name"),
+    ("ElectrostaticForce", {"model": 2}, "body[2].geometry", "", "invalid JSON (Expecting value: line 1 column 1"),
+    ("ElectrostaticForce", {"model": 2}, "body[2].geometry", '{"spheres": [{"position": [0, 0, 0], "radius": 1}]} x',
+     "Extra data: line 1 column 53"),
+    ("ElectrostaticForce", {"model": 2}, "body[2].geometry", '{"name": "x"}', "(KeyError('spheres') missing"),
+    ("ElectrostaticForce", {"model": 2}, "body[2].geometry", "[1, 2, 3]", "(KeyError('spheres') missing"),
+    ("ElectrostaticForce", {"model": 2}, "body[2].geometry", '{"spheres": [{"position": [0, 0, 0]}]}',
+     "(KeyError('radius') missing"),
+    ("ElectrostaticForce", {"model": 2}, "body[2].geometry", '{"spheres": [{"position": [0, 0], "radius": 1}]}',
+     "every sphere position needs 3 coordinates"),
+    ("ElectrostaticForce", {"model": 2}, "body[2].geometry", '{"spheres": [{"position": [0, 0, "a"], "radius": 1}]}',
+     "sphere 1: its position and radius must be numbers"),
+    ("ElectrostaticForce", {"model": 2}, "body[2].geometry", '{"spheres": [{"position": [0, 0, 0], "radius": -1}]}',
+     "sphere radius = -1.0 m is invalid: valid range is (0, inf)"),
+    ("ElectrostaticForce", {"model": 2}, "body[2].geometry", '{"spheres": [{"position": [0, 0, 1e999], "radius": 1}]}',
+     "sphere positions and radii must be finite"),
+    ("ElectrostaticForce", {"model": 2}, "body[2].geometry", '{"spheres": []}', "got 0 positions, 0 radii"),
+    ("PlasmaEnvironment", {}, "environment", "{", "invalid JSON"),
+    ("PlasmaEnvironment", {}, "environment", "[1]", "expected an object with 'electrons' and 'ions' lists, not a list"),
+    ("PlasmaEnvironment", {}, "environment", '{"electrons": "many"}', "('electrons' missing or malformed)"),
+    ("PlasmaEnvironment", {}, "environment", '{"electrons": [1], "ions": []}', "(electrons 1 missing or malformed)"),
+    ("PlasmaEnvironment", {}, "environment",
+     '{"electrons": [{"density": -1, "temperature_eV": 5}], "ions": [{"density": 1, "temperature_eV": 5}]}',
+     "density = -1.0 1/m3 is invalid: valid range is [0, inf)"),
+    ("PlasmaEnvironment", {}, "environment", '{"electrons": [{"density": 1, "temperature_eV": 5}], "ions": []}',
+     "has 0 ion populations: valid range is 1 to 2"),
+    ("AirlessBody", {"field_model": 1}, "field_file", "-3000.0 0.0 1\n", "line 1: expected 5 columns"),
+    ("AirlessBody", {"field_model": 1}, "field_file", "-3000.0 0.0 1 2 3\n-3000 200 1 2 x\n",
+     "line 2: not a number in '-3000 200 1 2 x'"),
+    ("AirlessBody", {"field_model": 1}, "field_file", "", "no data lines"),
+    ("AirlessBody", {"field_model": 1}, "field_file", "0 0 1 2 3\n0 1 1 2 3\n1 0 1 2 3\n",
+     "3 nodes do not form a complete grid"),
+    ("FieldForce", {"method": 2}, "field_file", "nonsense here\n", "line 1: expected 5 columns"),
+    ("AirlessBody", {"gravity_model": 2}, "gravity_file", "[]", "(KeyError: 'reference_radius')"),
+    ("AirlessBody", {"gravity_model": 2}, "gravity_file", '{"mu": 1, "reference_radius": 50}', "(KeyError: 'normalized')"),
+    ("AirlessBody", {"gravity_model": 2}, "gravity_file",
+     '{"reference_radius": true, "normalized": true, "C": [[1.0]], "S": [[0.0]]}',
+     "reference_radius = a boolean is invalid"),
+    ("AirlessBody", {"gravity_model": 2}, "gravity_file",
+     '{"reference_radius": -50, "normalized": true, "C": [[1.0]], "S": [[0.0]]}',
+     "reference_radius = -50.0 is invalid: valid range is (0, inf) m"),
+    ("AirlessBody", {"gravity_model": 2}, "gravity_file",
+     '{"reference_radius": 50, "normalized": true, "C": [[1.0], [0, 0]], "S": [[0.0]]}',
+     "C and S must have the same 1 to 51 rows"),
+    ("OrbitalPropagator", {"model": 5}, "body_gravity_file", "[]", "(KeyError: 'reference_radius')"),
+]
+
+
+@pytest.mark.parametrize("name, params, file_param, content, fragment", DATA_FILE_FAULTS)
+def test_a_malformed_data_file_is_refused_alike_by_both_flavors(native, load_python, tmp_path, name, params,
+                                                                 file_param, content, fragment):
+    path = tmp_path / "data.file"
+    path.write_text(content)
+    refusals = []
+    for loader, status in ((native, ERROR), (load_python, 4)):
+        fmu = loader(name, "baddata")
+        with pytest.raises(FMICallException) as info:
+            fmu.initialize({**params, file_param: str(path)})
+        assert info.value.status == status
+        refusals.append(fmu.messages(status).split("] ", 1)[-1])
+    assert str(path) in refusals[0] and fragment in refusals[0], refusals[0]
+    assert refusals[0] == refusals[1]
+
+
+def test_a_huge_geometry_file_is_refused_without_reading_it_all(native, tmp_path):
+    path = tmp_path / "huge.json"
+    with open(path, "wb") as f:
+        f.write(b'{"positions": [' + b"[0, 0, 0], " * 10_000_000 + b'[0, 0, 0]], "radii": [1]}')
+    fmu = native("ElectrostaticForce", "huge")
+    with pytest.raises(FMICallException) as info:
+        fmu.initialize({"model": 2, "body[2].geometry": str(path), "body[2].r[1]": 10.0})
+    assert info.value.status == ERROR
+    assert "larger than" in fmu.messages(ERROR)
+
+
+def test_a_missing_data_file_lists_the_library(native):
+    fmu = native("ElectrostaticForce", "missing")
+    with pytest.raises(FMICallException):
+        fmu.initialize({"model": 2, "body[1].geometry": "no_such_body"})
+    messages = fmu.messages(ERROR)
+    assert "no_such_body" in messages and "sphere_r1m" in messages, messages
+
+
+@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
+def test_every_real_input_refuses_non_finite_values_at_the_step(native, value):
+    # every input of every FMU: the step is discarded, the outputs stay what they were
+    for name in NAMES:
+        params, inputs, h, _ = CASES[name]
+        fmu = native(name, "nonfinite")
+        fmu.initialize(params)
+        fmu.set(inputs(0))
+        fmu.step(0.0, h)
+        outs = outputs_of(fmu)
+        before = fmu.get(outs)
+        for v in fmu.md.modelVariables:
+            if v.causality != "input" or v.type != "Real":
+                continue
+            keep = fmu.get([v.name])[0]
+            fmu.set({v.name: value})
+            with pytest.raises(FMICallException) as info:
+                fmu.step(h, h)
+            assert info.value.status == DISCARD, (name, v.name)
+            assert fmu.get(outs) == before, (name, v.name)
+            fmu.set({v.name: keep})
+        fmu.step(h, h)

@@ -1,0 +1,110 @@
+"""The native FMUs and kernels under AddressSanitizer and UndefinedBehaviorSanitizer: zero reports.
+
+Every native FMU is built again with ``-fsanitize=address,undefined -fno-sanitize-recover=undefined``
+(any undefined behaviour aborts the process) and then
+- the hostile-input, FMI-contract and kernel-twin tests run on them in a Python process with the ASan
+  runtime preloaded (leak detection off there: the interpreter itself keeps memory until exit), and
+- the C host (tests/native_host/fmi2_host.c, built with the sanitizers too) runs each FMU through many
+  instantiate/free cycles, reading every kind of data file, and a refused parameter, with LeakSanitizer
+  on: an FMU that leaks one byte per cycle fails here.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from coulombfmu.packaging import native
+from coulombfmu.packaging.fmus import discover, load_slave_class
+
+from test_native_host import CASES, CYCLE_CASES, compile_host, run_host
+
+ROOT = Path(__file__).resolve().parents[1]
+SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=undefined", "-fno-omit-frame-pointer", "-g"]
+REPORTS = ("ERROR: AddressSanitizer", "ERROR: LeakSanitizer", "runtime error:", "SUMMARY: ")
+
+
+def _runtime(name: str) -> str | None:
+    try:
+        cc = native.compiler()
+    except native.CompilerMissing:
+        return None
+    res = subprocess.run([*cc, f"-print-file-name={name}"], capture_output=True, text=True)
+    path = res.stdout.strip()
+    return path if res.returncode == 0 and os.path.isabs(path) and Path(path).exists() else None
+
+
+LIBASAN = _runtime("libasan.so")
+pytestmark = [pytest.mark.skipif(LIBASAN is None, reason="the C compiler has no AddressSanitizer runtime"),
+              pytest.mark.skipif(os.environ.get("COULOMBFMU_SANITIZED") == "1", reason="already sanitized")]
+
+
+@pytest.fixture(scope="module")
+def sanitized_fmus(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("sanitized")
+    saved = os.environ.get("COULOMBFMU_CFLAGS")
+    os.environ["COULOMBFMU_CFLAGS"] = " ".join(["-Werror", *SANITIZE])
+    try:
+        for src in discover(ROOT):
+            if native.has_native_model(src.path.parent):
+                native.build_native_fmu(ROOT, src.path.parent, load_slave_class(src), out, log=lambda *_: None)
+    finally:
+        if saved is None:
+            os.environ.pop("COULOMBFMU_CFLAGS")
+        else:
+            os.environ["COULOMBFMU_CFLAGS"] = saved
+    return out
+
+
+def assert_clean(res: subprocess.CompletedProcess) -> None:
+    text = res.stdout + res.stderr
+    found = [r for r in REPORTS if r in text]
+    assert res.returncode == 0 and not found, f"{found}\n{text[-6000:]}"
+
+
+def test_the_fmi_and_kernel_tests_pass_on_sanitized_builds(sanitized_fmus):
+    env = dict(os.environ, COULOMBFMU_TEST_FMUS=str(sanitized_fmus), COULOMBFMU_SANITIZED="1", COULOMBFMU_FLAVORS="native",
+               COULOMBFMU_KERNEL_CFLAGS=" ".join(SANITIZE), LD_PRELOAD=LIBASAN,
+               ASAN_OPTIONS="detect_leaks=0:abort_on_error=0:halt_on_error=1",
+               UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1")
+    modules = ["test_native_fmus.py", "test_fmu_errors.py", "test_fmi_contract.py", "test_native_kernels.py",
+               "test_electrostatic_force_fmu.py", "test_airless_body_fmu.py", "test_field_force_fmu.py",
+               "test_orbital_propagator_fmu.py", "test_plasma_fmus.py", "test_attitude_fmu.py",
+               "test_charge_controller_fmu.py", "test_eglider_controller_fmu.py"]
+    res = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-x",
+                          *[str(ROOT / "tests" / m) for m in modules]],
+                         capture_output=True, text=True, env=env, cwd=ROOT, timeout=3000)
+    assert_clean(res)
+    assert " passed" in res.stdout
+
+
+@pytest.fixture(scope="module")
+def sanitized_host(tmp_path_factory) -> Path:
+    return compile_host(tmp_path_factory.mktemp("host") / "fmi2_host", SANITIZE)
+
+
+LEAK_CHECK = {"ASAN_OPTIONS": "detect_leaks=1:halt_on_error=1", "UBSAN_OPTIONS": "halt_on_error=1:print_stacktrace=1"}
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_instantiate_free_cycles_leak_nothing(sanitized_fmus, sanitized_host, name, tmp_path):
+    values, h = CYCLE_CASES.get(name, CASES[name][:2])
+    res, statuses, _ = run_host(sanitized_host, sanitized_fmus / f"{name}.fmu", values, h, 2, [], tmp_path,
+                                cycles=300, env=LEAK_CHECK)
+    assert_clean(res)
+    assert all(code == "0" for _, code in statuses), statuses
+
+
+def test_a_refused_parameter_leaks_nothing(sanitized_fmus, sanitized_host, tmp_path):
+    for name, values in [("PlasmaCharging", {"radius": 0.0}), ("ElectrostaticForce", {"model": 2, "n_bodies": 9}),
+                         ("AirlessBody", {"gravity_model": 2, "gravity_degree": 60}),
+                         ("OrbitalPropagator", {"model": 7})]:
+        res, statuses, _ = run_host(sanitized_host, sanitized_fmus / f"{name}.fmu", values, 1.0, 1, [], tmp_path,
+                                    env=LEAK_CHECK)
+        assert_clean(res)
+        assert statuses[-1][1] == "3" and "freed" in res.stdout, (name, statuses)
