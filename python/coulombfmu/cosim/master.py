@@ -34,6 +34,12 @@ observer (:class:`recorder.McapRecorder`).
   first step, with one point of history, is a zero-order hold.
 - Per component and step: one batched setReal for its inputs and one batched
   getReal for its outputs (Integer/Boolean signals likewise, when connected).
+  With the default zero-order-hold coupling the loop calls the FMUs' FMI functions
+  directly with buffers prepared once (:class:`Exchange`): every numeric output lives
+  in one flat array (each getReal writes its slice in place), each component's
+  inputs are gathered from it with one ``numpy.take``, and the recorder reads the
+  same array. The calls and their order are those of the general loop, so the
+  results are the same bits; the general loop remains for ``coupling="extrapolate"``.
 - Any FMU failure stops the run with the component, the simulation time and the
   FMU's own log message (:class:`SimulationError`); the recorder is closed in
   a ``finally`` so the MCAP written so far stays readable.
@@ -41,6 +47,7 @@ observer (:class:`recorder.McapRecorder`).
 
 from __future__ import annotations
 
+import ctypes
 import math
 import re
 import shutil
@@ -51,6 +58,7 @@ from dataclasses import dataclass, field
 from graphlib import CycleError, TopologicalSorter
 from pathlib import Path
 
+import numpy as np
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (fmi2Boolean, fmi2Integer, fmi2LastSuccessfulTime, fmi2Real, fmi2Terminated,
                        fmi2ValueReference)
@@ -122,6 +130,106 @@ class ComponentRuntime:
     setters: list[tuple[str, "Batch", list]] = field(default_factory=list)     # (type, batch, [(src, key)])
     snapshot_keys: list[tuple[str, tuple]] = field(default_factory=list)       # (name, key) of every output
 
+    def output_name_of(self, kind: str, vr: int) -> str:
+        return self.output_names[kind][self.outputs[kind].index(vr)]
+
+
+class Exchange:
+    """The zero-order-hold exchange on the FMUs' own FMI functions, with everything prepared once.
+
+    ``values`` holds every numeric output of every component (each component's block: its Real outputs,
+    then its Integer and Boolean outputs as doubles): getReal writes a component's Real block in place,
+    and each component's Real inputs are one ``numpy.take`` from it into the buffer its setReal reads.
+    A status above fmi2Warning is handed back to the master as FMPy's FMICallException, so failures read
+    as in the general loop. Integer and Boolean inputs (rare: no system connects one today) go through
+    the component's Batch setters.
+    """
+
+    def __init__(self, master: "Master"):
+        self.master = master
+        self.index: dict[str, dict[str, int]] = {}
+        blocks, offset = {}, 0
+        for name, rt in master.components.items():
+            n_real = len(rt.outputs.get("Real", []))
+            n_other = len(rt.outputs.get("Integer", [])) + len(rt.outputs.get("Boolean", []))
+            names = rt.output_names["Real"] + rt.output_names["Integer"] + rt.output_names["Boolean"]
+            self.index[name] = {n: offset + i for i, n in enumerate(names)}
+            blocks[name] = (offset, n_real, n_other)
+            offset += n_real + n_other
+        self.values = np.zeros(offset)
+        self.plans = {name: self._plan(rt, *blocks[name], self.index) for name, rt in master.components.items()}
+
+    def _plan(self, rt: ComponentRuntime, offset: int, n_real: int, n_other: int, index) -> dict:
+        slave = rt.fmu.slave
+        lib = ctypes.CDLL(None, handle=slave.dll._handle)     # the FMU's library, FMPy's argtypes left alone
+        fn = {}
+        for call in ("fmi2SetReal", "fmi2GetReal", "fmi2DoStep", "fmi2GetInteger", "fmi2GetBoolean"):
+            fn[call] = getattr(lib, call)
+            fn[call].restype = ctypes.c_int
+        plan = {"rt": rt, "component": ctypes.c_void_p(slave.component), "fn": fn, "one": ctypes.c_int(1)}
+        address = self.values.ctypes.data + 8 * offset
+        plan["get_real"] = (fn["fmi2GetReal"], (fmi2ValueReference * n_real)(*rt.outputs.get("Real", [])),
+                            ctypes.c_size_t(n_real), (fmi2Real * n_real).from_address(address)) if n_real else None
+        others = []
+        at = offset + n_real
+        for kind, ctype, call in (("Integer", fmi2Integer, "fmi2GetInteger"), ("Boolean", fmi2Boolean, "fmi2GetBoolean")):
+            vrs = rt.outputs.get(kind, [])
+            if vrs:
+                others.append((fn[call], (fmi2ValueReference * len(vrs))(*vrs), ctypes.c_size_t(len(vrs)),
+                               (ctype * len(vrs))(), slice(at, at + len(vrs))))
+                at += len(vrs)
+        plan["get_other"] = others
+        real_in = rt.inputs.get("Real", [])
+        if real_in:
+            src_index = np.array([index[src][self.master.components[src].output_name_of("Real", svr)]
+                                  for _, src, svr in real_in], dtype=np.intp)
+            buf = (fmi2Real * len(real_in))()
+            plan["set_real"] = (fn["fmi2SetReal"], (fmi2ValueReference * len(real_in))(*[vr for vr, _, _ in real_in]),
+                                ctypes.c_size_t(len(real_in)), buf, src_index,
+                                np.frombuffer(buf, dtype=np.float64))
+        else:
+            plan["set_real"] = None
+        plan["set_other"] = [(t, batch, pairs) for t, batch, pairs in rt.setters if t != "Real"]
+        return plan
+
+    # -- the calls ------------------------------------------------------------------------------------------
+    @staticmethod
+    def _raise(call: str, status: int):
+        raise FMICallException(function=call, status=status)
+
+    def set_inputs(self, plan: dict) -> None:
+        sr = plan["set_real"]
+        if sr is not None:
+            fn, vrs, n, buf, src_index, view = sr
+            self.values.take(src_index, out=view)
+            status = fn(plan["component"], vrs, n, buf)
+            if status > 1:
+                self._raise("fmi2SetReal", status)
+        for t, batch, pairs in plan["set_other"]:
+            batch.set([src.values[key] for src, key in pairs])
+
+    def get_outputs(self, plan: dict) -> None:
+        gr = plan["get_real"]
+        if gr is not None:
+            status = gr[0](plan["component"], gr[1], gr[2], gr[3])
+            if status > 1:
+                self._raise("fmi2GetReal", status)
+        for fn, vrs, n, buf, where in plan["get_other"]:
+            status = fn(plan["component"], vrs, n, buf)
+            if status > 1:
+                self._raise(fn.__name__, status)
+            self.values[where] = buf
+
+    def do_step(self, plan: dict, t: float, h: float) -> int:
+        return plan["fn"]["fmi2DoStep"](plan["component"], ctypes.c_double(t), ctypes.c_double(h), plan["one"])
+
+    def sync(self) -> None:
+        """Copy the flat array into each component's ``values`` (the general loop's and snapshot's view)."""
+        for name, rt in self.master.components.items():
+            at = self.index[name]
+            for (n, key) in rt.snapshot_keys:
+                rt.values[key] = float(self.values[at[n]]) if key[0] == "Real" else int(self.values[at[n]])
+
 
 #: decimal prefixes an .ssv unit may put before the FMU's unit (``km`` for ``m``, ``kV`` for ``V``)
 PREFIXES = {"p": 1e-12, "n": 1e-9, "u": 1e-6, "µ": 1e-6, "m": 1e-3, "c": 1e-2, "k": 1e3, "M": 1e6, "G": 1e9}
@@ -150,6 +258,10 @@ def parse_override(text: str) -> tuple[str, str, str]:
 
 
 class Master:
+    #: run the zero-order-hold coupling on the FMUs' own functions (:class:`Exchange`); False runs the
+    #: general loop (a test checks that both give the same bits)
+    direct = True
+
     def __init__(self, system: System, algorithm: str = "gauss-seidel", overrides: list[str] = (),
                  coupling: str = "zoh"):
         if algorithm not in ("gauss-seidel", "jacobi"):
@@ -170,6 +282,7 @@ class Master:
             raise
         self.order = self._order()
         self._prepare_batches()
+        self.exchange = Exchange(self) if coupling == "zoh" and self.direct else None
 
     # -- set-up -----------------------------------------------------------------------------------
     def _load(self) -> None:
@@ -292,7 +405,10 @@ class Master:
             except FMICallException as exc:
                 raise SimulationError(self._failure(name, self.system.start_time, "initialization", exc)) from None
         self.time_index = 0
-        self._exchange(initial=True)
+        if self.exchange is not None:
+            self._initial_exchange_direct()
+        else:
+            self._exchange(initial=True)
 
     # -- stepping ---------------------------------------------------------------------------------
     def _set_inputs(self, rt: ComponentRuntime, stepping: bool = True) -> None:
@@ -354,9 +470,128 @@ class Master:
         for rt in self.components.values():
             self._get_outputs(rt)
 
+    # -- the zero-order-hold loop on the FMUs' own functions (Exchange) -------------------------------------
+    def _guarded(self, rt: ComponentRuntime, call, *args) -> None:
+        try:
+            call(*args)
+        except FMICallException as exc:
+            if exc.status == 4:
+                rt.fmu.fatal = True
+            raise
+
+    def _initial_exchange_direct(self) -> None:
+        ex = self.exchange
+        for name in self.order:
+            self._guarded(self.components[name], ex.get_outputs, ex.plans[name])
+        for name in self.order:
+            plan = ex.plans[name]
+            self._guarded(plan["rt"], ex.set_inputs, plan)
+            self._guarded(plan["rt"], ex.get_outputs, plan)
+        ex.sync()
+
+    def _step_direct(self, h: float) -> None:
+        t = self.system.start_time + self.time_index * h
+        if self.algorithm != "jacobi":
+            return self._step_gauss_seidel(t, h)
+        ex, ended, clock = self.exchange, None, time.perf_counter
+        plans = [ex.plans[name] for name in self.components]
+        t0 = clock()
+        for plan in plans:                      # Jacobi: every input from the outputs at t_k, then step all
+            self._guarded(plan["rt"], ex.set_inputs, plan)
+        for plan in plans:
+            logged = len(plan["rt"].fmu.log)
+            status = ex.do_step(plan, t, h)
+            if status > 1:
+                try:
+                    self._step_failed(plan["rt"], t, h, FMICallException(function="fmi2DoStep", status=status),
+                                      logged)
+                except SimulationTerminated as end:
+                    ended = ended or end
+        for plan in plans:
+            self._guarded(plan["rt"], ex.get_outputs, plan)
+        self.fmu_time += clock() - t0
+        self.time_index += 1
+        if ended is not None:
+            ex.sync()
+            raise ended
+
+    def _gauss_seidel_plan(self) -> list[tuple]:
+        """Per component in stepping order, what one Gauss-Seidel step calls, unpacked for the hot loop."""
+        rows = []
+        for name in self.order:
+            plan = self.exchange.plans[name]
+            sr, gr = plan["set_real"], plan["get_real"]
+            others = (dict(plan, set_real=None), dict(plan, get_real=None)) \
+                if plan["set_other"] or plan["get_other"] else None
+            rows.append((plan, plan["component"], plan["fn"]["fmi2DoStep"], plan["one"], sr, gr, others,
+                         plan["rt"].fmu.log))
+        return rows
+
+    def _step_gauss_seidel(self, t: float, h: float) -> None:
+        """One Gauss-Seidel step on the FMUs' own functions: the calls of :meth:`step`, written out."""
+        ex = self.exchange
+        rows = getattr(self, "_gs_rows", None) or self.__dict__.setdefault("_gs_rows", self._gauss_seidel_plan())
+        values, clock, c_double = ex.values, time.perf_counter, ctypes.c_double
+        ct, ch = c_double(t), c_double(h)
+        ended = None
+        t0 = clock()
+        for plan, comp, do_step, one, sr, gr, others, log in rows:
+            if sr is not None:
+                values.take(sr[4], out=sr[5])
+                status = sr[0](comp, sr[1], sr[2], sr[3])
+                if status > 1:
+                    self._guarded(plan["rt"], ex._raise, "fmi2SetReal", status)
+            if others is not None and plan["set_other"]:
+                self._guarded(plan["rt"], ex.set_inputs, others[0])
+            logged = len(log)
+            status = do_step(comp, ct, ch, one)
+            if status > 1:
+                try:
+                    self._step_failed(plan["rt"], t, h, FMICallException(function="fmi2DoStep", status=status),
+                                      logged)
+                except SimulationTerminated as end:      # its outputs are still read, as in step()
+                    ended = ended or end
+            if gr is not None:
+                status = gr[0](comp, gr[1], gr[2], gr[3])
+                if status > 1:
+                    self._guarded(plan["rt"], ex._raise, "fmi2GetReal", status)
+            if others is not None and plan["get_other"]:
+                self._guarded(plan["rt"], ex.get_outputs, others[1])
+        self.fmu_time += clock() - t0
+        self.time_index += 1
+        if ended is not None:
+            ex.sync()
+            raise ended
+
+    def values(self) -> np.ndarray:
+        """Every numeric output now, as one flat array laid out by :meth:`value_index` (the recorder's input)."""
+        if self.exchange is not None:
+            return self.exchange.values
+        index = self.value_index()
+        out = np.zeros(sum(len(v) for v in index.values()))
+        for name, rt in self.components.items():
+            at = index[name]
+            for n, key in rt.snapshot_keys:
+                out[at[n]] = rt.values[key]
+        return out
+
+    def value_index(self) -> dict[str, dict[str, int]]:
+        """{component: {output: position in :meth:`values`}}."""
+        if self.exchange is not None:
+            return self.exchange.index
+        if not hasattr(self, "_value_index"):
+            self._value_index, offset = {}, 0
+            for name, rt in self.components.items():
+                names = rt.output_names["Real"] + rt.output_names["Integer"] + rt.output_names["Boolean"]
+                self._value_index[name] = {n: offset + i for i, n in enumerate(names)}
+                offset += len(names)
+        return self._value_index
+
     def step(self, h: float) -> None:
         """One communication step. A component that terminates the simulation (FMI 2.0) still lets
         the others finish this step; :class:`SimulationTerminated` is raised after it."""
+        if self.exchange is not None:
+            return self._step_direct(h)
         k = self.time_index
         t = self.system.start_time + k * h
         ended = None
@@ -387,17 +622,25 @@ class Master:
             rt.fmu.step(t, h)
         except FMICallException as exc:
             self.fmu_time += time.perf_counter() - t0
-            # fmi2Discard with fmi2Terminated true ends the simulation, unless the FMU reported an
-            # error with it: pythonfmu answers "terminated" after every discard, also for a bad input
-            errors = [m for s, m in rt.fmu.log[logged:] if s >= 3]
-            if exc.status == 2 and not errors and self._terminated(rt):
-                last = self._last_successful_time(rt, t + h)
-                raise SimulationTerminated(rt.name, last, completed=abs(last - (t + h)) <= 1e-9 * max(1.0, abs(t))) \
-                    from None
-            raise SimulationError(self._failure(rt.name, t, f"doStep({t:.9g}, {h:.9g})", exc)) from None
+            self._step_failed(rt, t, h, exc, logged)
         self.fmu_time += time.perf_counter() - t0
         if not rt.feedthrough or not rt.inputs:
             rt.next_tag = self.time_index + 1
+
+    def _step_failed(self, rt: ComponentRuntime, t: float, h: float, exc: FMICallException, logged: int) -> None:
+        """A doStep that returned fmi2Discard or worse: :class:`SimulationTerminated` when the FMU ended the
+        simulation, else :class:`SimulationError` with its message. ``logged``: the log's length before the
+        call."""
+        if exc.status == 4:
+            rt.fmu.fatal = True
+        # fmi2Discard with fmi2Terminated true ends the simulation, unless the FMU reported an
+        # error with it: pythonfmu answers "terminated" after every discard, also for a bad input
+        errors = [m for s, m in rt.fmu.log[logged:] if s >= 3]
+        if exc.status == 2 and not errors and self._terminated(rt):
+            last = self._last_successful_time(rt, t + h)
+            raise SimulationTerminated(rt.name, last, completed=abs(last - (t + h)) <= 1e-9 * max(1.0, abs(t))) \
+                from None
+        raise SimulationError(self._failure(rt.name, t, f"doStep({t:.9g}, {h:.9g})", exc)) from None
 
     @staticmethod
     def _terminated(rt: ComponentRuntime) -> bool:
@@ -419,7 +662,21 @@ class Master:
         return f"component {name!r} failed at t = {t:.9g} s in {call} with {exc}: {msgs}"
 
     def snapshot(self) -> dict[str, dict[str, float]]:
+        if getattr(self, "exchange", None) is not None:
+            self.exchange.sync()
         return {name: {n: rt.values[key] for n, key in rt.snapshot_keys} for name, rt in self.components.items()}
+
+    def reset(self, overrides: list[str] = ()) -> None:
+        """Back to the state after construction, for another run of the same system with other ``--set``
+        overrides (a sweep's worker reuses its instances): every FMU through fmi2Reset, which returns it
+        to its start values, and the logs and counters cleared. :meth:`initialize` follows."""
+        self.overrides = [parse_override(o) for o in overrides]
+        for rt in self.components.values():
+            rt.fmu._guard(rt.fmu.slave.reset)
+            rt.fmu.log.clear()
+            rt.history.clear()
+            rt.tag = rt.next_tag = 0
+        self.fmu_time, self.terminated, self.time_index = 0.0, None, 0
 
     def close(self) -> None:
         for rt in self.components.values():
@@ -547,7 +804,8 @@ def run_system(path: Path, stop: float | None = None, step: float | None = None,
             recorder = McapRecorder(out, select_outputs(master.recorded_outputs(), record), declared_poses(master),
                                     system.start_time, h, interval, flush_seconds,
                                     {"system": system.name, "algorithm": algorithm, "step": h, "coupling": coupling})
-            recorder.record(0, master.snapshot())
+            recorder.bind(master.value_index())
+            recorder.record(0, master.values())
         wall = _step_loop(master, recorder, system.name, h, n, progress)
         return RunResult(system.name, master.time_index, wall, master.fmu_time, Path(out) if out else None,
                          master.snapshot(), str(master.terminated) if master.terminated else "")
@@ -565,10 +823,10 @@ def _step_loop(master: Master, recorder, name: str, h: float, n: int, progress: 
             master.terminated = end
             if end.completed:           # the step finished: its outputs are the last sample
                 if recorder is not None:
-                    recorder.record(k + 1, master.snapshot(), force=True)
+                    recorder.record(k + 1, master.values(), force=True)
             break
         if recorder is not None and (k + 1) % recorder.interval == 0:
-            recorder.record(k + 1, master.snapshot())
+            recorder.record(k + 1, master.values())
         if show and time.perf_counter() - last > 0.5:
             last = time.perf_counter()
             frac = (k + 1) / n

@@ -12,8 +12,13 @@
   N->B quaternion and the H-frame angle (identity where the system has no attitude).
 - ``log_time`` in integer nanoseconds from the integer step count:
   ``t0_ns + k * step_ns``, never by accumulating floats.
-- Encoding: protobuf (the issue's measurement with mcap 1.6.0: about 150k msg/s
-  and NaN kept, versus 68k msg/s and NaN turned into invalid JSON); zstd chunks.
+- Written by Foxglove's SDK (``foxglove-sdk``: its MCAP writer is Rust, 1.3 us per message here against
+  5.4 us for the pure-Python ``mcap`` writer, which a recorded day's 95,000 messages made the larger part of
+  the run); zstd chunks with chunk and data-section CRCs. The component messages are protobuf written
+  directly (:class:`DoublesEncoder`; the issue's measurement with mcap 1.6.0: protobuf keeps NaN, JSON
+  does not). Files are read back with the ``mcap`` library (:mod:`results`).
+- The master hands each step as one flat array of every recorded value (:meth:`McapRecorder.record`),
+  laid out by :meth:`McapRecorder.bind`; no per-step dictionaries.
 - Crash safety: ``flush()`` every ``flush_seconds`` of wall time finalizes the
   open chunk, so a killed run loses at most that much; ``close()`` (called in a
   ``finally`` by the master) writes the footer; :func:`results.recover` salvages
@@ -31,8 +36,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import foxglove
+from foxglove.channels import FrameTransformChannel
+from foxglove.mcap import MCAPWriteOptions
+from foxglove.messages import FrameTransform, Quaternion, Timestamp, Vector3
 from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
-from mcap.writer import CompressionType, Writer
 
 from ..physics.rotations import quaternion_multiply_list
 
@@ -106,6 +114,15 @@ class DoublesEncoder:
             self.high[:] = values[k:]
         return bytes(self.buffer)
 
+    def encode_row(self, t: float, row: np.ndarray) -> bytes:
+        """:meth:`encode` of ``[t, *row]`` without building that list."""
+        k = len(self.low)
+        self.low[0] = t
+        self.low[1:] = row[:k - 1]
+        if self.high is not None:
+            self.high[:] = row[k - 1:]
+        return bytes(self.buffer)
+
 
 def message_class(fds_bytes: bytes, full_name: str):
     fds = descriptor_pb2.FileDescriptorSet.FromString(fds_bytes)
@@ -162,14 +179,12 @@ class Pose:
             out += [(self.attitude[0], n) for n in self.attitude[1]]
         return out
 
-    def rotation_HB(self, values) -> tuple[float, float, float, float]:
-        """(w, x, y, z) of the rotation taking body components to H components."""
-        if self.attitude is None:
+    def rotation_HB(self, q_BN: list[float] | None, th: float) -> tuple[float, float, float, float]:
+        """(w, x, y, z) of the rotation taking body components to H components, from the N->B quaternion
+        (None: the system has no attitude) and the H-frame angle [rad]."""
+        if q_BN is None:
             return 1.0, 0.0, 0.0, 0.0
-        comp, names = self.attitude
-        q_BN = [float(values[comp][n]) for n in names]
         norm = math.sqrt(sum(x * x for x in q_BN))
-        th = values[self.angle[0]][self.angle[1]] if self.angle else 0.0
         # FrameTransform.rotation is the active rotation taking body components to H ones, [HB]; the
         # quaternion whose (passive) DCM is [HB]^T = [BH] = [BN][NH] is exactly that rotation:
         # q_BH = q_BN (x) q_NH with [NH] = R3(-theta), q_NH = (cos theta/2, 0, 0, -sin theta/2)
@@ -178,6 +193,8 @@ class Pose:
 
 
 class McapRecorder:
+    """Writes the recorded components and poses of a run; :meth:`bind` once, then :meth:`record` per step."""
+
     def __init__(self, path: Path, variables: dict[str, list[str]], poses: list[Pose] = (),
                  start_time: float = 0.0, step: float = 1.0, interval: int = 1, flush_seconds: float = 2.0,
                  metadata: dict | None = None):
@@ -189,62 +206,137 @@ class McapRecorder:
         self.step_ns = int(round(step * 1e9))
         self.interval = max(1, int(interval))
         self.flush_seconds = flush_seconds
-        self._file = open(self.path, "wb")
-        # data-section CRC as well as chunk CRCs: results.load refuses a file with any damaged byte
-        self.writer = Writer(self._file, compression=CompressionType.ZSTD, enable_data_crcs=True)
-        self.writer.start(profile="", library="coulombfmu")
-        if metadata:
-            self.writer.add_metadata("coulombfmu", {k: str(v) for k, v in metadata.items()})
+        # a context of its own: channels of another recording in this process never reach this file
+        self._context = foxglove.Context()
+        # the SDK writes through this file object, so that an I/O error keeps its errno and message (the
+        # SDK's own error says only "I/O error from writing")
+        self._file = _ReportingFile(open(self.path, "wb"))
+        self.writer = None
+        try:
+            self.writer = foxglove.open_mcap(self._file, context=self._context,
+                                             writer_options=MCAPWriteOptions(calculate_chunk_crcs=True,
+                                                                             calculate_data_section_crc=True))
+            if metadata:
+                self.writer.write_metadata("coulombfmu", {k: str(v) for k, v in metadata.items()})
+        except Exception as exc:
+            self._abandon()
+            raise self._file.error or exc from None
         self.channels = {}
-        self._encoders = {}
         for comp, names in variables.items():
             fds, full = component_message(comp, names)
-            schema = self.writer.register_schema(full, "protobuf", fds.SerializeToString())
-            cls = message_class(fds.SerializeToString(), full)
-            fields = [f.name for f in cls.DESCRIPTOR.fields]
-            ch = self.writer.register_channel(f"/{comp}", "protobuf", schema,
-                                              metadata={"variables": json.dumps(names)})
-            self.channels[comp] = (ch, cls, fields)
-            self._encoders[comp] = DoublesEncoder(len(fields))
-        self.tf_channel = None
-        if self.poses:
-            from foxglove_schemas_protobuf.FrameTransform_pb2 import FrameTransform
-            self._tf = FrameTransform
-            schema = self.writer.register_schema(FrameTransform.DESCRIPTOR.full_name, "protobuf",
-                                                 _file_descriptor_set(FrameTransform.DESCRIPTOR))
-            self.tf_channel = self.writer.register_channel("/tf", "protobuf", schema)
+            data = fds.SerializeToString()
+            cls = message_class(data, full)
+            channel = foxglove.Channel(f"/{comp}", schema=foxglove.Schema(name=full, encoding="protobuf", data=data),
+                                       message_encoding="protobuf", context=self._context,
+                                       metadata={"variables": json.dumps(names)})
+            self.channels[comp] = (channel, DoublesEncoder(len(cls.DESCRIPTOR.fields)))
+        self.tf_channel = FrameTransformChannel("/tf", context=self._context) if self.poses else None
+        self._layout = None
         self._last_flush = time.monotonic()
         self.messages = 0
 
-    def record(self, k: int, values: dict[str, dict[str, float]], force: bool = False) -> None:
-        """Record step k (time t0 + k h) if it falls on the output interval (or ``force``); ``values[comp][var]``."""
+    def bind(self, index: dict[str, dict[str, int]]) -> None:
+        """Where each recorded variable sits in the array :meth:`record` gets: ``index[comp][var]``."""
+        layout = []
+        for comp, names in self.variables.items():
+            idx = np.array([index[comp][n] for n in names], dtype=np.intp)
+            whole = len(idx) > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + len(idx)))
+            layout.append((self.channels[comp], slice(int(idx[0]), int(idx[0]) + len(idx)) if whole else idx))
+        poses = []
+        for pose in self.poses:
+            comp, names = pose.position
+            position = [index[comp][n] for n in names]
+            angle = index[pose.angle[0]][pose.angle[1]] if pose.angle else None
+            attitude = [index[pose.attitude[0]][n] for n in pose.attitude[1]] if pose.attitude else None
+            poses.append((pose, position, angle, attitude))
+        self._layout, self._poses = layout, poses
+        self._rows_of, self._rows = None, []
+
+    def record(self, k: int, values: np.ndarray, force: bool = False) -> None:
+        """Record step k (time t0 + k h) if it falls on the output interval (or ``force``), from the flat
+        array of values :meth:`bind` described."""
         if k % self.interval and not force:
             return
         t_ns = self.t0_ns + k * self.step_ns
         t = t_ns / 1e9
-        for comp, (ch, cls, fields) in self.channels.items():
-            vals = values[comp]
-            data = self._encoders[comp].encode([t] + [float(vals[var]) for var in self.variables[comp]])
-            self.writer.add_message(ch, log_time=t_ns, data=data, publish_time=t_ns, sequence=k)
-            self.messages += 1
-        for pose in self.poses:
-            ft = self._tf()
-            ft.timestamp.FromNanoseconds(t_ns)
-            ft.parent_frame_id = "H"
-            ft.child_frame_id = pose.frame
-            comp, names = pose.position
-            ft.translation.x, ft.translation.y, ft.translation.z = (float(values[comp][n]) for n in names)
-            ft.rotation.w, ft.rotation.x, ft.rotation.y, ft.rotation.z = pose.rotation_HB(values)
-            self.writer.add_message(self.tf_channel, log_time=t_ns, data=ft.SerializeToString(), publish_time=t_ns)
+        if self._rows_of is not values:             # the master hands the same array every step: views once
+            self._rows = [(channel.base, encoder, values[where]) for (channel, encoder), where in self._layout]
+            self._rows_of = values
+        for base, encoder, row in self._rows:
+            # the channel's native half, skipping the Python wrapper's type dispatch (the data is bytes)
+            base.log(encoder.encode_row(t, row), t_ns, None)
+        self.messages += len(self._layout)
+        for pose, position, angle, attitude in self._poses:
+            th = float(values[angle]) if angle is not None else 0.0
+            w, x, y, z = pose.rotation_HB([float(values[i]) for i in attitude] if attitude else None, th)
+            px, py, pz = (float(values[i]) for i in position)
+            self.tf_channel.log(FrameTransform(timestamp=Timestamp(sec=t_ns // 1_000_000_000,
+                                                                   nsec=t_ns % 1_000_000_000),
+                                               parent_frame_id="H", child_frame_id=pose.frame,
+                                               translation=Vector3(x=px, y=py, z=pz),
+                                               rotation=Quaternion(x=x, y=y, z=z, w=w)), log_time=t_ns)
             self.messages += 1
         now = time.monotonic()
         if now - self._last_flush > self.flush_seconds:
-            self.writer.flush()
-            self._file.flush()
+            self._call(self.writer.flush)
             self._last_flush = now
+
+    def _call(self, fn, *args):
+        """An SDK call whose failure is re-raised as the underlying OSError (e.g. a full disk)."""
+        try:
+            return fn(*args)
+        except RuntimeError as exc:
+            raise self._file.error or exc from None
+
+    def _abandon(self) -> None:
+        """Drop the writer after a failure: closed now, not when the interpreter shuts down (the SDK then
+        can no longer report its error)."""
+        if self.writer is not None:
+            try:
+                self.writer.close()
+            except Exception:
+                pass
+            self.writer = None
+        self._file.close()
 
     def close(self) -> None:
         try:
-            self.writer.finish()
-        finally:
-            self._file.close()
+            self._call(self.writer.close)
+        except Exception:
+            self._abandon()
+            raise
+        self.writer = None
+        self._file.close()
+
+
+class _ReportingFile:
+    """A binary file for the SDK's writer that remembers the first OSError of a write."""
+
+    def __init__(self, f):
+        self._f, self.error = f, None
+
+    def write(self, data) -> int:
+        try:
+            return self._f.write(data)
+        except OSError as exc:
+            self.error = self.error or exc
+            raise
+
+    def seek(self, offset: int, whence: int = 0) -> int:
+        return self._f.seek(offset, whence)
+
+    def flush(self) -> None:
+        try:
+            self._f.flush()
+        except OSError as exc:
+            self.error = self.error or exc
+            raise
+
+    def tell(self) -> int:
+        return self._f.tell()
+
+    def close(self) -> None:
+        try:
+            self._f.close()
+        except OSError as exc:
+            self.error = self.error or exc

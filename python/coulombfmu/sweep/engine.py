@@ -19,6 +19,10 @@ from pathlib import Path
 from .spec import SpecError, SweepSpec
 
 
+#: runs per task at most, and tasks per worker at least (when there are enough runs)
+MAX_BATCH, BATCHES_PER_WORKER = 50, 4
+
+
 class SweepError(RuntimeError):
     """A sweep that could not run (bad folder, no cluster): the message says why."""
 
@@ -75,7 +79,8 @@ def _client(workers: int | None, scheduler: str | None):
         except Exception as exc:
             raise SweepError(f"cannot connect to the Dask scheduler at {scheduler}: {exc}") from None
     n = workers or os.cpu_count() or 1
-    # worker processes, one thread each: the FMUs run Python in-process, one simulation per process
+    # worker processes, one thread each: one simulation per process (a pythonfmu FMU runs Python in-process,
+    # and each worker keeps its system's instances open between runs)
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address="127.0.0.1:0",
                            silence_logs=40)
     return Client(cluster), cluster
@@ -89,7 +94,7 @@ def _failed_row(spec: SweepSpec, k: int, message: str) -> dict:
 def run_sweep(spec: SweepSpec, out: Path, workers: int | None = None, scheduler: str | None = None,
               log=print) -> SweepResult:
     from distributed import as_completed
-    from .runner import run_point
+    from .runner import run_point, run_points
     out = Path(out)
     rows = _prepare(spec, out)
     missing = [k for k in range(spec.total) if k not in rows]
@@ -100,19 +105,35 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int | None = None, scheduler:
         try:
             if client.dashboard_link:
                 log(f"sweep: Dask dashboard {client.dashboard_link}")
-            futures = {client.submit(run_point, spec, k, str(out), key=f"coulombfmu-run-{k}-{os.getpid()}",
-                                     pure=False, retries=0): k for k in missing}
+            # small runs in batches, a few per worker, so that a run costs a Dask task only when it is long
+            # enough to be worth one; a batch whose worker died is run again one run per task, so that only
+            # the run that kills its worker becomes a failed row
+            n_workers = max(1, sum(client.nthreads().values()))
+            size = max(1, min(MAX_BATCH, math.ceil(len(missing) / (BATCHES_PER_WORKER * n_workers))))
+            batches = [missing[i:i + size] for i in range(0, len(missing), size)]
+            tag = os.getpid()
+            futures = {client.submit(run_points, spec, batch, str(out), key=f"coulombfmu-runs-{batch[0]}-{tag}",
+                                     pure=False, retries=0): batch for batch in batches}
             done = 0
-            for fut in as_completed(futures):
-                k = futures[fut]
+            pending = as_completed(futures)
+            for fut in pending:
+                batch = futures[fut]
                 try:
-                    row = fut.result()
-                except Exception as exc:               # the worker died (segfault, OOM): a failed row
-                    row = _failed_row(spec, k, f"worker failed: {type(exc).__name__}: {exc}")
-                rows[k] = row
-                _write_row(out, row)
-                done += 1
-                _progress(log, done, len(missing), rows, t0)
+                    finished = fut.result()
+                except Exception as exc:               # the worker died (segfault, OOM)
+                    if len(batch) > 1:
+                        for k in batch:
+                            single = client.submit(run_points, spec, [k], str(out), pure=False, retries=0,
+                                                   key=f"coulombfmu-run-{k}-{tag}")
+                            futures[single] = [k]
+                            pending.add(single)
+                        continue
+                    finished = [_failed_row(spec, batch[0], f"worker failed: {type(exc).__name__}: {exc}")]
+                for row in finished:
+                    rows[row["run"]] = row
+                    _write_row(out, row)
+                    done += 1
+                    _progress(log, done, len(missing), rows, t0)
         finally:
             client.close()
             if cluster is not None:

@@ -8,6 +8,7 @@ run of its parameters. Outputs: ``final`` values named as the variable (``chg1.V
 
 from __future__ import annotations
 
+import atexit
 import math
 import os
 import tempfile
@@ -57,9 +58,124 @@ def _matching(patterns, names) -> list[str]:
     return [f"{c}.{v}" for c, vs in chosen.items() for v in vs]
 
 
+def run_points(spec: SweepSpec, runs: list[int], out_dir: str) -> list[dict]:
+    """Several runs in one task (small runs cost less than a Dask task each)."""
+    return [run_point(spec, k, out_dir) for k in runs]
+
+
+class _Samples:
+    """What the recorder would have stored of the outputs a row needs, kept in memory: the recorded
+    steps' values (as :func:`cosim.master._step_loop` hands them to a recorder)."""
+
+    interval = 1
+
+    def __init__(self, index: list[int], n: int):
+        self.index = np.array(index, dtype=np.intp)
+        self.rows = np.empty((n + 1, len(index)))
+        self.count = 0
+
+    def record(self, k: int, values: np.ndarray, force: bool = False) -> None:
+        self.rows[self.count] = values[self.index]
+        self.count += 1
+
+
+class _OpenSystem:
+    """A system kept open in a worker process between runs of the same sweep: its FMUs unpacked and
+    instantiated once, each run an fmi2Reset and a new initialization (the native FMUs return to their
+    start values, so a run gives the bits of a fresh ``coulombfmu run``)."""
+
+    def __init__(self, spec: SweepSpec):
+        from ..cosim.fmu import unpack_root
+        from ..cosim.master import Master, experiment_steps
+        from ..cosim.ssd import open_system
+        self.workdir = Path(tempfile.mkdtemp(prefix="coulombfmu_sweep_system_", dir=unpack_root()))
+        self.master = None
+        try:
+            self.system = open_system(Path(spec.system), self.workdir)
+            self.h, self.n = experiment_steps(self.system, spec.stop, spec.step)
+            self.master = Master(self.system, spec.algorithm, (), coupling=spec.coupling)
+        except Exception:
+            self.close()
+            raise
+        self.fresh = True
+        self.reusable = all(rt.fmu.flavor == "native" for rt in self.master.components.values())
+
+    def close(self) -> None:
+        import shutil
+        if self.master is not None:
+            self.master.close()
+        shutil.rmtree(self.workdir, ignore_errors=True)
+
+
+def _parsed(sets):
+    from ..cosim.master import parse_override
+    return [parse_override(o) for o in sets]
+
+
+#: the open systems of this worker process, by spec (closed at exit)
+_OPEN: dict[str, _OpenSystem] = {}
+
+
+def _open_system(spec: SweepSpec) -> _OpenSystem:
+    key = spec.canonical()
+    if key not in _OPEN:
+        for old in list(_OPEN.values()):         # one system at a time per worker
+            old.close()
+        _OPEN.clear()
+        _OPEN[key] = _OpenSystem(spec)
+    return _OPEN[key]
+
+
+atexit.register(lambda: [s.close() for s in _OPEN.values()])
+
+
+def _reused_run(spec: SweepSpec, params: dict) -> dict | None:
+    """The row from the worker's open system, or None where it cannot be reused (pythonfmu FMUs)."""
+    from ..cosim.master import _step_loop
+    opened = _open_system(spec)
+    if not opened.reusable:
+        return None
+    master = opened.master
+    names = [f"{c}.{v}" for c, vs in master.recorded_outputs().items() for v in vs]
+    finals, maxes, means = (_matching(p, names) for p in (spec.final, spec.max_abs, spec.mean))
+    sampled = list(dict.fromkeys(maxes + means))
+    try:
+        if opened.fresh:
+            master.overrides = _parsed([override(n, v) for n, v in params.items()])
+            opened.fresh = False
+        else:
+            master.reset([override(n, v) for n, v in params.items()])
+        master.initialize()
+        index = master.value_index()
+        samples = _Samples([index[n.split(".", 1)[0]][n.split(".", 1)[1]] for n in sampled], opened.n)
+        samples.record(0, master.values())
+        _step_loop(master, samples, opened.system.name, opened.h, opened.n, False)
+        final = master.snapshot()
+    except Exception:
+        opened.close()                             # an instance that failed is not reused
+        _OPEN.pop(spec.canonical(), None)
+        raise
+    out = {}
+    for n in finals:
+        comp, var = n.split(".", 1)
+        out[n] = float(final[comp][var])
+    column = {n: samples.rows[:samples.count, i] for i, n in enumerate(sampled)}
+    for n in maxes:
+        out[f"max_abs({n})"] = float(np.max(np.abs(column[n])))
+    for n in means:
+        out[f"mean({n})"] = float(np.mean(column[n]))
+    if master.terminated:
+        out["message"] = str(master.terminated)
+    return out
+
+
 def _system_run(spec: SweepSpec, k: int, params: dict, out_dir: Path) -> dict:
     from ..cosim.master import run_system
     from ..cosim.results import load
+    if not spec.record:
+        row = _reused_run(spec, params)
+        if row is not None:
+            return row
     sets = [override(n, v) for n, v in params.items()]
     patterns = list(spec.final) + list(spec.max_abs) + list(spec.mean)
     with tempfile.TemporaryDirectory(prefix="coulombfmu_sweep_") as tmp:
