@@ -1,15 +1,22 @@
-"""Sweep scaling and engine overhead, measured in one run (no timing assertion anywhere).
+"""Sweep wall times and the engine's cost per run, measured in one run (no timing assertion anywhere).
 
-    .venv/bin/python tools/bench_sweep.py [--runs 4] [--stop 3600]
+    .venv/bin/python tools/bench_sweep.py [--workers 2] [--big 1000] [--scaling]
 
-Prints the wall time of the same TwoCraftTether sweep (``--runs`` one-hour runs) on 1 and on 2
-worker processes and their ratio, and the engine's overhead per run: the sweep's wall time over
-the sum of the runs' own wall times, both for a sweep of near-empty runs (ChargingTransient, 3 ms).
+Prints, on ``--workers`` worker processes (default 2, Dask's LocalCluster started by the sweep and
+counted in its wall time):
+- the tether-dispersion sweep as shipped (tools/sweeps/tether_dispersion.toml: 40 six-hour
+  TwoCraftTether runs, its outputs);
+- ``--big`` one-hour TwoCraftTether runs with the same spec's outputs (default 1000);
+- the engine's cost per run: the worker time a run costs besides its own simulation, from the sweep of
+  near-empty runs (ChargingTransient for 3 ms): (workers x wall - sum of the runs' own wall times) / runs,
+  the cluster's start-up included and, separately, without it (the first finished row's time).
+``--scaling`` also times 8 one-hour runs on 1 and on 2 workers.
 """
 
 from __future__ import annotations
 
 import argparse
+import re
 import tempfile
 import time
 from pathlib import Path
@@ -21,44 +28,62 @@ from coulombfmu.sweep.engine import run_sweep
 from coulombfmu.sweep.spec import parse_spec
 
 ROOT = Path(__file__).resolve().parents[1]
+DISPERSION = ROOT / "tools" / "sweeps" / "tether_dispersion.toml"
 
 
-def spec_file(folder: Path, system: Path, runs: int, stop: float) -> Path:
-    f = folder / "spec.toml"
-    f.write_text(f'system = "{system}"\nstop = {stop}\nruns = {runs}\nseed = 1\n[vary]\n'
-                 '"craft2.r0[1]" = {normal = [12.6, 0.05]}\n[outputs]\nfinal = ["craft2.r[1]"]\n'
-                 if "Tether" in system.name else
-                 f'system = "{system}"\nstop = {stop}\nruns = {runs}\nseed = 1\n[vary]\n'
-                 '"chg.P_max" = {uniform = [0.1, 0.3]}\n[outputs]\nfinal = ["chg.V"]\n')
+def variant(folder: Path, name: str, runs: int | None = None, stop: float | None = None, system: Path | None = None,
+            text: str | None = None) -> Path:
+    """A copy of the dispersion spec with other runs / stop / system (or the given text)."""
+    spec = text if text is not None else DISPERSION.read_text()
+    if runs is not None:
+        spec = re.sub(r"(?m)^runs = .*$", f"runs = {runs}", spec)
+    if stop is not None:
+        spec = re.sub(r"(?m)^stop = .*$", f"stop = {stop}", spec)
+    spec = re.sub(r'(?m)^system = .*$', f'system = "{system or ROOT / "build" / "ssp" / "TwoCraftTether.ssp"}"', spec)
+    f = folder / f"{name}.toml"
+    f.write_text(spec)
     return f
 
 
-def timed(spec, out: Path, workers: int) -> tuple[float, float]:
+def timed(spec_path: Path, out: Path, workers: int) -> tuple[float, float, int]:
+    """(sweep wall [s], sum of the runs' own wall times [s], runs)."""
+    spec = parse_spec(spec_path)
     t0 = time.perf_counter()
-    run_sweep(spec, out, workers=workers, log=lambda *_: None)
+    res = run_sweep(spec, out, workers=workers, log=lambda *_: None)
     wall = time.perf_counter() - t0
-    runs = sum(load(out).column("wall_s").to_pylist())
-    return wall, runs
+    if res.failed:
+        raise SystemExit(f"{spec_path.name}: {res.failed} runs failed")
+    return wall, sum(load(out).column("wall_s").to_pylist()), res.total
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--runs", type=int, default=4)
-    ap.add_argument("--stop", type=float, default=3600.0)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--big", type=int, default=1000)
+    ap.add_argument("--scaling", action="store_true")
     args = ap.parse_args()
     build_all(ROOT, log=lambda *_: None)
     ssp = {p.stem: p for p in build_systems(ROOT, log=lambda *_: None)}
+    w = args.workers
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        spec = parse_spec(spec_file(tmp, ssp["TwoCraftTether"], args.runs, args.stop))
-        w1, r1 = timed(spec, tmp / "w1", 1)
-        w2, r2 = timed(spec, tmp / "w2", 2)
-        print(f"TwoCraftTether, {args.runs} runs of {args.stop:g} s: 1 worker {w1:.1f} s, 2 workers {w2:.1f} s, "
-              f"speed-up {w1 / w2:.2f}x (runs alone: {r1:.1f} s and {r2:.1f} s of worker time)")
-        empty = parse_spec(spec_file(tmp, ssp["ChargingTransient"], 40, 0.003))
-        w, r = timed(empty, tmp / "e", 2)
-        print(f"engine overhead: 40 near-empty runs on 2 workers in {w:.2f} s wall, {r:.2f} s inside the runs: "
-              f"{(w - r / 2) / 40 * 1e3:.0f} ms per run (cluster start-up included)")
+        wall, runs_s, n = timed(variant(tmp, "dispersion"), tmp / "d", w)
+        print(f"tether dispersion ({n} six-hour TwoCraftTether runs) on {w} workers: {wall:.2f} s "
+              f"({runs_s / n * 1e3:.0f} ms per run inside the runs)")
+        wall, runs_s, n = timed(variant(tmp, "big", runs=args.big, stop=3600.0), tmp / "b", w)
+        print(f"{n} one-hour TwoCraftTether runs (the dispersion spec's outputs) on {w} workers: {wall:.2f} s "
+              f"({runs_s / n * 1e3:.1f} ms per run inside the runs)")
+        empty = ('system = "x"\nstop = 0.003\nruns = 400\nseed = 1\n[vary]\n"chg.P_max" = {uniform = [0.1, 0.3]}\n'
+                 '[outputs]\nfinal = ["chg.V"]\n')
+        wall, runs_s, n = timed(variant(tmp, "empty", system=ssp["ChargingTransient"], text=empty), tmp / "e", w)
+        print(f"engine cost per run: {(w * wall - runs_s) / n * 1e3:.1f} ms of worker time besides the simulation "
+              f"({n} near-empty ChargingTransient runs on {w} workers in {wall:.2f} s, the cluster's start-up "
+              "included)")
+        if args.scaling:
+            spec = variant(tmp, "scale", runs=8, stop=3600.0)
+            w1, _, _ = timed(spec, tmp / "s1", 1)
+            w2, _, _ = timed(spec, tmp / "s2", 2)
+            print(f"8 one-hour runs: 1 worker {w1:.2f} s, 2 workers {w2:.2f} s, speed-up {w1 / w2:.2f}x")
 
 
 if __name__ == "__main__":
