@@ -1,6 +1,7 @@
 """SSP systems through the master: schema, portability (libcosim), references, recording, bad input."""
 
 import math
+import re
 import shutil
 import signal
 import subprocess
@@ -68,6 +69,44 @@ def test_libcosim_gives_the_same_trajectories(ssp_paths, name):
     import json
     out = json.loads(res.stdout.strip().splitlines()[-1])
     assert out["compared"] > 100 and out["worst"] == 0.0, out   # bit for bit (README)
+
+
+#: Horizons of the flavor comparison: an hour or one period of the orbital systems (ThreeCraftStatic's
+#: unstable mode grows e-fold in ~1.5 h, so round-off is amplified ~2x by 1 h, not more), Fig. 12's 30 ms,
+#: a tenth of the despin, ten minutes of hover. Measured here: the two flavors agree bit for bit on five
+#: systems and to 3.7e-14 of its size on ElectrostaticDespin's att.energy (its last bits come from a
+#: different summation order of 1/2 omega.J omega); the limit is the issue's 1e-9 of each vector's size.
+FLAVOR_HORIZON = {"TwoCraftTether": 3600.0, "ThreeCraftStatic": 3600.0, "PeriodicInPlane": 8640.0,
+                  "ChargingTransient": 0.03, "ElectrostaticDespin": 4000.0, "EGliderHover": 600.0}
+
+
+@pytest.mark.parametrize("name", sorted(SYSTEMS))
+def test_pythonfmu_flavor_gives_the_native_system_s_final_outputs(ssp_paths, name):
+    """The same SSP on the pythonfmu FMUs (build/ssp-python) and on the native ones (build/ssp): every Real
+    output of every component, grouped into its vector (r[1..3], C_BN[1..3,1..3], ...), within 1e-9 of that
+    vector's size at the end of FLAVOR_HORIZON."""
+    python_ssp = ROOT / "build" / "ssp-python" / ssp_paths[name].name
+    with zipfile.ZipFile(ssp_paths[name]) as z:
+        if b"(native C)" not in zipfile.ZipFile(z.open(next(n for n in z.namelist() if n.endswith(".fmu")))).read(
+                "modelDescription.xml"):
+            pytest.skip("build/ssp packs the pythonfmu flavor (no C compiler on this machine): nothing to compare")
+    stop = FLAVOR_HORIZON[name]
+    native = run_system(ssp_paths[name], stop=stop, progress=False).final
+    python = run_system(python_ssp, stop=stop, progress=False).final
+    assert native.keys() == python.keys()
+    compared = 0
+    for comp, values in native.items():
+        vectors: dict[str, list[tuple[float, float]]] = {}
+        for var, value in values.items():
+            if isinstance(value, float):
+                vectors.setdefault(re.sub(r"\[[\d,]+\]$", "", var), []).append((value, python[comp][var]))
+        for vector, pairs in vectors.items():
+            got, want = np.array(pairs).T
+            size = np.max(np.abs(want))
+            assert np.all(np.isfinite(got)) and np.max(np.abs(got - want)) <= 1e-9 * size, (
+                f"{name} {comp}.{vector}: native {got}, pythonfmu {want}")
+            compared += 1
+    assert compared >= 8, compared
 
 
 @pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
