@@ -38,8 +38,8 @@ FMU_ONLY_INPUTS: dict[str, str] = {}
 DEFAULT_BODIES = {"ElectrostaticForce": 2}
 
 #: The 157-sphere SMSM cylinder of ElectrostaticDespin does not compile in rumoca 0.10.2 in reasonable time
-#: (models/README.md: it expands the Gaussian elimination of Functions.solveLinear symbolically; still
-#: compiling after 30 minutes here). Its stand-alone check swaps only the geometry parameters for the
+#: (models/README.md: it expands the Gaussian elimination of Functions.solveLinear symbolically;
+#: killed after 35 minutes here). Its stand-alone check swaps only the geometry parameters for the
 #: three-sphere volume model of the same cylinder: the equations, connections and bindings checked are the
 #: example's own.
 DESPIN_VMSM3 = ("(coulomb(n_spheres=4, sphere_body=cat(1, fill(1, 1), fill(2, 3)), "

@@ -3,7 +3,13 @@ package Functions "The equations of python/coulombfmu/physics and control, one f
   extends Modelica.Icons.FunctionsPackage;
   import SI = Modelica.Units.SI;
 
-  constant Real k_c(unit="N.m2/C2") = 1/(4*Modelica.Constants.pi*Modelica.Constants.epsilon_0)
+  // The library's own eps0, not Modelica.Constants.epsilon_0: MSL 4.0.0 derives that from
+  // mu_0 = 4 pi 1.00000000055e-7 as 1/(mu_0 c^2) = 8.854187812750588e-12, 5.6e-12 relative below the
+  // CODATA 2018 value the FMUs and python/coulombfmu/constants.py use, which would move every charge, force
+  // and Debye length by parts in 1e12 depending on which MSL a user loads.
+  constant Real epsilon_0(unit="F/m") = 8.8541878128e-12
+    "vacuum permittivity, CODATA 2018 (python/coulombfmu/constants.py EPSILON_0)";
+  constant Real k_c(unit="N.m2/C2") = 1/(4*Modelica.Constants.pi*epsilon_0)
     "Coulomb constant 1/(4 pi eps0) (seed 001 Eq. 1, seed 004 Eq. 2)";
   constant SI.Mass electronMass = 9.1093837015e-31 "electron mass (CODATA 2018)";
   constant SI.Mass protonMass = 1.67262192369e-27 "proton mass (CODATA 2018)";
@@ -196,7 +202,7 @@ Python: <code>physics.electrostatics.pair_force_weight</code>.</p></html>"));
     for k in 1:size(n, 1) loop
       s := s + n[k]/T[k];
     end for;
-    lambda_D := sqrt(Modelica.Constants.epsilon_0/(Modelica.Constants.q*s));
+    lambda_D := sqrt(epsilon_0/(Modelica.Constants.q*s));
     annotation (Documentation(info="<html><p>Python: <code>physics.plasma.debye_length</code>.</p></html>"));
   end debyeLength;
 

@@ -57,7 +57,7 @@ Eq. A1.1-A1.3; <a href=\"modelica://CoulombFMU.Functions.quaternionToDCM\">quate
 </html>"));
   end AttitudeOutputs;
 
-  model ElectrostaticBody "Port of one body of ElectrostaticForce: pose and potential in, force, torque and charge out"
+  connector ElectrostaticBody "Port of one body of ElectrostaticForce: pose and potential in, force, torque and charge out"
     Modelica.Blocks.Interfaces.RealInput r[3](each unit="m", each start=0.0) "position of the CM of the body, in the common frame W";
     Modelica.Blocks.Interfaces.RealInput q[4](each unit="1", start={1.0, 0.0, 0.0, 0.0}) "attitude quaternion of the body, scalar first: W->B (attitude_frame 1) or N->B (attitude_frame 2)";
     Modelica.Blocks.Interfaces.RealInput V(unit="V", start=0.0) "potential of the body relative to the ambient plasma";
@@ -67,23 +67,33 @@ Eq. A1.1-A1.3; <a href=\"modelica://CoulombFMU.Functions.quaternionToDCM\">quate
     Modelica.Blocks.Interfaces.RealOutput dipole[3](each unit="C.m") "dipole moment of the body about its CM, in B";
     annotation (Documentation(info="<html>
 <p>One element of <code>ElectrostaticForce.body[b]</code>, so that <code>body[1].r[1]</code> means
-what it means in the FMU. It holds no equations: the owning component computes the outputs.</p>
+what it means in the FMU. A connector of MSL <code>RealInput</code>/<code>RealOutput</code> members, so that
+they are the owning class's own inputs and outputs: a tool's check of ElectrostaticForce counts
+<code>body[b].r</code> as an input, and an FMU exported from it has the FMU's <code>body[b]</code> inputs and
+outputs. (As a <em>model</em> holding the same members they were inputs of a sub-component, unknowns with
+no equation in a stand-alone check.) Connect the members one by one, as the examples do.</p>
 </html>"));
   end ElectrostaticBody;
 
-  model ControlledBody "Port of one craft of ChargeController: its mass and radius, its measured state"
+  connector ControlledBody "Port of one craft of ChargeController: its mass and radius, its measured state"
     parameter Modelica.Units.SI.Mass mass(min=0) = 150.0 "laws 2, 3: mass of the craft";
     parameter Modelica.Units.SI.Length radius(min=0) = 1.0 "laws 2, 3: radius of the craft (potential of its charge)";
     Modelica.Blocks.Interfaces.RealInput r[3](each unit="m") "laws 2, 3: position of the craft, in H";
     Modelica.Blocks.Interfaces.RealInput v[3](each unit="m/s", each start=0.0) "laws 2, 3: velocity of the craft, in H";
     annotation (Documentation(info="<html>
 <p>One element of <code>ChargeController.body[b]</code> (<code>body[1].mass</code>,
-<code>body[1].r[1]</code>, ... as in the FMU).</p>
+<code>body[1].r[1]</code>, ... as in the FMU). A connector, as
+<a href=\"modelica://CoulombFMU.Interfaces.ElectrostaticBody\">ElectrostaticBody</a>, so that
+<code>r</code> and <code>v</code> are ChargeController's own inputs; <code>mass</code> and <code>radius</code>
+stay parameters of the class (a parameter in a connector is legal Modelica; connecting two whole ports
+would only assert that their parameters are equal).</p>
 </html>"));
   end ControlledBody;
   annotation (Documentation(info="<html>
 <p>The FMUs name their variables <code>r[1]</code>, <code>body[2].V</code>, ...; these classes
 declare those signals once (as MSL <code>RealInput</code>/<code>RealOutput</code>) so that every
-component that produces or consumes them has the same names, units and start values.</p>
+component that produces or consumes them has the same names, units and start values. The partial models
+are extended by the components; the per-body ports are connectors, so that their members are the
+component's own interface.</p>
 </html>"));
 end Interfaces;

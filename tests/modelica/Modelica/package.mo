@@ -77,7 +77,7 @@ package Modelica "Test scaffolding: the subset of the Modelica Standard Library 
           final quantity="Permittivity",
           final unit="F/m",
           min=0);
-      type Permeability = Real (final quantity="Permeability", final unit="V.s/(A.m)");
+      type Permeability = Real (final quantity="Permeability", final unit="H/m");
       type Irradiance = Real (final quantity="Irradiance", final unit="W/m2");
     end SI;
   end Units;
@@ -111,7 +111,7 @@ package Modelica "Test scaffolding: the subset of the Modelica Standard Library 
     final constant SI.Acceleration g_n=9.80665
       "Standard acceleration of gravity on earth";
     final constant SI.ElectricCharge q = 1.602176634e-19 "Elementary charge";
-    final constant SI.Permeability mu_0 = 1.25663706212e-6 "Magnetic constant";
+    final constant Real mu_0(final unit="N/A2") = 4*pi*1.00000000055e-7 "Magnetic constant";
     final constant Real epsilon_0(final unit="F/m") = 1/(mu_0*c*c)
       "Electric constant";
   end Constants;
