@@ -68,6 +68,9 @@ class OmsimulatorStepping(master_module.Master):
     them: first, with the inputs of t; then, in their place in the order, given the inputs of t + h and read."""
 
     oms_like: set[str] = set()
+    #: the general loop, whose _set_inputs/_do_step/_get_outputs this order is written in (the zero-order
+    #: hold's direct loop keeps the values in its own arrays and would not see them)
+    direct = False
 
     def step(self, h: float) -> None:
         k = self.time_index
