@@ -64,6 +64,16 @@ def _overrides(orbit, case: str, **control) -> list[str]:
     return sets
 
 
+#: Steps of the full report. Tables 3-4 run at the step their case-B rows need: measured X_err at 10 / 5 /
+#: 2.5 / 1.25 s (midpoint extrapolation): Table 3 B 12 h 0.0669 / 0.0449 / 0.0394 / 0.0381 m, Table 3 B 2.4 h
+#: 4.6e-3 / 9.0e-4 / 1.9e-4 / 4.6e-5 m (coupling error, quartering with the step: the formation's own
+#: deviation is below 1e-5 m), Table 4 B 2.7305 / 2.7370 / 2.7383 / 2.7386 m. At 10 s, the step until 0.3
+#: when a run cost seconds, the Table 3 B values were mostly the co-simulation's own error. Each row also
+#: runs at twice the step, and its note gives the coupling-error estimate |X(h) - X(2h)| / 3 (second
+#: order). Table 5 stays at 10 s: case B (20, 10, B_z 2) gives 155.59 m at 10 s and 156.10 m at 5 s.
+STEP_3_4, STEP_5 = 1.25, 10.0
+
+
 def _note(step: float, wall: float) -> str:
     return (f"co-simulation at {step:g} s steps with midpoint extrapolation (second order), {wall:.0f} s wall. The "
             "stable case-B values are small differences of large motions: they still depend on the step and follow "
@@ -75,7 +85,7 @@ def _note(step: float, wall: float) -> str:
 def compute(cfg: Config):
     """(rows, runs): the Tables 3-5 rows and (table, case, ours, published) per run, for the figure."""
     ssp = project_root() / "build" / "ssp" / "PeriodicInPlane.ssp"
-    step, step5 = (30.0, 30.0) if cfg.quick else (10.0, 10.0)
+    step, step5 = (30.0, 30.0) if cfg.quick else (STEP_3_4, STEP_5)
     rows, runs = [], []
     for table, case, Ax, tp, tf, pub, debye in [r for r in TABLES_3_4 if not cfg.quick or r[0] == "4"]:
         o = po.in_plane_orbit(case, float(Ax), tp * 3600)
@@ -85,11 +95,17 @@ def compute(cfg: Config):
             # (the GEO environment's own Debye length would shift the orbit)
             sets += ["env.Kp=0"] + [f"env.lambda_{f}[{k}]=0" for f in ("cos", "sin") for k in (1, 2, 3)]
         err, collapsed, wall = deviation_run(ssp, tf * 3600, step, sets, o)
+        coupling = ""
+        if not cfg.quick:
+            coarse, _, wall2 = deviation_run(ssp, tf * 3600, 2 * step, sets, o)
+            wall += wall2
+            coupling = (f" At {2 * step:g} s steps X_err is {coarse:.4g} m: the coupling error at {step:g} s is "
+                        f"about {abs(err - coarse) / 3:.2g} m.")
         rid = f"004.table{table}.{case}_{Ax}_{tp:g}h"
         runs.append((table, case, err, pub))
         rows.append(make(rid, "004", f"Table {table}", f"X_err after {tf} h, case {case}, A_x {Ax} m, t_p {tp:g} h"
                          + (" (SRP, Debye variation)" if debye else " (SRP only)"), pub, err, "m", None,
-                         _note(step, wall) + collapsed))
+                         _note(step, wall) + coupling + collapsed))
     for case, Ax, Az, Bz, Kp, revs, tf, pub in ([] if cfg.quick else TABLE_5):
         o = po.full_state_orbit(case, float(Ax), float(Az), Bz)
         sets = _overrides(o, case, pp_Ax=Ax, pp_Az=Az, pp_Bz=Bz) + [f"env.Kp={Kp}"]
