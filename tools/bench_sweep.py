@@ -9,7 +9,7 @@ counted in its wall time):
 - ``--big`` one-hour TwoCraftTether runs with the same spec's outputs (default 1000);
 - the engine's cost per run: the worker time a run costs besides its own simulation, from the sweep of
   near-empty runs (ChargingTransient for 3 ms): (workers x wall - sum of the runs' own wall times) / runs,
-  the cluster's start-up included and, separately, without it (the first finished row's time).
+  the cluster's start-up included and, separately, without it (the marginal cost of 800 more runs).
 ``--scaling`` also times 8 one-hour runs on 1 and on 2 workers.
 """
 
@@ -79,6 +79,13 @@ def main() -> None:
         print(f"engine cost per run: {(w * wall - runs_s) / n * 1e3:.1f} ms of worker time besides the simulation "
               f"({n} near-empty ChargingTransient runs on {w} workers in {wall:.2f} s, the cluster's start-up "
               "included)")
+        # without the start-up (the cluster, the first extraction of the system per worker): the marginal
+        # cost of 800 more runs, from a sweep of 1200 beside the one of 400
+        more = empty.replace("runs = 400", "runs = 1200")
+        wall3, runs_s3, n3 = timed(variant(tmp, "empty3", system=ssp["ChargingTransient"], text=more), tmp / "e3", w)
+        marginal = (w * (wall3 - wall) - (runs_s3 - runs_s)) / (n3 - n)
+        print(f"engine cost per run without the start-up: {marginal * 1e3:.1f} ms ({n3} runs in {wall3:.2f} s "
+              f"against {n} in {wall:.2f} s)")
         if args.scaling:
             spec = variant(tmp, "scale", runs=8, stop=3600.0)
             w1, _, _ = timed(spec, tmp / "s1", 1)
