@@ -29,17 +29,30 @@ FMU_DIR = ROOT / "build" / "fmus"
 QUOTED = {"model"}
 
 
-def session() -> rumoca.Session:
-    """A rumoca session on one source root holding both CoulombFMU and the MSL subset.
+MSL_400 = ROOT.parent / "shared" / "msl-4.0.0"
+
+
+def library_root(msl: str = "subset") -> Path:
+    """A folder holding CoulombFMU and one MSL, "subset" (tests/modelica/) or "msl-4.0.0" (the real one beside
+    the project: Modelica, ModelicaServices, Complex.mo), removed at exit.
 
     rumoca 0.10.2 does not resolve a reference from one root into another (CoulombFMU's use of
-    Modelica.Units.SI fails with two roots), so the root is a folder of two symbolic links.
+    Modelica.Units.SI fails with two roots), so the root is a folder of symbolic links.
     """
-    root = Path(tempfile.mkdtemp(prefix="coulombfmu_modelica_"))
+    root = Path(tempfile.mkdtemp(prefix=f"coulombfmu_modelica_{msl}_"))
     atexit.register(shutil.rmtree, root, True)
     os.symlink(LIBRARY, root / "CoulombFMU")
-    os.symlink(MSL_SUBSET, root / "Modelica")
-    return rumoca.Session(roots=[str(root)])
+    if msl == "msl-4.0.0":
+        for entry in ("Modelica", "ModelicaServices", "Complex.mo"):
+            os.symlink(MSL_400 / entry, root / entry)
+    else:
+        os.symlink(MSL_SUBSET, root / "Modelica")
+    return root
+
+
+def session() -> rumoca.Session:
+    """A rumoca session on one source root holding both CoulombFMU and the MSL subset."""
+    return rumoca.Session(roots=[str(library_root())])
 
 
 def split_name(name: str) -> tuple[str, tuple[int, ...]]:
@@ -99,11 +112,16 @@ class FmuVariables:
             v = group[()]
             given = values.get(base, v.start)
             return typed(v, given)
-        shape = tuple(max(ix[k] for ix in group) for k in range(len(next(iter(group)))))
+        shape = tuple(self.dims(base))
         arr = np.zeros(shape)
         for ix, v in group.items():
             arr[tuple(i - 1 for i in ix)] = float(values.get(v.name, v.start if v.start is not None else 0.0))
         return arr
+
+    def dims(self, base: str) -> list[int]:
+        """The array dimensions of a variable ([] for a scalar), from its largest indices."""
+        group = self.groups[base]
+        return [max(ix[k] for ix in group) for k in range(len(next(iter(group))))]
 
     def causality(self, base: str) -> str:
         return next(iter(self.groups[base].values())).causality

@@ -150,7 +150,7 @@ def test_variables_units_ranges_and_defaults_are_the_fmus(mo, component):
         view, v = info[name]
         want_view = {"parameter": "parameters", "output": "outputs", "input": "algebraics"}[sample.causality]
         assert view == want_view or (want_view == "outputs" and view == "states"), (base, view)
-        dims = [max(ix[k] for ix in group) for k in range(len(next(iter(group))))]
+        dims = fmu.dims(base)
         assert list(v.dims) == dims, (base, v.dims, dims)
         assert (v.unit or None) == (sample.unit or None), (base, v.unit, sample.unit)
         if sample.causality == "parameter":

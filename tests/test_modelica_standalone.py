@@ -14,19 +14,14 @@ A test also checks that the subset declares nothing the real MSL declares otherw
 
 from __future__ import annotations
 
-import os
 import re
-import shutil
-import tempfile
 from pathlib import Path
 
 import pytest
 import rumoca
 
-from modelica_harness import LIBRARY, MSL_SUBSET, FmuVariables, modelica_name
+from modelica_harness import LIBRARY, MSL_400, MSL_SUBSET, FmuVariables, library_root, modelica_name
 
-ROOT = Path(__file__).resolve().parents[1]
-MSL_400 = ROOT.parent / "shared" / "msl-4.0.0"
 COMPONENTS = ["OrbitalPropagator", "Attitude", "ElectrostaticForce", "PlasmaEnvironment", "PlasmaCharging",
               "ChargeController", "EGliderController", "AirlessBody", "FieldForce"]
 EXAMPLES = ["TwoCraftTether", "ThreeCraftStatic", "PeriodicInPlane", "ChargingTransient", "ElectrostaticDespin",
@@ -49,26 +44,12 @@ DESPIN_VMSM3 = ("(coulomb(n_spheres=4, sphere_body=cat(1, fill(1, 1), fill(2, 3)
                 "CoulombFMU.BodyModels.cylinder_3x1_vmsm3.radius)))")
 
 
-def library_root(msl: str) -> Path:
-    """A source root holding CoulombFMU and one MSL (rumoca does not resolve across roots)."""
-    root = Path(tempfile.mkdtemp(prefix=f"coulombfmu_standalone_{msl}_"))
-    os.symlink(LIBRARY, root / "CoulombFMU")
-    if msl == "msl-4.0.0":
-        for entry in ("Modelica", "ModelicaServices", "Complex.mo"):
-            os.symlink(MSL_400 / entry, root / entry)
-    else:
-        os.symlink(MSL_SUBSET, root / "Modelica")
-    return root
-
-
 @pytest.fixture(scope="module", params=["msl-4.0.0", "subset"])
 def msl_root(request):
     if request.param == "msl-4.0.0" and not (MSL_400 / "Modelica" / "package.mo").is_file():
         pytest.skip(f"the real MSL 4.0.0 is not at {MSL_400} (it is beside the project in CI, not in a user's "
                     "clone); the classes are still checked against the test subset")
-    root = library_root(request.param)
-    yield request.param, root
-    shutil.rmtree(root, ignore_errors=True)
+    return request.param, library_root(request.param)
 
 
 def compile_alone(root: Path, class_name: str) -> dict:
@@ -104,7 +85,7 @@ def fmu_interface(component: str, causality: str) -> dict[str, tuple[list[int], 
         m = re.match(r"body\[(\d+)\]\.", base)
         if m and n_bodies is not None and int(m.group(1)) > n_bodies:
             continue
-        dims = [max(ix[k] for ix in group) for k in range(len(next(iter(group))))]
+        dims = fmu.dims(base)
         out[modelica_name(base)] = (dims, sample.type.lower(), sample.unit or None)
     return out
 

@@ -23,6 +23,8 @@ from coulombfmu.packaging.systems import build_systems
 from coulombfmu.physics import charging, cw, plasma
 from coulombfmu.physics import electrostatics as es
 
+from conftest import is_native
+
 ROOT = Path(__file__).resolve().parents[1]
 SSP = ROOT / "build" / "ssp"
 
@@ -81,15 +83,13 @@ FLAVOR_HORIZON = {"TwoCraftTether": 3600.0, "ThreeCraftStatic": 3600.0, "Periodi
 
 
 @pytest.mark.parametrize("name", sorted(SYSTEMS))
-def test_pythonfmu_flavor_gives_the_native_system_s_final_outputs(ssp_paths, name):
+def test_pythonfmu_flavor_gives_the_native_system_s_final_outputs(ssp_paths, fmu_paths, name):
     """The same SSP on the pythonfmu FMUs (build/ssp-python) and on the native ones (build/ssp): every Real
     output of every component, grouped into its vector (r[1..3], C_BN[1..3,1..3], ...), within 1e-9 of that
     vector's size at the end of FLAVOR_HORIZON."""
     python_ssp = ROOT / "build" / "ssp-python" / ssp_paths[name].name
-    with zipfile.ZipFile(ssp_paths[name]) as z:
-        if b"(native C)" not in zipfile.ZipFile(z.open(next(n for n in z.namelist() if n.endswith(".fmu")))).read(
-                "modelDescription.xml"):
-            pytest.skip("build/ssp packs the pythonfmu flavor (no C compiler on this machine): nothing to compare")
+    if not all(is_native(p) for p in fmu_paths.values()):
+        pytest.skip("build/ssp packs the pythonfmu flavor (no C compiler on this machine): nothing to compare")
     stop = FLAVOR_HORIZON[name]
     native = run_system(ssp_paths[name], stop=stop, progress=False).final
     python = run_system(python_ssp, stop=stop, progress=False).final
