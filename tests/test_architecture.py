@@ -92,3 +92,33 @@ def test_fmu_slaves_import_only_the_runtime():
                 if target not in RUNTIME_PARTS:
                     offenders.append(f"{f.name}: from {node.module}")
     assert offenders == []
+
+
+# -- the C runtime's layers (fmus/native/README.md) ----------------------------------------------------------
+
+def upward_includes(files: dict[str, bytes]) -> list[str]:
+    """Every ``#include "..."`` of the runtime tree (relative path -> text) that reaches a higher layer than
+    its own file's, or nothing it can resolve."""
+    from coulombfmu.packaging.native import _INCLUDE, LAYERS, resolve_include
+    found = []
+    for rel, text in sorted(files.items()):
+        for m in _INCLUDE.finditer(text):
+            hit = resolve_include(m.group(1).decode(), rel, files)
+            if hit is None:
+                found.append(f"{rel}: \"{m.group(1).decode()}\" resolves to nothing in the tree")
+            elif LAYERS.index(hit.split("/")[0]) > LAYERS.index(rel.split("/")[0]):
+                found.append(f"{rel} includes {hit}, a higher layer")
+    return found
+
+
+def test_the_c_runtime_includes_only_its_own_and_lower_layers():
+    from coulombfmu.packaging.native import LAYERS, runtime_dir, runtime_files
+    root = PACKAGE_DIR.parents[1]
+    files = runtime_files(root)
+    assert {rel.split("/")[0] for rel in files} == set(LAYERS)
+    on_disk = {f.relative_to(runtime_dir(root)).as_posix() for f in runtime_dir(root).rglob("*.[ch]")}
+    assert on_disk <= set(files), f"C files outside the layers: {sorted(on_disk - set(files))}"
+    assert upward_includes(files) == []
+    # the check itself sees a numerics file reaching up into physics
+    broken = {**files, "numerics/linalg.c": files["numerics/linalg.c"] + b'\n#include "physics/msm.h"\n'}
+    assert upward_includes(broken) == ["numerics/linalg.c includes physics/msm.h, a higher layer"]

@@ -38,7 +38,6 @@ from coulombfmu.physics.interaction import AfmModel, MsmModel, PointChargeModel
 from coulombfmu.physics.rotations import dcm_from_quaternion_list
 
 ROOT = Path(__file__).resolve().parents[1]
-RUNTIME = ROOT / "fmus" / "native"
 DATA = ROOT / "python" / "coulombfmu" / "data"
 N_RANDOM = 200
 
@@ -52,14 +51,19 @@ P = ctypes.POINTER(ctypes.c_double)
 @pytest.fixture(scope="module")
 def lib(tmp_path_factory):
     out = tmp_path_factory.mktemp("kernels")
-    for name, text in native.generated_headers().items():
-        (out / name).write_text(text)
-    sources = [p for p in sorted(RUNTIME.glob("*.c")) if p.name not in ("fmi2_glue.c", "fmu_state.c")]
+    # the runtime as an FMU's sources/ hold it (layer folders, generated headers in numerics/), without
+    # the FMI glue: binding.c stands in for it
+    tree = out / "sources"
+    for rel, data in native.runtime_files(ROOT).items():
+        (tree / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tree / rel).write_bytes(data)
+    sources = [tree / rel for rel in sorted(native.runtime_files(ROOT))
+               if rel.endswith(".c") and rel not in ("runtime/fmi2_glue.c", "runtime/fmu_state.c")]
     cc = native.compiler()
     extra = os.environ.get("COULOMBFMU_KERNEL_CFLAGS", "").split()
     so = out / "libkernels.so"
     subprocess.run([*cc, "-O2", "-std=c99", "-Wall", "-Wextra", "-Werror", "-fPIC", "-shared", "-fvisibility=hidden",
-                    *extra, "-I", str(RUNTIME), "-I", str(RUNTIME / "fmi2"), "-I", str(out), "-o", str(so),
+                    *extra, "-I", str(tree), "-o", str(so),
                     str(ROOT / "tests" / "native_kernels" / "binding.c"), *map(str, sources), "-lm"],
                    check=True, capture_output=True, text=True)
     return ctypes.CDLL(str(so))
@@ -309,7 +313,7 @@ def test_plasma_currents_are_their_twins(lib):
 
 
 def test_the_charging_loop_is_its_twin(lib):
-    """The same Radau IIA (physics/integrators.Radau5Scalar, fmus/native/radau.c) and the same exact
+    """The same Radau IIA (physics/integrators.Radau5Scalar, fmus/native/numerics/radau.c) and the same exact
     exponential step: the same bits, every mode."""
     g = rng(10)
     for _ in range(80):

@@ -1,15 +1,15 @@
 /* AirlessBody, native flavor: gravity, sunlight and the plasma-sheath field around a small airless main body
  * (README.md beside this file). The twin of AirlessBody.py: airless_body.c, the rotating spherical-harmonics
  * field of body_gravity.c and the grid of field_grid.c. */
-#include "numerics.h"
+#include "numerics/numerics.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-#include "airless_body.h"
-#include "body_gravity.h"
-#include "model.h"
-#include "pyformat.h"
+#include "physics/airless_body.h"
+#include "runtime/body_gravity_parameters.h"
+#include "runtime/model.h"
+#include "io/pyformat.h"
 #include "variables.h"
 
 typedef struct {

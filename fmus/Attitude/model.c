@@ -1,14 +1,14 @@
 /* Attitude, native flavor: rigid-body rotation of one craft, quaternion N->B and body rate (README.md
  * beside this file). The twin of Attitude.py, step for step: DOP853 (dop853.c) on rigid_body.c. */
-#include "numerics.h"
+#include "numerics/numerics.h"
 
 #include <string.h>
 
-#include "dop853.h"
-#include "model.h"
-#include "pyformat.h"
-#include "rigid_body.h"
-#include "rotations.h"
+#include "numerics/dop853.h"
+#include "runtime/model.h"
+#include "io/pyformat.h"
+#include "physics/rigid_body.h"
+#include "numerics/rotations.h"
 #include "variables.h"
 
 /* allowed drift of |q| within one step before renormalization: more means the tolerance is too loose */

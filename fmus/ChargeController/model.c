@@ -1,13 +1,13 @@
 /* ChargeController, native flavor: potential commands for a formation, three control laws (README.md
  * beside this file). The twin of ChargeController.py; the laws are periodic_orbits.c (law 2, seed 004)
  * and the tether feedback (law 3) of charge_control.py. */
-#include "numerics.h"
+#include "numerics/numerics.h"
 
 #include <string.h>
 
-#include "model.h"
-#include "periodic_orbits.h"
-#include "pyformat.h"
+#include "runtime/model.h"
+#include "physics/periodic_orbits.h"
+#include "io/pyformat.h"
 #include "variables.h"
 
 #define MAX_CRAFT 8

@@ -1,14 +1,14 @@
 /* EGliderController, native flavor: the seed 002 §3.1 E-Glider 2D charge controller (README.md beside this
  * file). The twin of EGliderController.py; the law is eglider.c (control/eglider.py). The state is the
  * integral of the X error, clipped to +-integral_limit (anti-windup). */
-#include "numerics.h"
+#include "numerics/numerics.h"
 
 #include <string.h>
 
-#include "eglider.h"
-#include "model.h"
-#include "pyformat.h"
-#include "rotations.h"
+#include "control/eglider.h"
+#include "runtime/model.h"
+#include "io/pyformat.h"
+#include "numerics/rotations.h"
 #include "variables.h"
 
 typedef struct {

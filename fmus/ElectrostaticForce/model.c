@@ -1,19 +1,19 @@
 /* ElectrostaticForce, native flavor: forces, torques and charges of 2 to 8 charged bodies (README.md beside
  * this file). The twin of ElectrostaticForce.py: point charges (interaction.c), the Multi-Sphere Method
  * (msm.c) or Appropriate Fidelity Measures (afm.c), the body models read by body_models.c. */
-#include "numerics.h"
+#include "numerics/numerics.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-#include "afm.h"
-#include "body_models.h"
-#include "electrostatics.h"
-#include "interaction.h"
-#include "model.h"
-#include "msm.h"
-#include "pyformat.h"
-#include "rotations.h"
+#include "physics/afm.h"
+#include "physics/body_models.h"
+#include "physics/electrostatics.h"
+#include "physics/interaction.h"
+#include "runtime/model.h"
+#include "physics/msm.h"
+#include "io/pyformat.h"
+#include "numerics/rotations.h"
 #include "variables.h"
 
 #define MAX_BODIES 8

@@ -1,18 +1,18 @@
 /* FieldForce, native flavor: force and torque on one extended charged body in an external field (README.md
  * beside this file). The twin of FieldForce.py: field_force.c, the body's MSM charges (body_models.c,
  * linalg.c) or the E-Glider electrodes, the field model of field_grid.c for method 2. */
-#include "numerics.h"
+#include "numerics/numerics.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-#include "airless_body.h"
-#include "body_models.h"
-#include "field_force.h"
-#include "linalg.h"
-#include "model.h"
-#include "pyformat.h"
-#include "rotations.h"
+#include "physics/airless_body.h"
+#include "physics/body_models.h"
+#include "physics/field_force.h"
+#include "numerics/linalg.h"
+#include "runtime/model.h"
+#include "io/pyformat.h"
+#include "numerics/rotations.h"
 #include "variables.h"
 
 typedef struct {

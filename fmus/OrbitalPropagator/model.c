@@ -2,17 +2,17 @@
  * (README.md beside this file). The twin of OrbitalPropagator.py, step for step: exact CW (cw.c), the
  * nonlinear relative motion of relative_motion.c integrated by DOP853 (dop853.c), inertial Encke motion
  * with SRP, motion near a small body (model 5, the body's point mass or its spherical harmonics). */
-#include "numerics.h"
+#include "numerics/numerics.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-#include "body_gravity.h"
-#include "cw.h"
-#include "dop853.h"
-#include "model.h"
-#include "pyformat.h"
-#include "relative_motion.h"
+#include "runtime/body_gravity_parameters.h"
+#include "physics/cw.h"
+#include "numerics/dop853.h"
+#include "runtime/model.h"
+#include "io/pyformat.h"
+#include "physics/relative_motion.h"
 #include "variables.h"
 
 #define AU 149597870700.0

@@ -1,12 +1,12 @@
 /* PlasmaCharging, native flavor: the potential of one craft in a plasma with a charge-control beam
  * (README.md beside this file). The twin of PlasmaCharging.py; the physics is charging.c and plasma.c. */
-#include "numerics.h"
+#include "numerics/numerics.h"
 
 #include <string.h>
 
-#include "charging.h"
-#include "model.h"
-#include "pyformat.h"
+#include "physics/charging.h"
+#include "runtime/model.h"
+#include "io/pyformat.h"
 #include "variables.h"
 
 typedef struct {

@@ -1,13 +1,13 @@
 /* PlasmaEnvironment, native flavor: the ambient plasma versus time (README.md beside this file).
  * The twin of PlasmaEnvironment.py; the physics is plasma.c (physics/plasma.py, environment_model.py). */
-#include "numerics.h"
+#include "numerics/numerics.h"
 
 #include <stdio.h>
 #include <string.h>
 
-#include "model.h"
-#include "plasma.h"
-#include "pyformat.h"
+#include "runtime/model.h"
+#include "physics/plasma.h"
+#include "io/pyformat.h"
 #include "variables.h"
 
 typedef struct {

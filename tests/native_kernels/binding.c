@@ -5,35 +5,35 @@
  * python/coulombfmu/physics/ on random inputs. Nothing here computes physics itself: every line builds a
  * kernel's input or copies its output.
  */
-#include "numerics.h"
+#include "numerics/numerics.h"
 
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "afm.h"
-#include "airless_body.h"
-#include "body_gravity.h"
-#include "body_models.h"
-#include "charging.h"
-#include "cw.h"
-#include "dop853.h"
-#include "eglider.h"
-#include "field_force.h"
-#include "field_grid.h"
-#include "interaction.h"
-#include "json.h"
-#include "kepler.h"
-#include "model.h"
-#include "msm.h"
-#include "periodic_orbits.h"
-#include "plasma.h"
-#include "pyformat.h"
-#include "radau.h"
-#include "relative_motion.h"
-#include "rigid_body.h"
-#include "rotations.h"
-#include "spherical_harmonics.h"
+#include "physics/afm.h"
+#include "physics/airless_body.h"
+#include "physics/body_gravity.h"
+#include "physics/body_models.h"
+#include "physics/charging.h"
+#include "physics/cw.h"
+#include "numerics/dop853.h"
+#include "control/eglider.h"
+#include "physics/field_force.h"
+#include "physics/field_grid.h"
+#include "physics/interaction.h"
+#include "io/json.h"
+#include "physics/kepler.h"
+#include "runtime/model.h"
+#include "physics/msm.h"
+#include "physics/periodic_orbits.h"
+#include "physics/plasma.h"
+#include "io/pyformat.h"
+#include "numerics/radau.h"
+#include "physics/relative_motion.h"
+#include "physics/rigid_body.h"
+#include "numerics/rotations.h"
+#include "physics/spherical_harmonics.h"
 
 #define API __attribute__((visibility("default")))
 #define MAX_N 8

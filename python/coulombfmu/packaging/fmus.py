@@ -225,27 +225,35 @@ def _check_value_references(pythonfmu_xml: bytes, ours: bytes, name: str) -> Non
         raise RuntimeError(f"{name}: value references differ between pythonfmu and the variable table")
 
 
-def build_all(root: Path | None = None, force: bool = False, only: list[str] | None = None, log=print) -> list[Path]:
+def build_all(root: Path | None = None, force: bool = False, only: list[str] | None = None, log=print,
+              platforms: list[str] | None = None, out_dir: Path | None = None) -> list[Path]:
     """Both flavors of every FMU: ``build/fmus-python/<Name>.fmu`` (pythonfmu) and ``build/fmus/<Name>.fmu``
     (native, from ``fmus/<Name>/model.c``; the pythonfmu flavor where an FMU has no native model or the
-    machine has no C compiler, said in one line). Returns the ``build/fmus`` paths."""
+    machine has no C compiler, said in one line). ``platforms`` (folder names, see packaging.platforms):
+    the platforms to build native binaries for, with the cross compilers; None builds the host's alone,
+    with the system compiler. ``out_dir`` replaces build/fmus/ for the native flavor. Returns the native flavor's paths."""
     from . import native
 
     root = root or project_root()
-    out_dir, python_dir = root / "build" / "fmus", root / "build" / "fmus-python"
+    out_dir = out_dir or root / "build" / "fmus"
+    python_dir = root / "build" / "fmus-python"
     built = []
-    try:
-        native.compiler()
-        no_compiler = None
-    except native.CompilerMissing as exc:
-        no_compiler = str(exc)
-        log(f"  {no_compiler}: build/fmus/ gets the pythonfmu flavor (set COULOMBFMU_CC to use another compiler)")
+    no_compiler = None
+    if platforms is None:
+        try:
+            native.compiler()
+        except native.CompilerMissing as exc:
+            no_compiler = str(exc)
+            log(f"  {no_compiler}: build/fmus/ gets the pythonfmu flavor (set COULOMBFMU_CC to use another compiler)")
+    plan = native.build_plan(platforms) if no_compiler is None else None
+    runtime = native.RuntimeObjects(root, root / "build" / ".native") if plan else None
     for src in discover(root):
         if only and src.name not in only:
             continue
         python_fmu = build_fmu(src, python_dir, force=force, log=lambda m: log(m + " (pythonfmu)"))
-        if no_compiler is None and native.has_native_model(src.path.parent):
-            built.append(native.build_native_fmu(root, src.path.parent, load_slave_class(src), out_dir, force, log))
+        if plan and native.has_native_model(src.path.parent):
+            built.append(native.build_native_fmu(root, src.path.parent, load_slave_class(src), out_dir, force, log,
+                                                 plan=plan, runtime=runtime))
         else:
             built.append(_copy_flavor(python_fmu, out_dir, log))
     return built

@@ -12,10 +12,11 @@ FMU's interface (the pythonfmu flavor is built from the same table):
   integrator is its Python twin's.
 
 An archive holds ``modelDescription.xml`` (the table's, plus ``<SourceFiles>`` and the capabilities the
-glue implements: FMU state get/set/serialize), ``binaries/linux64/<Name>.so`` (``cc -O2 -std=c99 -Wall
--Wextra``, no fast-math, internal symbols hidden), ``sources/`` (every source file, flat, so that any
-importer can compile it: ``fmpy.build.build_platform_binary`` does), ``resources/`` (the library data the
-model reads, with an ``index.txt`` of names per kind) and ``documentation/README.md``.
+glue implements: FMU state get/set/serialize), a binary per platform of the build plan (the host's with
+the system compiler, or the cross targets of :mod:`.platforms` for ``--platforms``), ``sources/`` (the
+model's files at the top, the runtime files of its include closure in their layer folders: exactly the
+code this model needs, which any importer compiles with ``-Isources``), ``resources/`` (the library data
+the model reads, with an ``index.txt`` of names per kind) and ``documentation/README.md``.
 
 The build is incremental as the pythonfmu flavor's (a fingerprint of every input and the compiler).
 ``COULOMBFMU_CC`` and ``COULOMBFMU_CFLAGS`` (appended) choose another compiler or add flags: the tests
@@ -27,7 +28,9 @@ from __future__ import annotations
 import hashlib
 import math
 import os
+import posixpath
 import re
+import sys
 import shutil
 import subprocess
 import tempfile
@@ -39,13 +42,13 @@ from lxml import etree
 from .. import __version__, library
 from ..fmi.variables import Variable
 from ..physics import integrators
+from . import platforms
 from .model_description import model_description_xml
 
 #: bumped when the native recipe changes, to invalidate old fingerprints
 NATIVE_RECIPE = "1"
 #: the flags every build uses; a user's build has no -Werror, so a newer compiler's warning never stops it
-BASE_CFLAGS = ["-O2", "-std=c99", "-Wall", "-Wextra", "-fPIC", "-fvisibility=hidden"]
-PLATFORM = "linux64"
+BASE_CFLAGS = ["-O2", "-std=c99", "-Wall", "-Wextra", "-fvisibility=hidden"]
 
 
 class CompilerMissing(RuntimeError):
@@ -124,7 +127,7 @@ def variables_sources(model_name: str, guid: str, variables: list[Variable], dir
     h += [f"    VR_{i} = {vr},    /* {v.name} ({v.causality}, {v.type}) */".replace("*/ ", "*/") for vr, (i, v) in
           enumerate(zip(ids, variables))]
     h += ["};", "", "#endif", ""]
-    c = [banner, '#include "model.h"', '#include "variables.h"', ""]
+    c = [banner, '#include "runtime/model.h"', '#include "variables.h"', ""]
     for vr, v in enumerate(variables):
         if v.type == "Integer" and v.choices:
             c.append(f"static const int choices_{vr}[] = {{{', '.join(str(k) for k in v.choices)}}};")
@@ -198,44 +201,218 @@ def dop853_tableau_header() -> str:
     return "\n".join(lines)
 
 
-# -- staging and compiling ---------------------------------------------------------------------------
+# -- the runtime tree, the include closure and staging ----------------------------------------------------
+
+#: fmus/native/ in layers, bottom first: a file includes only its own layer's and lower layers' headers
+#: (fmi2/ are the standard's headers; tests/test_architecture.py checks the order)
+LAYERS = ("fmi2", "io", "numerics", "physics", "control", "runtime")
+#: the model interface is implemented by the glue of the standard the FMU is built for
+INTERFACE_IMPLEMENTATION = {"runtime/model.h": ("runtime/fmi2_glue.c",)}
+#: where the generated headers go in the tree
+GENERATED_DIR = "numerics"
+#: the files of a model's own (fmus/<Name>/) and the generated per-model ones, at the top of sources/
+MODEL_FILES = ("model.c",)
+PER_MODEL_GENERATED = ("variables.h", "variables.c")
+
+_INCLUDE = re.compile(rb'^\s*#\s*include\s+"([^"]+)"', re.M)
+
+
+def runtime_files(root: Path) -> dict[str, bytes]:
+    """The runtime tree as sources/ holds it (relative posix path -> bytes): fmus/native/<layer>/*.c, *.h
+    and the generated headers."""
+    d = runtime_dir(root)
+    files = {f.relative_to(d).as_posix(): f.read_bytes() for layer in LAYERS
+             for f in sorted((d / layer).glob("*.[ch]"))}
+    for name, text in generated_headers().items():
+        files[f"{GENERATED_DIR}/{name}"] = text.encode()
+    return files
+
 
 def runtime_sources(root: Path) -> list[Path]:
-    """The runtime's C sources and headers (fmus/native/*.c, *.h and the FMI 2.0 headers)."""
+    """The runtime's files on disk (fingerprints and tests)."""
     d = runtime_dir(root)
-    return sorted([*d.glob("*.c"), *d.glob("*.h"), *(d / "fmi2").glob("*.h")])
+    return [d / rel for rel in runtime_files(root) if (d / rel).is_file()]
 
 
-def model_sources(folder: Path) -> list[Path]:
-    return sorted([*folder.glob("*.c"), *folder.glob("*.h")])
+def resolve_include(name: str, including: str, files) -> str | None:
+    """``#include "name"`` in file ``including``: beside it first, then from the top of the tree (-I sources)."""
+    parent = posixpath.dirname(including)
+    beside = posixpath.normpath(posixpath.join(parent, name)) if parent else name
+    for candidate in (beside, name):
+        if candidate in files:
+            return candidate
+    return None
+
+
+def include_closure(files: dict[str, bytes], entries: dict[str, bytes]) -> list[str]:
+    """The runtime files the entries (a model's model.c and variables.c) need: every header they include,
+    transitively, each header's .c twin (physics/msm.h -> physics/msm.c) and the glue behind runtime/model.h.
+    A missing quoted include is an error naming the file (the build would fail later, less clearly)."""
+    everything = {**files, **entries}
+    todo, seen = list(entries), set(entries)
+    while todo:
+        rel = todo.pop()
+        for m in _INCLUDE.finditer(everything[rel]):
+            name = m.group(1).decode()
+            hit = resolve_include(name, rel, everything)
+            if hit is None:
+                raise ValueError(f"{rel} includes \"{name}\", which is neither in the runtime nor generated")
+            extra = [hit]
+            if hit.endswith(".h"):
+                twin = hit[:-2] + ".c"
+                extra += [twin] if twin in files else []
+                extra += list(INTERFACE_IMPLEMENTATION.get(hit, ()))
+            for f in extra:
+                if f not in seen:
+                    seen.add(f)
+                    todo.append(f)
+    return sorted(seen - set(entries))
 
 
 def has_native_model(folder: Path) -> bool:
     return (folder / "model.c").is_file()
 
 
-def stage_sources(root: Path, folder: Path, model_name: str, guid: str, slave_cls, dest: Path) -> list[str]:
-    """Copy runtime and model sources and write the generated ones into dest (flat); returns the .c names."""
-    dest.mkdir(parents=True, exist_ok=True)
-    for f in [*runtime_sources(root), *model_sources(folder)]:
-        if (dest / f.name).exists():
-            raise ValueError(f"{folder.name}: source {f.name} exists in the runtime and the model")
-        shutil.copyfile(f, dest / f.name)
+def model_entries(folder: Path, model_name: str, guid: str, slave_cls) -> dict[str, bytes]:
+    """model.c (and any other file of the model's folder) and its generated variables.h / variables.c."""
+    entries = {f.name: f.read_bytes() for f in sorted([*folder.glob("*.c"), *folder.glob("*.h")])}
     h, c = variables_sources(model_name, guid, slave_cls.variables, slave_cls.direct_feedthrough,
                              f"fmus/{folder.name}/{folder.name}.py")
-    (dest / "variables.h").write_text(h)
-    (dest / "variables.c").write_text(c)
-    for name, text in generated_headers().items():
-        (dest / name).write_text(text)
-    return sorted(p.name for p in dest.glob("*.c"))
+    entries["variables.h"], entries["variables.c"] = h.encode(), c.encode()
+    return entries
 
 
-def compile_shared(sources: list[Path], out: Path, include: Path, cflags: list[str] | None = None) -> None:
-    cmd = [*compiler(), *BASE_CFLAGS, *(cflags if cflags is not None else extra_cflags()), "-shared",
-           f"-I{include}", "-o", str(out), *map(str, sources), "-lm"]
-    res = subprocess.run(cmd, capture_output=True, text=True)
+def stage_sources(root: Path, folder: Path, model_name: str, guid: str, slave_cls, dest: Path) -> list[str]:
+    """Write an FMU's sources/ into dest: the model's files at the top, the runtime files of its include
+    closure in their layer folders. Returns the .c files (relative paths, as <SourceFiles> lists them)."""
+    files = runtime_files(root)
+    entries = model_entries(folder, model_name, guid, slave_cls)
+    clash = sorted(set(entries) & set(files))
+    if clash:
+        raise ValueError(f"{folder.name}: source {clash[0]} exists in the runtime and the model")
+    closure = include_closure(files, entries)
+    for rel, data in [*entries.items(), *((r, files[r]) for r in closure)]:
+        out = dest / rel
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_bytes(data)
+    return sorted(r for r in [*entries, *closure] if r.endswith(".c"))
+
+
+# -- compiling ----------------------------------------------------------------------------------------------
+
+def host_target() -> platforms.Target:
+    """The system C compiler for this machine's own platform (``coulombfmu build`` without --platforms)."""
+    os_name = "windows" if sys.platform == "win32" else ("darwin" if sys.platform == "darwin" else "linux")
+    return platforms.Target("host", tuple(compiler()), os_name, (), (), ("-lm",) if os_name == "linux" else (),
+                            f"{' '.join(compiler())} (system compiler)")
+
+
+def target_cflags(target: platforms.Target) -> list[str]:
+    pic = [] if target.os == "windows" else ["-fPIC"]
+    return [*BASE_CFLAGS, *pic, *target.cflags, *extra_cflags()]
+
+
+def _run(cmd: list[str], cwd: Path, what: str) -> None:
+    res = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
     if res.returncode != 0:
-        raise RuntimeError(f"compiling {out.name} failed:\n{' '.join(cmd)}\n{res.stderr[-6000:]}")
+        raise RuntimeError(f"{what} failed:\n{' '.join(cmd)}\n{res.stderr[-6000:]}")
+
+
+def compile_objects(target: platforms.Target, tree: Path, sources: list[str], obj_dir: Path) -> dict[str, Path]:
+    """Compile sources (relative to tree, compiled from there so no path of this machine enters an
+    object) into obj_dir; objects already there are kept. Runs up to one compiler per core."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    def one(rel: str) -> tuple[str, Path]:
+        obj = obj_dir / (rel[:-2].replace("/", "__") + ".o")
+        if not obj.exists():
+            obj.parent.mkdir(parents=True, exist_ok=True)
+            part = obj.with_suffix(f".{os.getpid()}.part")
+            _run([*target.cc, *target_cflags(target), "-I.", "-c", rel, "-o", str(part)], tree,
+                 f"compiling {rel} for {target.key}")
+            part.replace(obj)
+        return rel, obj
+
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:
+        return dict(pool.map(one, sources))
+
+
+def link_shared(target: platforms.Target, objects: list[Path], out: Path, model_name: str) -> None:
+    _run([*target.cc, *target_cflags(target), "-shared", *target.link_flags(model_name), "-o", str(out),
+          *map(str, objects), *target.libs], out.parent, f"linking {out.name} for {target.key}")
+
+
+class RuntimeObjects:
+    """The runtime compiled once per target and build (not once per FMU): a staged copy of the tree under
+    build/.native/tree-<hash>/ and its objects under build/.native/<target>-<hash>/."""
+
+    def __init__(self, root: Path, work: Path):
+        self.files = runtime_files(root)
+        h = hashlib.sha256(f"native recipe {NATIVE_RECIPE}\n".encode())
+        for rel, data in sorted(self.files.items()):
+            h.update(rel.encode() + b"\0" + data)
+        self.digest = h.hexdigest()[:16]
+        self.work = work
+        self.tree = work / f"tree-{self.digest}"
+        if not self.tree.is_dir():
+            part = work / f"tree-{self.digest}.{os.getpid()}.part"
+            shutil.rmtree(part, ignore_errors=True)
+            for rel, data in self.files.items():
+                (part / rel).parent.mkdir(parents=True, exist_ok=True)
+                (part / rel).write_bytes(data)
+            part.replace(self.tree)
+        self._identities: dict[str, str] = {}
+
+    def identity(self, target: platforms.Target) -> str:
+        if target.key not in self._identities:
+            self._identities[target.key] = f"{' '.join(target.cc)} {platforms.compiler_identity(target)} " \
+                                           f"{' '.join(target_cflags(target))}"
+        return self._identities[target.key]
+
+    def objects(self, target: platforms.Target, sources: list[str]) -> dict[str, Path]:
+        key = hashlib.sha256(f"{self.digest} {self.identity(target)}".encode()).hexdigest()[:16]
+        return compile_objects(target, self.tree, sources, self.work / f"{target.key}-{key}")
+
+    def all_sources(self) -> list[str]:
+        return sorted(r for r in self.files if r.endswith(".c"))
+
+
+#: what to build: platform folder -> the targets it is made of (one, or darwin64's two slices)
+BuildPlan = dict[str, tuple[platforms.Target, ...]]
+
+
+def build_plan(platform_names: list[str] | None) -> BuildPlan:
+    """None: the host platform with the system compiler; else each platform's cross targets
+    (ToolchainMissing naming the package where a compiler is not installed)."""
+    if platform_names is None:
+        return {platforms.host_platform(): (host_target(),)}
+    return {plat: tuple(platforms.target_for(k) for k in platforms.PLATFORM_TARGETS[plat])
+            for plat in platform_names}
+
+
+def compile_fmu_binaries(rt: RuntimeObjects, plan: BuildPlan, src_dir: Path, sources: list[str],
+                         model_name: str, out_dir: Path) -> dict[str, Path]:
+    """Each platform's binary of one FMU: the model's files compiled here, the runtime's objects from rt,
+    each target linked once (aarch64-darwin is darwin64's arm64 slice, the same bytes)."""
+    own = [s for s in sources if s in rt.files and rt.files[s] == (src_dir / s).read_bytes()]
+    model = [s for s in sources if s not in own]
+    thin: dict[str, Path] = {}
+    for target in {t.key: t for ts in plan.values() for t in ts}.values():
+        objs = rt.objects(target, own)
+        mine = compile_objects(target, src_dir, model, out_dir / "objects" / target.key)
+        suffix = {"linux": ".so", "windows": ".dll", "darwin": ".dylib"}[target.os]
+        thin[target.key] = out_dir / target.key / f"{model_name}{suffix}"
+        thin[target.key].parent.mkdir(parents=True, exist_ok=True)
+        link_shared(target, [*(mine[s] for s in model), *(objs[s] for s in own)], thin[target.key], model_name)
+    built = {}
+    for plat, targets in plan.items():
+        if len(targets) == 1:
+            built[plat] = thin[targets[0].key]
+        else:
+            built[plat] = out_dir / plat / f"{model_name}{platforms.SUFFIX[plat]}"
+            built[plat].parent.mkdir(parents=True, exist_ok=True)
+            platforms.write_fat_macho({t.key: thin[t.key].read_bytes() for t in targets}, built[plat])
+    return built
 
 
 # -- the archive -----------------------------------------------------------------------------------------
@@ -274,16 +451,15 @@ def index_text(kind: str) -> str:
     return "".join(f"{n}\n" for n in library.names(kind, suffix))
 
 
-def native_fingerprint(root: Path, folder: Path, slave_cls, cc: list[str]) -> str:
+def native_fingerprint(root: Path, folder: Path, slave_cls, rt: RuntimeObjects, plan: BuildPlan) -> str:
     h = hashlib.sha256()
-    h.update(f"native recipe {NATIVE_RECIPE} {__version__} {' '.join(cc)} {compiler_version(cc)} "
-             f"{' '.join(BASE_CFLAGS + extra_cflags())}\n".encode())
-    for f in [*runtime_sources(root), *model_sources(folder), folder / f"{folder.name}.py", folder / "README.md"]:
+    h.update(f"native recipe {NATIVE_RECIPE} {__version__} runtime {rt.digest}\n".encode())
+    for plat, targets in sorted(plan.items()):
+        h.update(f"{plat}: {' | '.join(rt.identity(t) for t in targets)}\n".encode())
+    for f in [*sorted([*folder.glob("*.c"), *folder.glob("*.h")]), folder / f"{folder.name}.py", folder / "README.md"]:
         if f.is_file():
             h.update(str(f.relative_to(root)).encode())
             h.update(f.read_bytes())
-    for text in generated_headers().values():
-        h.update(text.encode())
     h.update(repr([(v.name, v.type, v.causality, v.start, v.min, v.max, v.exclusive, v.unit, v.description,
                     tuple(v.choices.items())) for v in slave_cls.variables]).encode())
     for name, f in data_resources(getattr(slave_cls, "native_resources", ())):
@@ -292,14 +468,17 @@ def native_fingerprint(root: Path, folder: Path, slave_cls, cc: list[str]) -> st
     return h.hexdigest()
 
 
-def build_native_fmu(root: Path, folder: Path, slave_cls, dest_dir: Path, force: bool = False, log=print) -> Path:
-    """Build fmus/<Name> natively into dest_dir/<Name>.fmu (CompilerMissing if there is no compiler)."""
+def build_native_fmu(root: Path, folder: Path, slave_cls, dest_dir: Path, force: bool = False, log=print,
+                     plan: BuildPlan | None = None, runtime: RuntimeObjects | None = None) -> Path:
+    """Build fmus/<Name> natively into dest_dir/<Name>.fmu with a binary for each platform of plan (default:
+    the host's, with the system compiler; CompilerMissing / ToolchainMissing where a compiler is absent)."""
     name = folder.name
-    cc = compiler()
+    plan = plan if plan is not None else build_plan(None)
+    rt = runtime or RuntimeObjects(root, root / "build" / ".native")
     dest_dir.mkdir(parents=True, exist_ok=True)
     fmu_path = dest_dir / f"{name}.fmu"
     stamp = dest_dir / f".{name}.fingerprint"
-    fp = native_fingerprint(root, folder, slave_cls, cc)
+    fp = native_fingerprint(root, folder, slave_cls, rt, plan)
     if not force and fmu_path.exists() and stamp.exists() and stamp.read_text() == fp:
         log(f"  {name}: up to date")
         return fmu_path
@@ -311,14 +490,14 @@ def build_native_fmu(root: Path, folder: Path, slave_cls, dest_dir: Path, force:
         xml0 = native_model_description(slave_cls, model_name, [])
         sources = stage_sources(root, folder, model_name, model_guid(xml0), slave_cls, src_dir)
         xml = native_model_description(slave_cls, model_name, sources)
-        so = stage / f"{model_name}.so"
-        compile_shared([src_dir / s for s in sources], so, src_dir)
+        binaries = compile_fmu_binaries(rt, plan, src_dir, sources, model_name, stage / "out")
         part = fmu_path.with_suffix(".fmu.part")
         with zipfile.ZipFile(part, "w", zipfile.ZIP_DEFLATED) as z:
             z.writestr("modelDescription.xml", xml)
-            z.write(so, f"binaries/{PLATFORM}/{model_name}.so")
-            for f in sorted(src_dir.iterdir()):
-                z.write(f, f"sources/{f.name}")
+            for plat, binary in sorted(binaries.items()):
+                z.write(binary, f"binaries/{plat}/{model_name}{binary.suffix}")
+            for f in sorted(p for p in src_dir.rglob("*") if p.is_file()):
+                z.write(f, f"sources/{f.relative_to(src_dir).as_posix()}")
             for kind in kinds:
                 z.writestr(f"resources/{kind}/index.txt", index_text(kind))
             for arcname, f in data_resources(kinds):
@@ -328,5 +507,5 @@ def build_native_fmu(root: Path, folder: Path, slave_cls, dest_dir: Path, force:
                 z.writestr("documentation/README.md", readme.read_bytes())
         part.replace(fmu_path)
     stamp.write_text(fp)
-    log(f"  {name}: built {fmu_path} (native)")
+    log(f"  {name}: built {fmu_path} (native: {', '.join(sorted(binaries))})")
     return fmu_path

@@ -18,7 +18,7 @@ keep full relative precision at short steps.
 
 Everything is on plain floats in a fixed order (``math``, not numpy: no BLAS kernel and no SIMD
 dispatch decides a bit), so that the result is the same on every CPU and the native twin
-(``fmus/native/cw.c``) gives the same bits.
+(``fmus/native/physics/cw.c``) gives the same bits.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Plain-float 3-vector helpers, each written in one fixed order of operations.
 
-The native twins (``fmus/native/numerics.h``) evaluate the same expressions in the same order, so a
+The native twins (``fmus/native/numerics/numerics.h``) evaluate the same expressions in the same order, so a
 kernel gives the Python twin's bits. ``math.dist`` and ``math.hypot`` are not used where that matters:
 CPython computes them with a scaled, compensated algorithm that C's ``sqrt(x*x + y*y + z*z)`` does not
 reproduce bit for bit.

@@ -10,7 +10,7 @@ chose before that shortening.
 
 It works on lists of Python floats and sums in a fixed order written out below (no numpy, whose BLAS
 kernel and SIMD loops round differently on different CPUs): the steps it takes and the bits it gives
-are the same everywhere, and the native twin (``fmus/native/dop853.c``, whose tableau
+are the same everywhere, and the native twin (``fmus/native/numerics/dop853.c``, whose tableau
 ``coulombfmu build`` writes from this module's) takes the same steps and gives the same bits.
 """
 
@@ -176,7 +176,7 @@ class Radau5Scalar:
     Three-stage Radau IIA (order 5, L-stable) with simplified Newton iterations on the 3x3 collocation
     system, the Jacobian f'(y) by a forward difference at each step's start, Hairer's error estimate and
     step control (the rules of scipy's ``Radau``, whose ``solve_ivp(method="Radau")`` the tests compare
-    with), and the step size carried from one call to the next. The twin of ``fmus/native/radau.c``, the
+    with), and the step size carried from one call to the next. The twin of ``fmus/native/numerics/radau.c``, the
     same operations in the same order, so that the charging loop (:mod:`charging`) is one method in both
     flavors.
     """

@@ -10,7 +10,7 @@ e -> 1, where the Eq. A2.5 series starter is poor:
   bracketing root finder (Brent, :func:`roots.brent_root`, on ``[M - e, M + e]``,
   which always contains the root because ``|E - M| = e |sin E| <= e``) finishes the job.
 
-The native twin is ``fmus/native/kepler.c`` (the same operations in the same order).
+The native twin is ``fmus/native/physics/kepler.c`` (the same operations in the same order).
 
 The true anomaly is computed with the half-angle form
 ``nu = 2 atan2(sqrt(1+e) sin(E/2), sqrt(1-e) cos(E/2))`` instead of the

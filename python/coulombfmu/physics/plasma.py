@@ -212,7 +212,7 @@ def _file_float(value) -> float | None:
 
 def environment_from_dict(data: dict, source: str = "") -> Environment:
     """The environment of a parsed file, refusing what it cannot be (the messages of the native twin,
-    fmus/native/plasma.c, word for word)."""
+    fmus/native/physics/plasma.c, word for word)."""
     shape = "expected 'electrons' and 'ions' lists of {'density': ..., 'temperature_eV': ...}"
     if not isinstance(data, dict):
         raise ValueError(f"environment {source}: expected an object with 'electrons' and 'ions' lists, not "

@@ -1,4 +1,4 @@
-"""Brent's bracketing root finder, on plain floats (the twin of ``fmus/native/roots.c``).
+"""Brent's bracketing root finder, on plain floats (the twin of ``fmus/native/numerics/roots.c``).
 
 The FMUs' root finding (Kepler's equation where the Newton-type iteration has not converged, seed 004
 Eq. 29 for full-state periodic orbits) uses this rather than ``scipy.optimize.brentq`` so that the

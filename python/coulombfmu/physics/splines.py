@@ -1,4 +1,4 @@
-"""The interpolating bicubic spline of gridded data, on plain floats (the twin of ``fmus/native/splines.c``).
+"""The interpolating bicubic spline of gridded data, on plain floats (the twin of ``fmus/native/numerics/splines.c``).
 
 The spline is the tensor product of 1-D cubic splines with not-a-knot end conditions: on each axis the
 interior knots are the data points but the second and the second to last, which is the interpolating

@@ -1,0 +1,149 @@
+/* dop853.c: see dop853.h. Each function mirrors its namesake in physics/integrators.py. */
+#include "numerics/numerics.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "numerics/dop853.h"
+#include "numerics/dop853_tableau.h"
+#include "io/pyformat.h"
+
+#define SAFETY 0.9
+#define MIN_FACTOR 0.2
+#define MAX_FACTOR 10.0
+#define EXPONENT (-1.0 / 8.0)
+
+void dop853_init(Dop853 *I, int n, double rtol, const double *atol) {
+    memset(I, 0, sizeof *I);
+    I->n = n;
+    I->rtol = rtol;
+    for (int i = 0; i < n; i++) I->atol[i] = atol[i];
+    I->max_step = INFINITY;
+}
+
+static double scaled_norm(int n, const double *v, const double *scale) {
+    double acc = 0.0;
+    for (int i = 0; i < n; i++) {
+        double q = v[i] / scale[i];
+        acc += q * q;
+    }
+    return sqrt(acc);
+}
+
+/* Hairer's starting step (Solving ODEs I, §II.4) */
+static double initial_step(Dop853 *I, OdeRhs f, void *ctx, double t0, const double *y0, const double *f0, double span) {
+    int n = I->n;
+    double scale[DOP853_MAX_N], y1[DOP853_MAX_N], f1[DOP853_MAX_N], df[DOP853_MAX_N];
+    for (int i = 0; i < n; i++) scale[i] = I->atol[i] + fabs(y0[i]) * I->rtol;
+    double d0 = scaled_norm(n, y0, scale), d1 = scaled_norm(n, f0, scale);
+    double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
+    h0 = fmin(h0, span);
+    for (int i = 0; i < n; i++) y1[i] = y0[i] + h0 * f0[i];
+    f(t0 + h0, y1, f1, ctx);
+    I->evaluations++;
+    for (int i = 0; i < n; i++) df[i] = f1[i] - f0[i];
+    double d2 = scaled_norm(n, df, scale) / h0;
+    double h1 = (d1 <= 1e-15 && d2 <= 1e-15) ? fmax(1e-6, h0 * 1e-3) : pow(0.01 / fmax(d1, d2), 1.0 / 8.0);
+    return fmin(fmin(100 * h0, h1), span);
+}
+
+/* y + h sum_pairs a K[j] (the pairs of one tableau row, zeros left out) */
+static void combine(int n, const double *y, double h, double K[][DOP853_MAX_N], int count, const int *j,
+                    const double *a, double *out) {
+    double acc[DOP853_MAX_N] = {0.0};
+    for (int p = 0; p < count; p++) {
+        const double *k = K[j[p]];
+        for (int i = 0; i < n; i++) acc[i] += a[p] * k[i];
+    }
+    for (int i = 0; i < n; i++) out[i] = y[i] + h * acc[i];
+}
+
+/* the 12 stages of one step of size h: y(t + h), y'(t + h) and the squared scaled error norms */
+static void try_step(Dop853 *I, OdeRhs f, void *ctx, double t, const double *y, const double *fy, double h,
+                     double *y_new, double *f_new, double *e5, double *e3) {
+    int n = I->n;
+    double K[DOP853_N_STAGES + 1][DOP853_MAX_N], ys[DOP853_MAX_N];
+    memcpy(K[0], fy, sizeof(double) * (size_t)n);
+    for (int s = 1; s < DOP853_N_STAGES; s++) {
+        combine(n, y, h, K, DOP853_STAGE_COUNT[s], DOP853_STAGE_J[s], DOP853_STAGE_A[s], ys);
+        f(t + DOP853_NODES[s] * h, ys, K[s], ctx);
+    }
+    combine(n, y, h, K, DOP853_WEIGHT_COUNT, DOP853_WEIGHT_J, DOP853_WEIGHT_B, y_new);
+    f(t + h, y_new, f_new, ctx);
+    memcpy(K[DOP853_N_STAGES], f_new, sizeof(double) * (size_t)n);
+    double s5 = 0.0, s3 = 0.0;
+    for (int i = 0; i < n; i++) {
+        double scale = I->atol[i] + fmax(fabs(y[i]), fabs(y_new[i])) * I->rtol;
+        double a5 = 0.0, a3 = 0.0;
+        for (int p = 0; p < DOP853_ERROR5_COUNT; p++) a5 += DOP853_ERROR5_E[p] * K[DOP853_ERROR5_J[p]][i];
+        for (int p = 0; p < DOP853_ERROR3_COUNT; p++) a3 += DOP853_ERROR3_E[p] * K[DOP853_ERROR3_J[p]][i];
+        a5 /= scale;
+        a3 /= scale;
+        s5 += a5 * a5;
+        s3 += a3 * a3;
+    }
+    *e5 = s5;
+    *e3 = s3;
+}
+
+/* one accepted step from (t, y): the step taken and the one proposed next; -1 on failure */
+static int advance(Dop853 *I, OdeRhs f, void *ctx, double t, double *y, double *fy, double h, double *h_used,
+                   double *h_next, char *why, size_t why_size) {
+    int n = I->n, rejected = 0;
+    double y_new[DOP853_MAX_N], f_new[DOP853_MAX_N];
+    for (;;) {
+        if (h < 10 * fabs(nextafter(t, INFINITY) - t)) {
+            text_set(why, why_size, "the step size fell to %.3g s at t = %.9g s", h, t);
+            return -1;
+        }
+        double e5, e3;
+        try_step(I, f, ctx, t, y, fy, h, y_new, f_new, &e5, &e3);
+        I->evaluations += DOP853_N_STAGES;
+        double norm = (e5 == 0 && e3 == 0) ? 0.0 : h * e5 / sqrt((e5 + 0.01 * e3) * n);
+        if (!isfinite(norm)) {
+            text_set(why, why_size, "non-finite derivative at t = %.9g s", t);
+            return -1;
+        }
+        if (norm < 1.0) {
+            double factor = norm == 0 ? MAX_FACTOR : fmin(MAX_FACTOR, SAFETY * pow(norm, EXPONENT));
+            if (rejected) factor = fmin(1.0, factor);
+            I->steps++;
+            memcpy(y, y_new, sizeof(double) * (size_t)n);
+            memcpy(fy, f_new, sizeof(double) * (size_t)n);
+            *h_used = h;
+            *h_next = h * factor;
+            return 0;
+        }
+        h *= fmax(MIN_FACTOR, SAFETY * pow(norm, EXPONENT));
+        rejected = 1;
+    }
+}
+
+int dop853_integrate(Dop853 *I, OdeRhs f, void *ctx, double t0, double *y_io, double t1, char *why, size_t why_size) {
+    int n = I->n;
+    double y[DOP853_MAX_N], fy[DOP853_MAX_N];
+    memcpy(y, y_io, sizeof(double) * (size_t)n);
+    double t = t0;
+    f(t, y, fy, ctx);
+    I->evaluations++;
+    if (!I->has_h) {
+        I->h = initial_step(I, f, ctx, t, y, fy, t1 - t);
+        I->has_h = 1;
+    }
+    while (t < t1) {
+        double proposed = I->h;
+        double h = fmin(proposed, I->max_step);
+        int last = h >= t1 - t;
+        if (last) h = t1 - t;
+        double h_used, h_next;
+        if (advance(I, f, ctx, t, y, fy, h, &h_used, &h_next, why, why_size) != 0) return -1;
+        int rejected = h_used < h;
+        last = last && !rejected;               /* a rejected last step falls short of t1: go on */
+        t = last ? t1 : t + h_used;
+        h = h_used;
+        /* a step shortened to land on t1 leaves the controller's proposal for the next call */
+        I->h = (last && h < proposed && !rejected) ? fmax(h_next, proposed) : h_next;
+    }
+    memcpy(y_io, y, sizeof(double) * (size_t)n);
+    return 0;
+}

@@ -1,0 +1,833 @@
+/* fmi2_glue.c: the FMI 2.0 Co-Simulation interface of every native FMU, written once.
+ *
+ * A model (fmus/<Name>/model.c) provides model_initialize/evaluate/step/release and its state size
+ * (model.h); its variable table comes generated (variables.c). Everything FMI is here:
+ *
+ * - lifecycle: fmi2Instantiate (checks the GUID and the interface type) .. fmi2FreeInstance, fmi2Reset;
+ * - the call sequence of FMI 2.0 §4.2.4: a call in a state that does not allow it returns fmi2Error
+ *   with a message saying what was called when, and leaves the instance as it was;
+ * - get/set by value reference: every reference is bounds- and type-checked (fmi2Error naming it);
+ *   a fixed parameter after fmi2ExitInitializationMode, an output, anything after fmi2Terminate is
+ *   refused with fmi2Error;
+ * - parameters are range-checked at fmi2ExitInitializationMode with the Python twin's messages
+ *   (`<Model> '<instance>': mass = -1.0 kg is invalid: valid range is (0, inf)`): fmi2Error, and the
+ *   instance can still be reset or freed;
+ * - fmi2DoStep: non-finite inputs and failed steps return fmi2Discard with the state and outputs
+ *   kept at their last valid values (the instance goes on once its inputs are valid);
+ * - direct feedthrough: outputs recomputed from the inputs at the next get after a set;
+ * - initialization mode: a get computes provisional outputs from the values set so far (libcosim
+ *   iterates initial values that way); problems are reported at fmi2ExitInitializationMode;
+ * - FMU state: get/set/free and serialization (fmu_state.c);
+ * - fmi2Fatal only when the instance itself is broken (memory exhausted).
+ */
+#include "numerics/numerics.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "runtime/fmu_state.h"
+#include "runtime/model.h"
+#include "io/pyformat.h"
+#include "io/resources.h"
+
+#define N_VARS (model_info.n_variables)
+#define VAR(vr) (model_info.variables[(vr)])
+
+/* -- logging -------------------------------------------------------------------------------------- */
+
+static const char *category_of(fmi2Status status) {
+    switch (status) {
+    case fmi2Warning: return "logStatusWarning";
+    case fmi2Discard: return "logStatusDiscard";
+    case fmi2Error: return "logStatusError";
+    case fmi2Fatal: return "logStatusFatal";
+    default: return "logAll";
+    }
+}
+
+/* The logger's message is a printf format (FMI 2.0 §2.1.5). The text goes as the format itself with every
+ * '%' doubled, and no arguments: a formatting logger prints the text, and a logger that cannot format (a
+ * ctypes callback, which cannot receive variadic arguments) still gets all of it, with "%%" for '%'. */
+static void log_text(Instance *inst, fmi2Status status, const char *text) {
+    char escaped[4 * MESSAGE_SIZE];
+    size_t n = 0;
+    if (!inst->logger) return;
+    if (status == fmi2OK && !inst->debug_logging) return;
+    for (const char *c = text; *c && n + 2 < sizeof escaped; c++) {
+        if (*c == '%') escaped[n++] = '%';
+        escaped[n++] = *c;
+    }
+    escaped[n] = '\0';
+    inst->logger(inst->environment, inst->name, status, category_of(status), escaped);
+}
+
+/* "<Model> '<instance>': " + message, at the given status */
+static void log_labelled(Instance *inst, fmi2Status status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+static void log_labelled(Instance *inst, fmi2Status status, const char *fmt, ...) {
+    char text[2 * MESSAGE_SIZE];
+    int k = snprintf(text, sizeof text, "%s '%s': ", model_info.model_name, inst->name);
+    va_list ap;
+    va_start(ap, fmt);
+    if (k >= 0 && (size_t)k < sizeof text) vsnprintf(text + k, sizeof text - (size_t)k, fmt, ap);
+    va_end(ap);
+    py_fix_decimal_point(text + (k > 0 ? k : 0));
+    log_text(inst, status, text);
+}
+
+Status model_fail(Instance *inst, const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(inst->message, sizeof inst->message, fmt, ap);
+    va_end(ap);
+    py_fix_decimal_point(inst->message);
+    return STATUS_ERROR;
+}
+
+void model_warn(Instance *inst, const char *fmt, ...) {
+    if (inst->provisional) return;
+    char text[MESSAGE_SIZE];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    py_fix_decimal_point(text);
+    log_labelled(inst, fmi2Warning, "%s", text);
+}
+
+int variable_reference(const char *name) {
+    for (int vr = 0; vr < N_VARS; vr++)
+        if (strcmp(VAR(vr).name, name) == 0) return vr;
+    return -1;
+}
+
+void *model_alloc(Instance *inst, size_t count, size_t size) {
+    void *p = calloc(count ? count : 1, size ? size : 1);
+    if (!p) model_fail(inst, "out of memory (%zu x %zu bytes)", count, size);
+    return p;
+}
+
+/* -- the call sequence ---------------------------------------------------------------------------- */
+
+enum {
+    IN_INSTANTIATED = 1 << PHASE_INSTANTIATED,
+    IN_INITIALIZATION = 1 << PHASE_INITIALIZATION,
+    IN_STEPPING = 1 << PHASE_STEPPING,
+    IN_TERMINATED = 1 << PHASE_TERMINATED,
+    IN_ERROR = 1 << PHASE_ERROR,
+    IN_ANY = 0x1f,
+};
+
+static const char *phase_name(Phase p) {
+    switch (p) {
+    case PHASE_INSTANTIATED: return "instantiated (before fmi2EnterInitializationMode)";
+    case PHASE_INITIALIZATION: return "initialization mode";
+    case PHASE_STEPPING: return "step mode (initialized)";
+    case PHASE_TERMINATED: return "terminated";
+    default: return "error (after a failed fmi2ExitInitializationMode)";
+    }
+}
+
+/* 1 if `call` is allowed now, else an fmi2Error message and 0 */
+static int allowed(Instance *inst, const char *call, unsigned phases) {
+    if (phases & (1u << inst->phase)) return 1;
+    log_labelled(inst, fmi2Error, "%s called in state %s: FMI 2.0 does not allow it there; nothing was changed",
+                 call, phase_name(inst->phase));
+    return 0;
+}
+
+#define INSTANCE(c, call, phases, fail_status)                                                          \
+    Instance *inst = (Instance *)(c);                                                                   \
+    if (!inst) return fmi2Fatal;                                                                        \
+    if (!allowed(inst, call, phases)) return fail_status;
+
+/* -- values ---------------------------------------------------------------------------------------- */
+
+static void set_start_values(Instance *inst) {
+    for (int vr = 0; vr < N_VARS; vr++) {
+        const VarInfo *v = &VAR(vr);
+        inst->real[vr] = 0.0;
+        inst->integer[vr] = 0;
+        switch (v->type) {
+        case TYPE_REAL: inst->real[vr] = v->start; break;
+        case TYPE_INTEGER:
+        case TYPE_BOOLEAN: inst->integer[vr] = (int)v->start; break;
+        case TYPE_STRING:
+            free(inst->string[vr]);
+            inst->string[vr] = text_copy(v->start_string ? v->start_string : "");
+            break;
+        }
+    }
+}
+
+static const char *type_name(VarType t) {
+    return t == TYPE_REAL ? "Real" : t == TYPE_INTEGER ? "Integer" : t == TYPE_BOOLEAN ? "Boolean" : "String";
+}
+
+/* every value reference in range and of the call's type, else fmi2Error naming the first bad one */
+static int check_references(Instance *inst, const fmi2ValueReference vr[], size_t nvr, VarType type, const char *call) {
+    if (nvr > 0 && !vr) {
+        log_labelled(inst, fmi2Error, "%s: the value reference array is NULL", call);
+        return 0;
+    }
+    for (size_t i = 0; i < nvr; i++) {
+        if (vr[i] >= (fmi2ValueReference)N_VARS) {
+            log_labelled(inst, fmi2Error, "%s: value reference %u is not a variable of this FMU (valid range: 0 to "
+                         "%d, see modelDescription.xml)", call, (unsigned)vr[i], N_VARS - 1);
+            return 0;
+        }
+        if (VAR(vr[i]).type != type) {
+            const char *other = type_name(VAR(vr[i]).type);
+            log_labelled(inst, fmi2Error, "%s: value reference %u is %s, a%s %s variable, not a%s %s (use the %s "
+                         "functions)", call, (unsigned)vr[i], VAR(vr[i]).name, other[0] == 'I' ? "n" : "", other,
+                         type_name(type)[0] == 'I' ? "n" : "", type_name(type), other);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* "name = value" for the Python twin's messages */
+static void describe_value(Instance *inst, int vr, char *buf, size_t size) {
+    char value[MESSAGE_SIZE];
+    const VarInfo *v = &VAR(vr);
+    if (v->type == TYPE_REAL) py_repr_double(inst->real[vr], value, sizeof value);
+    else if (v->type == TYPE_STRING) py_repr_string(inst->string[vr], value, sizeof value);
+    else if (v->type == TYPE_BOOLEAN) snprintf(value, sizeof value, "%s", inst->integer[vr] ? "True" : "False");
+    else snprintf(value, sizeof value, "%d", inst->integer[vr]);
+    text_set(buf, size, "%s = %s", v->name, value);
+}
+
+/* Variable.check: 1 if the parameter's value is in its range */
+static int value_ok(Instance *inst, int vr) {
+    const VarInfo *v = &VAR(vr);
+    if (v->type == TYPE_REAL) {
+        double x = inst->real[vr];
+        if (!isfinite(x)) return 0;
+        if (v->has_min && !(v->exclusive ? x > v->min : x >= v->min)) return 0;
+        if (v->has_max && !(v->exclusive ? x < v->max : x <= v->max)) return 0;
+        return 1;
+    }
+    if (v->type == TYPE_INTEGER) {
+        int x = inst->integer[vr];
+        if (v->n_choices) {
+            int found = 0;
+            for (int k = 0; k < v->n_choices; k++) found |= v->choices[k] == x;
+            if (!found) return 0;
+        }
+        if (v->has_min && !(x >= v->min)) return 0;
+        if (v->has_max && !(x <= v->max)) return 0;
+    }
+    return 1;
+}
+
+/* all parameter problems "p = v unit is invalid: valid range is R; ..." into buf; 0 if none */
+static int parameter_problems(Instance *inst, char *buf, size_t size) {
+    int n = 0;
+    buf[0] = '\0';
+    for (int vr = 0; vr < N_VARS; vr++) {
+        if (VAR(vr).causality != CAUSALITY_PARAMETER || value_ok(inst, vr)) continue;
+        char what[MESSAGE_SIZE];
+        describe_value(inst, vr, what, sizeof what);
+        text_append(buf, size, "%s%s%s is invalid: valid range is %s", n ? "; " : "", what, VAR(vr).unit_suffix,
+                    VAR(vr).range_text);
+        n++;
+    }
+    return n;
+}
+
+/* "a = nan, b = inf" of the non-finite Real values of one causality; 0 if all finite */
+static int non_finite(Instance *inst, Causality causality, char *buf, size_t size) {
+    int n = 0;
+    buf[0] = '\0';
+    const int *list = causality == CAUSALITY_INPUT ? inst->real_inputs : inst->real_outputs;
+    int count = causality == CAUSALITY_INPUT ? inst->n_real_inputs : inst->n_real_outputs;
+    for (int k = 0; k < count; k++) {
+        int vr = list[k];
+        if (isfinite(inst->real[vr])) continue;
+        char what[256];
+        describe_value(inst, vr, what, sizeof what);
+        text_append(buf, size, "%s%s", n ? ", " : "", what);
+        n++;
+    }
+    return n;
+}
+
+/* the outputs and the model state, to restore after a failed evaluation or step (the instance's buffers:
+ * a step allocates nothing) */
+typedef struct {
+    double *real;
+    int *integer;
+    void *state;
+} Saved;
+
+static int save(Instance *inst, Saved *s) {
+    s->real = inst->saved_real;
+    s->integer = inst->saved_integer;
+    s->state = inst->saved_state;
+    memcpy(s->real, inst->real, sizeof(double) * (size_t)N_VARS);
+    memcpy(s->integer, inst->integer, sizeof(int) * (size_t)N_VARS);
+    memcpy(s->state, inst->state, model_state_size);
+    return 1;
+}
+
+/* restore the outputs and the state (parameters and inputs are never written by a model) */
+static void restore(Instance *inst, Saved *s) {
+    for (int vr = 0; vr < N_VARS; vr++) {
+        if (VAR(vr).causality != CAUSALITY_OUTPUT && VAR(vr).causality != CAUSALITY_LOCAL) continue;
+        inst->real[vr] = s->real[vr];
+        inst->integer[vr] = s->integer[vr];
+    }
+    memcpy(inst->state, s->state, model_state_size);
+}
+
+static void discard_saved(Saved *s) { (void)s; }
+
+/* Recompute direct-feedthrough outputs; on failure log at `status` and keep the last valid outputs. */
+static int refresh_outputs(Instance *inst, fmi2Status status, const char *when) {
+    char bad[MESSAGE_SIZE];
+    Saved s;
+    if (!save(inst, &s)) { log_labelled(inst, fmi2Fatal, "out of memory"); return 0; }
+    int ok;
+    if (non_finite(inst, CAUSALITY_INPUT, bad, sizeof bad)) {
+        text_set(inst->message, sizeof inst->message, "non-finite input: %s (valid range: finite)", bad);
+        ok = 0;
+    } else {
+        ok = model_evaluate(inst) == STATUS_OK;
+        if (ok && non_finite(inst, CAUSALITY_OUTPUT, bad, sizeof bad)) {
+            text_set(inst->message, sizeof inst->message, "the evaluation produced non-finite outputs: %s", bad);
+            ok = 0;
+        }
+    }
+    if (!ok) {
+        restore(inst, &s);
+        log_labelled(inst, status, "outputs not updated%s%s: %s; the last valid outputs are kept",
+                     when[0] ? " " : "", when, inst->message);
+    } else {
+        inst->inputs_changed = 0;
+    }
+    discard_saved(&s);
+    return ok;
+}
+
+/* Initialization mode: outputs from the parameters and inputs set so far, silently (libcosim reads
+ * them to propagate initial values); a failure leaves the outputs as they were. */
+static void provisional_outputs(Instance *inst) {
+    if (!inst->init_dirty) return;
+    inst->init_dirty = 0;
+    char problems[MESSAGE_SIZE];
+    if (parameter_problems(inst, problems, sizeof problems)) return;
+    Saved s;
+    if (!save(inst, &s)) return;
+    inst->provisional = 1;
+    model_release(inst);
+    int ok = model_initialize(inst) == STATUS_OK;
+    if (ok && model_info.direct_feedthrough) ok = model_evaluate(inst) == STATUS_OK;
+    if (ok) ok = !non_finite(inst, CAUSALITY_OUTPUT, problems, sizeof problems);
+    if (!ok) restore(inst, &s);
+    model_release(inst);
+    inst->initialized = 0;
+    inst->provisional = 0;
+    discard_saved(&s);
+}
+
+/* -- FMI 2.0: common functions ----------------------------------------------------------------------- */
+
+const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
+
+const char *fmi2GetVersion(void) { return fmi2Version; }
+
+fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories, const fmi2String categories[]) {
+    INSTANCE(c, "fmi2SetDebugLogging", IN_ANY, fmi2Error)
+    (void)nCategories;
+    (void)categories;
+    inst->debug_logging = loggingOn != fmi2False;
+    return fmi2OK;
+}
+
+static void free_instance(Instance *inst) {
+    if (!inst) return;
+    model_release(inst);
+    if (inst->string)
+        for (int vr = 0; vr < N_VARS; vr++) free(inst->string[vr]);
+    free(inst->string);
+    free(inst->saved_real);
+    free(inst->saved_integer);
+    free(inst->saved_state);
+    free(inst->real_inputs);
+    free(inst->real_outputs);
+    free(inst->real);
+    free(inst->integer);
+    free(inst->state);
+    free(inst->resource_dir);
+    free(inst->name);
+    free(inst);
+}
+
+fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                              fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
+                              fmi2Boolean visible, fmi2Boolean loggingOn) {
+    (void)visible;
+    fmi2CallbackLogger logger = functions ? functions->logger : NULL;
+    fmi2ComponentEnvironment env = functions ? functions->componentEnvironment : NULL;
+    const char *name = instanceName ? instanceName : "";
+    char text[1024];
+    if (fmuType != fmi2CoSimulation) {
+        text_set(text, sizeof text, "%s '%s': fmi2Instantiate: this FMU implements FMI 2.0 Co-Simulation only, "
+                 "not Model Exchange", model_info.model_name, name);
+        if (logger) logger(env, name, fmi2Error, "logStatusError", "%s", text);
+        return NULL;
+    }
+    if (!fmuGUID || strcmp(fmuGUID, model_info.guid) != 0) {
+        text_set(text, sizeof text, "%s '%s': fmi2Instantiate: GUID %s does not match this binary's %s: the "
+                 "modelDescription.xml belongs to another build", model_info.model_name, name,
+                 fmuGUID ? fmuGUID : "(null)", model_info.guid);
+        if (logger) logger(env, name, fmi2Error, "logStatusError", "%s", text);
+        return NULL;
+    }
+    Instance *inst = calloc(1, sizeof *inst);
+    if (!inst) return NULL;
+    inst->logger = logger;
+    inst->environment = env;
+    inst->debug_logging = loggingOn != fmi2False;
+    inst->name = text_copy(name);
+    inst->real = calloc((size_t)N_VARS, sizeof(double));
+    inst->integer = calloc((size_t)N_VARS, sizeof(int));
+    inst->string = calloc((size_t)N_VARS, sizeof(char *));
+    inst->state = calloc(1, model_state_size ? model_state_size : 1);
+    inst->saved_real = calloc((size_t)N_VARS, sizeof(double));
+    inst->saved_integer = calloc((size_t)N_VARS, sizeof(int));
+    inst->saved_state = calloc(1, model_state_size ? model_state_size : 1);
+    inst->real_inputs = calloc((size_t)N_VARS, sizeof(int));
+    inst->real_outputs = calloc((size_t)N_VARS, sizeof(int));
+    if (!inst->name || !inst->real || !inst->integer || !inst->string || !inst->state || !inst->saved_real ||
+        !inst->saved_integer || !inst->saved_state || !inst->real_inputs || !inst->real_outputs) {
+        free_instance(inst);
+        return NULL;
+    }
+    for (int vr = 0; vr < N_VARS; vr++) {
+        if (VAR(vr).type != TYPE_REAL) continue;
+        if (VAR(vr).causality == CAUSALITY_INPUT) inst->real_inputs[inst->n_real_inputs++] = vr;
+        if (VAR(vr).causality == CAUSALITY_OUTPUT) inst->real_outputs[inst->n_real_outputs++] = vr;
+    }
+    inst->resource_dir = resource_path_from_uri(fmuResourceLocation);
+    inst->phase = PHASE_INSTANTIATED;
+    set_start_values(inst);
+    return inst;
+}
+
+void fmi2FreeInstance(fmi2Component c) { free_instance((Instance *)c); }
+
+fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
+                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
+    INSTANCE(c, "fmi2SetupExperiment", IN_INSTANTIATED, fmi2Error)
+    (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
+    if (!isfinite(startTime)) {
+        log_labelled(inst, fmi2Error, "fmi2SetupExperiment: start time = %g s is invalid: valid range is finite",
+                     startTime);
+        return fmi2Error;
+    }
+    inst->start_time = inst->time = startTime;
+    return fmi2OK;
+}
+
+fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
+    INSTANCE(c, "fmi2EnterInitializationMode", IN_INSTANTIATED, fmi2Error)
+    inst->phase = PHASE_INITIALIZATION;
+    inst->init_dirty = 1;
+    return fmi2OK;
+}
+
+fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
+    INSTANCE(c, "fmi2ExitInitializationMode", IN_INITIALIZATION, fmi2Error)
+    char problems[MESSAGE_SIZE];
+    if (parameter_problems(inst, problems, sizeof problems)) {
+        log_labelled(inst, fmi2Error, "%s", problems);
+        inst->phase = PHASE_ERROR;
+        return fmi2Error;
+    }
+    /* a non-finite input start value is set aside for the initial outputs and reported; every step
+     * is discarded until the input is finite */
+    double *held = malloc(sizeof(double) * (size_t)N_VARS);
+    if (!held) { log_labelled(inst, fmi2Fatal, "out of memory"); return fmi2Fatal; }
+    char bad[MESSAGE_SIZE];
+    int n_bad = non_finite(inst, CAUSALITY_INPUT, bad, sizeof bad);
+    memcpy(held, inst->real, sizeof(double) * (size_t)N_VARS);
+    for (int vr = 0; vr < N_VARS; vr++)
+        if (VAR(vr).type == TYPE_REAL && VAR(vr).causality == CAUSALITY_INPUT && !isfinite(inst->real[vr]))
+            inst->real[vr] = VAR(vr).start;
+    model_release(inst);
+    inst->message[0] = '\0';
+    Status st = model_initialize(inst);
+    for (int vr = 0; vr < N_VARS; vr++)
+        if (VAR(vr).type == TYPE_REAL && VAR(vr).causality == CAUSALITY_INPUT) inst->real[vr] = held[vr];
+    free(held);
+    if (st != STATUS_OK) {
+        log_labelled(inst, fmi2Error, "%s", inst->message[0] ? inst->message : "initialization failed");
+        model_release(inst);
+        inst->phase = PHASE_ERROR;
+        return fmi2Error;
+    }
+    if (n_bad)
+        log_labelled(inst, fmi2Warning, "non-finite input start value %s (valid range: finite): the initial outputs "
+                     "use the declared start, and every step is discarded until the input is finite", bad);
+    inst->initialized = 1;
+    inst->phase = PHASE_STEPPING;
+    inst->time = inst->start_time;
+    if (model_info.direct_feedthrough) {
+        refresh_outputs(inst, fmi2Warning, "at initialization");
+        return fmi2OK;
+    }
+    if (non_finite(inst, CAUSALITY_OUTPUT, bad, sizeof bad)) {
+        log_labelled(inst, fmi2Error, "initialization produced non-finite outputs: %s", bad);
+        model_release(inst);
+        inst->initialized = 0;
+        inst->phase = PHASE_ERROR;
+        return fmi2Error;
+    }
+    inst->inputs_changed = 0;
+    return fmi2OK;
+}
+
+fmi2Status fmi2Terminate(fmi2Component c) {
+    INSTANCE(c, "fmi2Terminate", IN_STEPPING | IN_TERMINATED | IN_ERROR, fmi2Error)
+    inst->phase = PHASE_TERMINATED;
+    return fmi2OK;
+}
+
+fmi2Status fmi2Reset(fmi2Component c) {
+    INSTANCE(c, "fmi2Reset", IN_ANY, fmi2Error)
+    model_release(inst);
+    memset(inst->state, 0, model_state_size);
+    set_start_values(inst);
+    inst->phase = PHASE_INSTANTIATED;
+    inst->start_time = inst->time = 0.0;
+    inst->initialized = inst->inputs_changed = inst->init_dirty = 0;
+    return fmi2OK;
+}
+
+/* -- get and set --------------------------------------------------------------------------------------- */
+
+static void before_get(Instance *inst) {
+    if (inst->phase == PHASE_INITIALIZATION && !inst->initialized) provisional_outputs(inst);
+    else if (model_info.direct_feedthrough && inst->initialized && inst->inputs_changed)
+        refresh_outputs(inst, fmi2Error, "");
+}
+
+#define GET_PHASES (IN_INSTANTIATED | IN_INITIALIZATION | IN_STEPPING | IN_TERMINATED | IN_ERROR)
+
+fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
+    INSTANCE(c, "fmi2GetReal", GET_PHASES, fmi2Error)
+    if (!check_references(inst, vr, nvr, TYPE_REAL, "getReal")) return fmi2Error;
+    before_get(inst);
+    for (size_t i = 0; i < nvr; i++) value[i] = inst->real[vr[i]];
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[]) {
+    INSTANCE(c, "fmi2GetInteger", GET_PHASES, fmi2Error)
+    if (!check_references(inst, vr, nvr, TYPE_INTEGER, "getInteger")) return fmi2Error;
+    before_get(inst);
+    for (size_t i = 0; i < nvr; i++) value[i] = inst->integer[vr[i]];
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[]) {
+    INSTANCE(c, "fmi2GetBoolean", GET_PHASES, fmi2Error)
+    if (!check_references(inst, vr, nvr, TYPE_BOOLEAN, "getBoolean")) return fmi2Error;
+    before_get(inst);
+    for (size_t i = 0; i < nvr; i++) value[i] = inst->integer[vr[i]] ? fmi2True : fmi2False;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
+    INSTANCE(c, "fmi2GetString", GET_PHASES, fmi2Error)
+    if (!check_references(inst, vr, nvr, TYPE_STRING, "getString")) return fmi2Error;
+    for (size_t i = 0; i < nvr; i++) value[i] = inst->string[vr[i]];
+    return fmi2OK;
+}
+
+/* may the variable be set now? (FMI 2.0 §4.2.4: parameters and inputs before initialization ends,
+ * inputs after it; never outputs, calculated parameters, or anything once terminated) */
+static int settable(Instance *inst, fmi2ValueReference vr, const char *call) {
+    const VarInfo *v = &VAR(vr);
+    const char *why = NULL;
+    if (v->causality == CAUSALITY_OUTPUT || v->causality == CAUSALITY_CALCULATED_PARAMETER ||
+        v->causality == CAUSALITY_LOCAL)
+        why = "is computed by the FMU and cannot be set";
+    else if (inst->phase == PHASE_TERMINATED)
+        why = "cannot be set after fmi2Terminate";
+    else if (inst->phase == PHASE_ERROR)
+        why = "cannot be set after a failed initialization (fmi2Reset the instance first)";
+    else if (v->fixed && inst->phase == PHASE_STEPPING)
+        why = "is a fixed parameter: it is set before fmi2ExitInitializationMode, not after";
+    if (!why) return 1;
+    log_labelled(inst, fmi2Error, "%s: %s %s; no value was changed", call, v->name, why);
+    return 0;
+}
+
+static int check_settable(Instance *inst, const fmi2ValueReference vr[], size_t nvr, const char *call) {
+    for (size_t i = 0; i < nvr; i++)
+        if (!settable(inst, vr[i], call)) return 0;
+    return 1;
+}
+
+static void after_set(Instance *inst) {
+    inst->inputs_changed = 1;
+    if (inst->phase == PHASE_INITIALIZATION) inst->init_dirty = 1;
+}
+
+#define SET_PHASES (IN_INSTANTIATED | IN_INITIALIZATION | IN_STEPPING | IN_TERMINATED | IN_ERROR)
+
+fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
+    INSTANCE(c, "fmi2SetReal", SET_PHASES, fmi2Error)
+    if (!check_references(inst, vr, nvr, TYPE_REAL, "setReal") || !check_settable(inst, vr, nvr, "setReal"))
+        return fmi2Error;
+    for (size_t i = 0; i < nvr; i++) inst->real[vr[i]] = value[i];
+    after_set(inst);
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[]) {
+    INSTANCE(c, "fmi2SetInteger", SET_PHASES, fmi2Error)
+    if (!check_references(inst, vr, nvr, TYPE_INTEGER, "setInteger") || !check_settable(inst, vr, nvr, "setInteger"))
+        return fmi2Error;
+    for (size_t i = 0; i < nvr; i++) inst->integer[vr[i]] = value[i];
+    after_set(inst);
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[]) {
+    INSTANCE(c, "fmi2SetBoolean", SET_PHASES, fmi2Error)
+    if (!check_references(inst, vr, nvr, TYPE_BOOLEAN, "setBoolean") || !check_settable(inst, vr, nvr, "setBoolean"))
+        return fmi2Error;
+    for (size_t i = 0; i < nvr; i++) inst->integer[vr[i]] = value[i] != fmi2False;
+    after_set(inst);
+    return fmi2OK;
+}
+
+/* strings longer than this are refused (a path or a library name; a larger one is a host's bug) */
+#define MAX_STRING 65536
+
+fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[]) {
+    INSTANCE(c, "fmi2SetString", SET_PHASES, fmi2Error)
+    if (!check_references(inst, vr, nvr, TYPE_STRING, "setString") || !check_settable(inst, vr, nvr, "setString"))
+        return fmi2Error;
+    for (size_t i = 0; i < nvr; i++) {
+        const char *s = value[i] ? value[i] : "";
+        if (strlen(s) > MAX_STRING) {
+            log_labelled(inst, fmi2Error, "setString: %s: a string of %zu characters is invalid: valid range is at "
+                         "most %d characters", VAR(vr[i]).name, strlen(s), MAX_STRING);
+            return fmi2Error;
+        }
+    }
+    for (size_t i = 0; i < nvr; i++) {
+        char *copy = text_copy(value[i] ? value[i] : "");
+        if (!copy) { log_labelled(inst, fmi2Fatal, "out of memory"); return fmi2Fatal; }
+        free(inst->string[vr[i]]);
+        inst->string[vr[i]] = copy;
+    }
+    after_set(inst);
+    return fmi2OK;
+}
+
+/* -- what this FMU does not provide (modelDescription.xml says so) ----------------------------------- */
+
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
+                                        const fmi2ValueReference vKnown_ref[], size_t nKnown,
+                                        const fmi2Real dvKnown[], fmi2Real dvUnknown[]) {
+    INSTANCE(c, "fmi2GetDirectionalDerivative", IN_ANY, fmi2Error)
+    (void)vUnknown_ref; (void)nUnknown; (void)vKnown_ref; (void)nKnown; (void)dvKnown; (void)dvUnknown;
+    log_labelled(inst, fmi2Error, "fmi2GetDirectionalDerivative is not provided (providesDirectionalDerivative "
+                 "is false)");
+    return fmi2Error;
+}
+
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                       const fmi2Integer order[], const fmi2Real value[]) {
+    INSTANCE(c, "fmi2SetRealInputDerivatives", IN_ANY, fmi2Error)
+    (void)vr; (void)nvr; (void)order; (void)value;
+    log_labelled(inst, fmi2Error, "fmi2SetRealInputDerivatives is not provided (canInterpolateInputs is false)");
+    return fmi2Error;
+}
+
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                        const fmi2Integer order[], fmi2Real value[]) {
+    INSTANCE(c, "fmi2GetRealOutputDerivatives", IN_ANY, fmi2Error)
+    (void)vr; (void)nvr; (void)order; (void)value;
+    log_labelled(inst, fmi2Error, "fmi2GetRealOutputDerivatives is not provided (maxOutputDerivativeOrder is 0)");
+    return fmi2Error;
+}
+
+fmi2Status fmi2CancelStep(fmi2Component c) {
+    INSTANCE(c, "fmi2CancelStep", IN_ANY, fmi2Error)
+    log_labelled(inst, fmi2Error, "fmi2CancelStep: fmi2DoStep never runs asynchronously here");
+    return fmi2Error;
+}
+
+/* -- stepping -------------------------------------------------------------------------------------------- */
+
+fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
+    (void)noSetFMUStatePriorToCurrentPoint;
+    Instance *inst = (Instance *)c;
+    if (!inst) return fmi2Fatal;
+    if (inst->phase != PHASE_STEPPING) {
+        log_labelled(inst, fmi2Error, "fmi2DoStep called %s", inst->phase == PHASE_TERMINATED ? "after fmi2Terminate"
+                     : "before a successful initialization");
+        return fmi2Error;
+    }
+    if (!(isfinite(t) && fabs(t - inst->time) <= 1e-9 * fmax(1.0, fabs(inst->time)))) {
+        log_labelled(inst, fmi2Error, "communication point %.9g s is not where the last step ended (%.9g s): a step "
+                     "cannot jump back or skip time", t, inst->time);
+        return fmi2Error;
+    }
+    if (!(isfinite(h) && h > 0.0)) {
+        char v[64];
+        py_repr_double(h, v, sizeof v);
+        log_labelled(inst, fmi2Error, "communication step size = %s s is invalid: valid range is (0, inf)", v);
+        return fmi2Error;
+    }
+    char bad[MESSAGE_SIZE];
+    if (non_finite(inst, CAUSALITY_INPUT, bad, sizeof bad)) {
+        log_labelled(inst, fmi2Error, "at t = %.9g s, non-finite input: %s (valid range: finite); the step was "
+                     "rejected and the state kept", t, bad);
+        return fmi2Discard;
+    }
+    Saved s;
+    if (!save(inst, &s)) { log_labelled(inst, fmi2Fatal, "out of memory"); return fmi2Fatal; }
+    inst->message[0] = '\0';
+    int ok = model_step(inst, t - inst->start_time, h) == STATUS_OK;
+    if (ok && non_finite(inst, CAUSALITY_OUTPUT, bad, sizeof bad)) {
+        text_set(inst->message, sizeof inst->message, "the step from t = %.9g s produced non-finite outputs: %s", t, bad);
+        ok = 0;
+    }
+    if (!ok) {
+        restore(inst, &s);
+        discard_saved(&s);
+        log_labelled(inst, fmi2Error, "step from t = %.9g s by %.9g s failed: %s; the state was kept at its last valid "
+                     "value", t, h, inst->message);
+        return fmi2Discard;
+    }
+    discard_saved(&s);
+    inst->time = t + h;
+    inst->inputs_changed = 0;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
+    INSTANCE(c, "fmi2GetStatus", IN_ANY, fmi2Error)
+    if (s != fmi2DoStepStatus || !value) {
+        log_labelled(inst, fmi2Error, "fmi2GetStatus: only fmi2DoStepStatus is defined for fmi2Status");
+        return fmi2Discard;
+    }
+    *value = fmi2OK;    /* fmi2DoStep is synchronous: never pending */
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
+    INSTANCE(c, "fmi2GetRealStatus", IN_ANY, fmi2Error)
+    if (s != fmi2LastSuccessfulTime || !value) {
+        log_labelled(inst, fmi2Error, "fmi2GetRealStatus: only fmi2LastSuccessfulTime is defined for fmi2Real");
+        return fmi2Discard;
+    }
+    *value = inst->time;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {
+    INSTANCE(c, "fmi2GetIntegerStatus", IN_ANY, fmi2Error)
+    (void)s; (void)value;
+    log_labelled(inst, fmi2Error, "fmi2GetIntegerStatus: no status of type fmi2Integer is defined");
+    return fmi2Discard;
+}
+
+fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
+    INSTANCE(c, "fmi2GetBooleanStatus", IN_ANY, fmi2Error)
+    if (s != fmi2Terminated || !value) {
+        log_labelled(inst, fmi2Error, "fmi2GetBooleanStatus: only fmi2Terminated is defined for fmi2Boolean");
+        return fmi2Discard;
+    }
+    *value = fmi2False;   /* these FMUs never end a simulation themselves: a discard is a failed step */
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
+    INSTANCE(c, "fmi2GetStringStatus", IN_ANY, fmi2Error)
+    if (s != fmi2PendingStatus || !value) {
+        log_labelled(inst, fmi2Error, "fmi2GetStringStatus: only fmi2PendingStatus is defined for fmi2String");
+        return fmi2Discard;
+    }
+    *value = "";
+    return fmi2OK;
+}
+
+/* -- FMU state ------------------------------------------------------------------------------------------ */
+
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
+    INSTANCE(c, "fmi2GetFMUstate", IN_ANY, fmi2Error)
+    if (!FMUstate) { log_labelled(inst, fmi2Error, "fmi2GetFMUstate: FMUstate is NULL"); return fmi2Error; }
+    before_get(inst);
+    FmuState *s = fmu_state_capture(inst, (FmuState *)*FMUstate);
+    if (!s) { log_labelled(inst, fmi2Fatal, "fmi2GetFMUstate: out of memory"); return fmi2Fatal; }
+    *FMUstate = s;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
+    INSTANCE(c, "fmi2SetFMUstate", IN_ANY, fmi2Error)
+    if (!FMUstate) { log_labelled(inst, fmi2Error, "fmi2SetFMUstate: FMUstate is NULL"); return fmi2Error; }
+    inst->message[0] = '\0';
+    if (fmu_state_restore(inst, (const FmuState *)FMUstate) != STATUS_OK) {
+        log_labelled(inst, fmi2Error, "fmi2SetFMUstate failed: %s", inst->message);
+        return fmi2Error;
+    }
+    return fmi2OK;
+}
+
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
+    INSTANCE(c, "fmi2FreeFMUstate", IN_ANY, fmi2Error)
+    if (FMUstate) {
+        fmu_state_free((FmuState *)*FMUstate);
+        *FMUstate = NULL;
+    }
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {
+    INSTANCE(c, "fmi2SerializedFMUstateSize", IN_ANY, fmi2Error)
+    if (!FMUstate || !size) { log_labelled(inst, fmi2Error, "fmi2SerializedFMUstateSize: NULL argument"); return fmi2Error; }
+    *size = fmu_state_serialized_size((const FmuState *)FMUstate);
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[], size_t size) {
+    INSTANCE(c, "fmi2SerializeFMUstate", IN_ANY, fmi2Error)
+    if (!FMUstate || !serializedState) { log_labelled(inst, fmi2Error, "fmi2SerializeFMUstate: NULL argument"); return fmi2Error; }
+    size_t need = fmu_state_serialized_size((const FmuState *)FMUstate);
+    if (size < need) {
+        log_labelled(inst, fmi2Error, "fmi2SerializeFMUstate: the buffer holds %zu bytes, the state needs %zu", size, need);
+        return fmi2Error;
+    }
+    fmu_state_serialize((const FmuState *)FMUstate, (unsigned char *)serializedState);
+    return fmi2OK;
+}
+
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size, fmi2FMUstate *FMUstate) {
+    INSTANCE(c, "fmi2DeSerializeFMUstate", IN_ANY, fmi2Error)
+    if (!serializedState || !FMUstate) { log_labelled(inst, fmi2Error, "fmi2DeSerializeFMUstate: NULL argument"); return fmi2Error; }
+    inst->message[0] = '\0';
+    FmuState *s = fmu_state_deserialize(inst, (const unsigned char *)serializedState, size);
+    if (!s) {
+        log_labelled(inst, fmi2Error, "fmi2DeSerializeFMUstate: %s", inst->message);
+        return fmi2Error;
+    }
+    if (*FMUstate) fmu_state_free((FmuState *)*FMUstate);
+    *FMUstate = s;
+    return fmi2OK;
+}
