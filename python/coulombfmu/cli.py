@@ -18,8 +18,15 @@ from .constants import OMEGA_GEO_SEED001
 def cmd_build(args) -> int:
     from .packaging.fmus import build_all
     from .packaging.systems import build_systems
-    print("Building FMUs:")
-    build_all(force=args.force, only=args.only or None)
+    from .packaging import platforms
+
+    try:
+        wanted = platforms.parse_platforms(args.platforms)
+        print("Building FMUs" + (f" for {', '.join(wanted)}:" if wanted else ":"))
+        build_all(force=args.force, only=args.only or None, platforms=wanted)
+    except (ValueError, platforms.ToolchainMissing) as exc:
+        print(f"coulombfmu build: {exc}", file=sys.stderr)
+        return USAGE
     if not args.only:
         print("Writing ssp/ from the system specs and packing SSP systems:")
         build_systems()
@@ -289,6 +296,10 @@ def _add_build_and_run(sub) -> None:
     p = sub.add_parser("build", help="build every fmus/<Name> into build/fmus/<Name>.fmu (incremental), "
                                      "write ssp/ from the system specs and pack build/ssp/*.ssp")
     p.add_argument("--force", action="store_true", help="rebuild even if the sources are unchanged")
+    p.add_argument("--platforms", metavar="LIST",
+                   help="binaries for these platforms instead of the host's: 'all' or a comma-separated list of "
+                        "linux64, win64, darwin64, aarch64-darwin, aarch64-linux (cross compilers: zig from the "
+                        "'platforms' extra, mingw-w64 for win64 where installed)")
     p.add_argument("only", nargs="*", help="FMU names to build (default: all, and the systems)")
     p.set_defaults(func=cmd_build)
     p = sub.add_parser("run", help="run an SSP system with the FMPy master and record it to MCAP")
