@@ -12,6 +12,7 @@ import math
 import os
 import re
 import shutil
+import subprocess
 import sys
 import zipfile
 from pathlib import Path
@@ -148,6 +149,38 @@ def test_fmpy_builds_a_working_binary_from_the_sources_alone(fmu_paths, name, tm
         finally:
             fmu.close()
     assert results[0] == results[1]    # the same C, compiled with -O2 and no fast-math: the same bits
+
+
+@pytest.mark.parametrize("name", ["OrbitalPropagator", "Attitude"])
+def test_the_by_hand_recipe_builds_a_working_binary_from_the_sources_alone(fmu_paths, name, tmp_path):
+    """fmus/native/README.md's one-line recipe, on the archive's sources/ as shipped (its layer folders and
+    exactly the runtime files of the model's include closure): the same results as the build's binary."""
+    cc = shutil.which(os.environ.get("COULOMBFMU_CC") or "cc")
+    if cc is None or not is_native(fmu_paths[name]):
+        pytest.skip("needs a C compiler and the native flavor in build/fmus")
+    unzipped = tmp_path / "unzipped"
+    extract(str(fmu_paths[name]), str(unzipped))
+    sources = unzipped / "sources"
+    binary = next((unzipped / "binaries" / "linux64").glob("*.so"))
+    binary.unlink()
+    # cc -O2 -std=c99 -fvisibility=hidden -shared -fPIC -Isources -o <Name>.so $(find sources -name '*.c') -lm
+    subprocess.run([cc, "-O2", "-std=c99", "-fvisibility=hidden", "-shared", "-fPIC", f"-I{sources}",
+                    "-o", str(binary), *sorted(map(str, sources.rglob("*.c"))), "-lm"], check=True)
+    rebuilt = tmp_path / f"{name}.fmu"
+    with zipfile.ZipFile(rebuilt, "w") as z:
+        for f in sorted(unzipped.rglob("*")):
+            if f.is_file():
+                z.write(f, f.relative_to(unzipped).as_posix())
+    params, inputs, h, n = CASES[name]
+    results = []
+    for path in (fmu_paths[name], rebuilt):
+        fmu = LoadedFmu(path, "by-hand")
+        try:
+            fmu.initialize(params)
+            results.append(fly(fmu, inputs, h, range(n)))
+        finally:
+            fmu.close()
+    assert results[0] == results[1]
 
 
 # -- FMU state ---------------------------------------------------------------------------------------------

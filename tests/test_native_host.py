@@ -18,11 +18,11 @@ import sysconfig
 from pathlib import Path
 
 import pytest
-from fmpy import extract, read_model_description
 
+import c_host
+from c_host import HOST_SOURCE
 from coulombfmu.cosim.fmu import LoadedFmu
 
-HERE = Path(__file__).parent
 CC = shutil.which("cc") or shutil.which("gcc")
 LIBPYTHON = Path(sysconfig.get_config_var("LIBDIR") or "") / (sysconfig.get_config_var("INSTSONAME") or "")
 
@@ -47,29 +47,14 @@ CASES = {
 
 
 def compile_host(out: Path, cflags: list[str] = ()) -> Path:
-    subprocess.run([CC, "-O1", "-Wall", "-Wextra", "-Werror", *cflags, "-o", str(out),
-                    str(HERE / "native_host" / "fmi2_host.c"), "-ldl"], check=True, capture_output=True, text=True)
+    subprocess.run([CC, "-O1", "-Wall", "-Wextra", "-Werror", *cflags, "-o", str(out), str(HOST_SOURCE), "-ldl"],
+                   check=True, capture_output=True, text=True)
     return out
 
 
 @pytest.fixture(scope="module")
 def host(tmp_path_factory) -> Path:
     return compile_host(tmp_path_factory.mktemp("native") / "fmi2_host")
-
-
-def host_arguments(fmu: Path, values: dict, h: float, steps: int, outputs: list[str], tmp: Path) -> list[str]:
-    md = read_model_description(str(fmu))
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    types = {v.name: v.type for v in md.modelVariables}
-    unzipped = tmp / fmu.stem
-    if not unzipped.exists():
-        extract(str(fmu), str(unzipped))
-    library = unzipped / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"
-    prefix = {"Integer": "I", "Boolean": "B"}
-    sets = ",".join(f"{prefix[types[n]]}{vr[n]}={int(x)}" if types[n] in prefix else f"{vr[n]}={float(x)!r}"
-                    for n, x in values.items()) or "-"
-    gets = ",".join(str(vr[n]) for n in outputs) or "-"
-    return [str(library), unzipped.joinpath("resources").as_uri(), md.guid, str(steps), repr(h), sets, gets]
 
 
 def host_environment(python: bool, extra: dict | None = None) -> dict:
@@ -85,17 +70,10 @@ def host_environment(python: bool, extra: dict | None = None) -> dict:
 
 def run_host(host: Path, fmu: Path, values: dict, h: float, steps: int, outputs: list[str], tmp: Path,
              python: bool = False, cycles: int = 1, env: dict | None = None):
-    md = read_model_description(str(fmu))
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    args = host_arguments(fmu, values, h, steps, outputs, tmp)
-    if cycles > 1:
-        args = ["--cycles", str(cycles), *args]
-    res = subprocess.run([str(host), *args], capture_output=True, text=True, env=host_environment(python, env),
-                         timeout=900)
-    lines = res.stdout.splitlines()
-    statuses = [tuple(line.split()[1:]) for line in lines if line.startswith("status ")]
-    got = {int(line.split()[1]): float(line.split()[2]) for line in lines if line.startswith("real ")}
-    return res, statuses, [got.get(vr[n]) for n in outputs]
+    """The host on this machine's binary: (run, statuses, output values)."""
+    run, got = c_host.run_host(host, fmu, values, h, steps, outputs, tmp, cycles=cycles,
+                               env=host_environment(python, env))
+    return run, run.statuses, got
 
 
 def fmpy_outputs(fmu_path: Path, values: dict, h: float, steps: int) -> tuple[list[str], list[float]]:
@@ -115,7 +93,7 @@ def test_a_native_fmu_runs_in_a_c_host_with_nothing_else_bit_for_bit_as_in_fmpy(
     values, h, steps = CASES[name]
     outputs, expected = fmpy_outputs(fmu_paths[name], values, h, steps)
     res, statuses, got = run_host(host, fmu_paths[name], values, h, steps, outputs, tmp_path)
-    assert res.returncode == 0 and res.stdout.rstrip().endswith("done"), res.stdout[-2000:] + res.stderr[-2000:]
+    assert res.finished, res.explain()
     assert all(code == "0" for _, code in statuses), statuses
     assert "libpython no" in res.stdout, "a native FMU must not need (or load) Python"
     assert got == list(expected)
@@ -128,7 +106,7 @@ def test_the_pythonfmu_flavor_runs_in_the_c_host_with_libpython_preloaded(host, 
     values, h, steps = CASES[name]
     outputs, expected = fmpy_outputs(python_fmu_paths[name], values, h, steps)
     res, statuses, got = run_host(host, python_fmu_paths[name], values, h, steps, outputs, tmp_path, python=True)
-    assert res.returncode == 0 and res.stdout.rstrip().endswith("done"), res.stdout[-2000:] + res.stderr[-2000:]
+    assert res.finished, res.explain()
     assert all(code == "0" for _, code in statuses), statuses
     assert got == list(expected)
 
@@ -138,7 +116,7 @@ def test_a_bad_parameter_is_an_error_the_c_host_can_free(host, fmu_paths, tmp_pa
     assert statuses[-1] == ("fmi2ExitInitializationMode", "3"), statuses
     assert "radius = 0.0 m is invalid: valid range is (0, inf)" in res.stdout
     assert "freed" in res.stdout
-    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    assert res.returncode == 0, res.explain()
 
 
 @needs_libpython
@@ -147,7 +125,7 @@ def test_pythonfmu_reports_a_bad_parameter_as_fatal_and_the_c_host_exits_normall
                                 python=True)
     assert statuses[-1] == ("fmi2ExitInitializationMode", "4"), statuses
     assert "radius = 0.0 m is invalid: valid range is (0, inf)" in res.stdout
-    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    assert res.returncode == 0, res.explain()
 
 
 # A leak of one pointer per cycle would add 8000 x 8 B = 62 kB between the two readings (cycles 2000 and
@@ -171,6 +149,6 @@ def test_ten_thousand_instantiate_free_cycles_leave_memory_flat(host, fmu_paths,
     values, h = CYCLE_CASES[name]
     res, statuses, _ = run_host(host, fmu_paths[name], values, h, 1, [], tmp_path, cycles=10_000)
     assert all(code == "0" for _, code in statuses), statuses
-    assert res.returncode == 0 and res.stdout.rstrip().endswith("done"), res.stdout[-2000:] + res.stderr[-2000:]
+    assert res.finished, res.explain()
     rss = {int(line.split()[1]): int(line.split()[2]) for line in res.stdout.splitlines() if line.startswith("rss ")}
     assert rss[10_000] - rss[2_000] <= FLAT_KB, rss

@@ -1,27 +1,41 @@
 /*
- * A minimal FMI 2.0 Co-Simulation host in C, for tests/test_native_host.py and tests/test_sanitizers.py.
+ * A minimal FMI 2.0 Co-Simulation host in C, for tests/test_native_host.py, tests/test_sanitizers.py and
+ * tests/test_platforms.py (which cross-compiles it for Windows and aarch64 Linux and runs it under wine
+ * and qemu on those platforms' binaries).
  *
  * It proves that the FMUs work in a process that is not a Python program (the situation of C/C++ masters
  * such as the libcosim CLI or OMSimulator): a native FMU needs nothing but itself; a pythonfmu FMU needs
  * the libpython the test preloads. It follows the FMI 2.0 calling sequence: after fmi2Error it only frees
  * the instance (allowed in the error state), after fmi2Fatal it makes no call at all.
  *
- * usage: fmi2_host [--cycles N] LIBRARY RESOURCE_URI GUID STEPS STEP_SIZE SET GET
+ * usage: fmi2_host [--cycles N] [--state K] [--late SET] LIBRARY RESOURCE_URI GUID STEPS STEP_SIZE SET GET
  *   SET  comma-separated vr=value (Real), Ivr=value (Integer) or Bvr=0|1 (Boolean) start values set in
- *        initialization mode ("-" for none)
+ *        initialization mode ("-" for none); a Real value may be written as x<16 hex digits>, its IEEE-754
+ *        bits (what the tests pass, so no C library's decimal conversion enters), or nan
  *   GET  comma-separated Real value references printed after the last step
  *   --cycles N  run the whole sequence (instantiate ... free) N times, printing the resident set size
  *               after N/5 and after N cycles ("rss <cycle> <kB>"), the outputs of the last cycle only
- * prints "status <function> <code>" for every call (the first cycle), "real <vr> <value>" (%.17g),
- * "libpython <yes|no>" (whether a libpython is mapped into this process) and "done".
+ *   --state K   FMU state round trip: after step K get the state and serialize it, free it, run to the end
+ *               and print the outputs; then deserialize, set the state, run steps K+1.. again and print
+ *               the outputs as "again <vr> <value> <bits>"
+ *   --late SET  Real inputs (as SET) set before the last step (a non-finite input: fmi2Discard)
+ * prints "status <function> <code>" for every call (the first cycle), "log <status> <instance>: <message>",
+ * "real <vr> <value> <bits>" (%.17g and the IEEE-754 bits in hex), "libpython <yes|no|n/a>" and "done".
  */
+#if defined(_WIN32)
+#define __USE_MINGW_ANSI_STDIO 1   /* C99 printf for the %.17g of the output lines */
+#include <windows.h>
+#else
 #include <dlfcn.h>
+#endif
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 typedef void *fmi2Component;
+typedef void *fmi2FMUstate;
 typedef struct {
     void (*logger)(void *, const char *, int, const char *, const char *, ...);
     void *(*allocateMemory)(size_t, size_t);
@@ -44,12 +58,32 @@ static void logger(void *env, const char *instance, int status, const char *cate
     if (verbose) printf("log %d %s: %s\n", status, instance, text);
 }
 
+/* -- the shared library ---------------------------------------------------------------------------------- */
+
+#if defined(_WIN32)
+static void *open_library(const char *path) { return (void *)LoadLibraryA(path); }
+static void *library_symbol(void *lib, const char *name)
+{
+    FARPROC f = GetProcAddress((HMODULE)lib, name);
+    void *p;
+    memcpy(&p, &f, sizeof p);
+    return p;
+}
+static const char *library_error(void) { return "LoadLibrary failed"; }
+#else
+static void *open_library(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+static void *library_symbol(void *lib, const char *name) { return dlsym(lib, name); }
+static const char *library_error(void) { return dlerror(); }
+#endif
+
 static void *symbol(void *lib, const char *name)
 {
-    void *f = dlsym(lib, name);
+    void *f = library_symbol(lib, name);
     if (!f) { printf("missing %s\n", name); exit(3); }
     return f;
 }
+
+/* -- the process (Linux only; elsewhere "n/a") --------------------------------------------------------- */
 
 static long resident_kb(void)
 {
@@ -73,6 +107,42 @@ static int libpython_mapped(void)
     return found;
 }
 
+/* -- values -------------------------------------------------------------------------------------------- */
+
+static void print_real(const char *tag, unsigned vr, double value)
+{
+    unsigned char bytes[8];
+    char hex[17];
+    unsigned long long bits = 0;
+    memcpy(bytes, &value, 8);
+    for (int i = 7; i >= 0; i--) bits = (bits << 8) | bytes[i];     /* little-endian targets only */
+    for (int i = 15; i >= 0; i--, bits >>= 4) hex[i] = "0123456789abcdef"[bits & 15];
+    hex[16] = '\0';
+    printf("%s %u %.17g %s\n", tag, vr, value, hex);
+}
+
+/* "x3ff0000000000000" (IEEE-754 bits), "nan", or a decimal */
+static int parse_real(const char *text, double *value)
+{
+    if (text[0] == 'x' && strlen(text) == 17) {
+        unsigned long long bits = 0;
+        for (int i = 1; i <= 16; i++) {
+            char c = text[i];
+            int d = c >= '0' && c <= '9' ? c - '0' : (c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1);
+            if (d < 0) return 0;
+            bits = (bits << 4) | (unsigned)d;
+        }
+        unsigned char bytes[8];
+        for (int i = 0; i < 8; i++, bits >>= 8) bytes[i] = (unsigned char)(bits & 255);
+        memcpy(value, bytes, 8);
+        return 1;
+    }
+    if (strcmp(text, "nan") == 0) { *value = NAN; return 1; }
+    char *end;
+    *value = strtod(text, &end);
+    return end != text && *end == '\0';
+}
+
 static struct {
     fmi2Component (*instantiate)(const char *, int, const char *, const char *, const fmi2CallbackFunctions *, int, int);
     int (*setup)(fmi2Component, int, double, double, int, double);
@@ -85,68 +155,127 @@ static struct {
     int (*do_step)(fmi2Component, double, double, int);
     int (*terminate)(fmi2Component);
     void (*free_instance)(fmi2Component);
+    int (*get_state)(fmi2Component, fmi2FMUstate *);
+    int (*set_state)(fmi2Component, fmi2FMUstate);
+    int (*free_state)(fmi2Component, fmi2FMUstate *);
+    int (*state_size)(fmi2Component, fmi2FMUstate, size_t *);
+    int (*serialize)(fmi2Component, fmi2FMUstate, char *, size_t);
+    int (*deserialize)(fmi2Component, const char *, size_t, fmi2FMUstate *);
 } api;
 
 /* a call's status: printed; on fmi2Error the instance is freed, on fmi2Fatal abandoned */
 #define CHECK(call, expr) do { \
         int s_ = (expr); \
         if (verbose) printf("status %s %d\n", call, s_); \
-        if (s_ == 3) { api.free_instance(c); if (verbose) printf("freed\n"); return 1; } \
-        if (s_ > 3) return 1; \
+        if (s_ == 3) { api.free_instance(c); if (verbose) printf("freed\n"); free(buffer); return 1; } \
+        if (s_ > 3) { free(buffer); return 1; } \
     } while (0)
 
-static int run_once(const char *uri, const char *guid, int steps, double h, const char *set_arg, const char *get_arg)
+/* set the items of a SET argument; returns the first status that is not fmi2OK, 0 if all were */
+static int set_values(fmi2Component c, const char *arg, int *failed)
+{
+    char items[65536];
+    if (strcmp(arg, "-") == 0) return 0;
+    snprintf(items, sizeof items, "%s", arg);
+    for (char *item = strtok(items, ","); item; item = strtok(NULL, ",")) {
+        unsigned vr; double value; int integer, s;
+        char *eq = strchr(item, '=');
+        if (!eq) { printf("bad SET item %s\n", item); exit(2); }
+        *eq = '\0';
+        if (item[0] == 'I' && sscanf(item + 1, "%u", &vr) == 1 && sscanf(eq + 1, "%d", &integer) == 1) {
+            s = api.set_integer(c, &vr, 1, &integer);
+            if (verbose) printf("status fmi2SetInteger %d\n", s);
+        } else if (item[0] == 'B' && sscanf(item + 1, "%u", &vr) == 1 && sscanf(eq + 1, "%d", &integer) == 1) {
+            s = api.set_boolean(c, &vr, 1, &integer);
+            if (verbose) printf("status fmi2SetBoolean %d\n", s);
+        } else if (sscanf(item, "%u", &vr) == 1 && parse_real(eq + 1, &value)) {
+            s = api.set_real(c, &vr, 1, &value);
+            if (verbose) printf("status fmi2SetReal %d\n", s);
+        } else { printf("bad SET item %s=%s\n", item, eq + 1); exit(2); }
+        if (s != 0) { *failed = s; return s; }
+    }
+    return 0;
+}
+
+static int print_outputs(fmi2Component c, const char *get_arg, const char *tag)
+{
+    char items[65536];
+    if (strcmp(get_arg, "-") == 0) return 0;
+    snprintf(items, sizeof items, "%s", get_arg);
+    for (char *item = strtok(items, ","); item; item = strtok(NULL, ",")) {
+        unsigned vr = (unsigned)strtoul(item, NULL, 10);
+        double value;
+        int s = api.get_real(c, &vr, 1, &value);
+        if (verbose) printf("status fmi2GetReal %d\n", s);
+        if (s > 1) return s;
+        if (verbose) print_real(tag, vr, value);
+    }
+    return 0;
+}
+
+static int run_once(const char *uri, const char *guid, int steps, double h, const char *set_arg, const char *get_arg,
+                    int state_at, const char *late_arg)
 {
     static fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
-    char items[65536];
+    char *buffer = NULL;
+    size_t size = 0;
+    int failed = 0;
     fmi2Component c = api.instantiate("native", 1 /* fmi2CoSimulation */, guid, uri, &callbacks, 0, verbose);
     if (!c) { printf("status fmi2Instantiate 4\n"); return 1; }
     CHECK("fmi2SetupExperiment", api.setup(c, 0, 0.0, 0.0, 0, 0.0));
     CHECK("fmi2EnterInitializationMode", api.enter(c));
-    if (strcmp(set_arg, "-") != 0) {
-        snprintf(items, sizeof items, "%s", set_arg);
-        for (char *item = strtok(items, ","); item; item = strtok(NULL, ",")) {
-            unsigned vr; double value; int integer;
-            if (sscanf(item, "I%u=%d", &vr, &integer) == 2)
-                CHECK("fmi2SetInteger", api.set_integer(c, &vr, 1, &integer));
-            else if (sscanf(item, "B%u=%d", &vr, &integer) == 2)
-                CHECK("fmi2SetBoolean", api.set_boolean(c, &vr, 1, &integer));
-            else if (sscanf(item, "%u=%lf", &vr, &value) == 2)
-                CHECK("fmi2SetReal", api.set_real(c, &vr, 1, &value));
-            else { printf("bad SET item %s\n", item); exit(2); }
+    CHECK("start values", set_values(c, set_arg, &failed));
+    CHECK("fmi2ExitInitializationMode", api.leave(c));
+    for (int k = 0; k < steps; ++k) {
+        if (k == steps - 1 && late_arg) CHECK("late inputs", set_values(c, late_arg, &failed));
+        CHECK("fmi2DoStep", api.do_step(c, k * h, h, 1));
+        if (k + 1 == state_at) {
+            fmi2FMUstate state = NULL;
+            CHECK("fmi2GetFMUstate", api.get_state(c, &state));
+            CHECK("fmi2SerializedFMUstateSize", api.state_size(c, state, &size));
+            buffer = malloc(size);
+            if (!buffer) { printf("out of memory\n"); exit(3); }
+            CHECK("fmi2SerializeFMUstate", api.serialize(c, state, buffer, size));
+            CHECK("fmi2FreeFMUstate", api.free_state(c, &state));
+            if (verbose) printf("state %lu bytes\n", (unsigned long)size);
         }
     }
-    CHECK("fmi2ExitInitializationMode", api.leave(c));
-    for (int k = 0; k < steps; ++k)
-        CHECK("fmi2DoStep", api.do_step(c, k * h, h, 1));
-    if (strcmp(get_arg, "-") != 0) {
-        snprintf(items, sizeof items, "%s", get_arg);
-        for (char *item = strtok(items, ","); item; item = strtok(NULL, ",")) {
-            unsigned vr = (unsigned)strtoul(item, NULL, 10);
-            double value;
-            CHECK("fmi2GetReal", api.get_real(c, &vr, 1, &value));
-            if (verbose) printf("real %u %.17g\n", vr, value);
-        }
+    CHECK("outputs", print_outputs(c, get_arg, "real"));
+    if (buffer) {
+        fmi2FMUstate state = NULL;
+        CHECK("fmi2DeSerializeFMUstate", api.deserialize(c, buffer, size, &state));
+        CHECK("fmi2SetFMUstate", api.set_state(c, state));
+        CHECK("fmi2FreeFMUstate", api.free_state(c, &state));
+        for (int k = state_at; k < steps; ++k)
+            CHECK("fmi2DoStep", api.do_step(c, k * h, h, 1));
+        CHECK("outputs (again)", print_outputs(c, get_arg, "again"));
     }
     CHECK("fmi2Terminate", api.terminate(c));
     api.free_instance(c);
+    free(buffer);
     return 0;
 }
 
 int main(int argc, char **argv)
 {
     long cycles = 1;
-    if (argc > 2 && strcmp(argv[1], "--cycles") == 0) {
-        cycles = atol(argv[2]);
+    int state_at = 0;
+    const char *late = NULL;
+    while (argc > 2 && strncmp(argv[1], "--", 2) == 0) {
+        if (strcmp(argv[1], "--cycles") == 0) cycles = atol(argv[2]);
+        else if (strcmp(argv[1], "--state") == 0) state_at = atoi(argv[2]);
+        else if (strcmp(argv[1], "--late") == 0) late = argv[2];
+        else break;
         argv += 2;
         argc -= 2;
     }
     if (argc != 8 || cycles < 1) {
-        fprintf(stderr, "usage: %s [--cycles N] LIBRARY RESOURCE_URI GUID STEPS STEP_SIZE SET GET\n", argv[0]);
+        fprintf(stderr, "usage: %s [--cycles N] [--state K] [--late SET] LIBRARY RESOURCE_URI GUID STEPS STEP_SIZE "
+                        "SET GET\n", argv[0]);
         return 2;
     }
-    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-    if (!lib) { printf("dlopen %s\n", dlerror()); return 3; }
+    void *lib = open_library(argv[1]);
+    if (!lib) { printf("dlopen %s\n", library_error()); return 3; }
     api.instantiate = symbol(lib, "fmi2Instantiate");
     api.setup = symbol(lib, "fmi2SetupExperiment");
     api.enter = symbol(lib, "fmi2EnterInitializationMode");
@@ -158,18 +287,26 @@ int main(int argc, char **argv)
     api.do_step = symbol(lib, "fmi2DoStep");
     api.terminate = symbol(lib, "fmi2Terminate");
     api.free_instance = symbol(lib, "fmi2FreeInstance");
+    api.get_state = symbol(lib, "fmi2GetFMUstate");
+    api.set_state = symbol(lib, "fmi2SetFMUstate");
+    api.free_state = symbol(lib, "fmi2FreeFMUstate");
+    api.state_size = symbol(lib, "fmi2SerializedFMUstateSize");
+    api.serialize = symbol(lib, "fmi2SerializeFMUstate");
+    api.deserialize = symbol(lib, "fmi2DeSerializeFMUstate");
 
     int steps = atoi(argv[4]);
-    double h = atof(argv[5]);
+    double h;
+    if (!parse_real(argv[5], &h)) { fprintf(stderr, "bad STEP_SIZE %s\n", argv[5]); return 2; }
     for (long n = 1; n <= cycles; n++) {
         verbose = n == 1 || n == cycles;
-        if (run_once(argv[2], argv[3], steps, h, argv[6], argv[7]) != 0 && cycles > 1) {
+        if (run_once(argv[2], argv[3], steps, h, argv[6], argv[7], state_at, late) != 0 && cycles > 1) {
             printf("cycle %ld failed\n", n);
             return 1;
         }
         if (cycles > 1 && (n == cycles / 5 || n == cycles)) printf("rss %ld %ld\n", n, resident_kb());
     }
-    printf("libpython %s\n", libpython_mapped() ? "yes" : "no");
+    int py = libpython_mapped();
+    printf("libpython %s\n", py < 0 ? "n/a" : (py ? "yes" : "no"));
     printf("done\n");
     fflush(stdout);
     return 0;

@@ -1,0 +1,570 @@
+"""Every platform's binary of every native FMU (README "Platforms").
+
+``coulombfmu build --platforms all`` cross-builds each FMU for linux64 (x86-64, glibc 2.17 baseline),
+win64, darwin64 (universal x86_64 + arm64, macOS 11), aarch64-darwin and aarch64-linux (glibc 2.17)
+(python/coulombfmu/packaging/platforms.py says which compiler makes which and why). Here, once per session:
+
+1. **Structure** of every binary, read with lief: exactly the 34 ``fmi2*`` functions exported (FMI 2.0.4
+   §2.1.1); only an allow-list imported (glibc's libc/libm at the baseline's symbol versions; KERNEL32 and
+   a C runtime that ships with Windows 10; libSystem); the right architecture(s) and minimum OS; no path of
+   the build machine inside; the dylib id ``@rpath/<Name>.dylib``.
+2. **Reproducible**: a second build, from other folders with zig's caches emptied, gives the same bytes.
+3. **Run where it can be run**: win64 under wine64 and aarch64-linux under qemu-aarch64, each through the
+   project's C host (tests/native_host/fmi2_host.c) cross-built for that platform, and win64 also through
+   FMPy's remoting server (a host that is not the project's). Every case -- the cases of
+   tests/test_native_host.py with an FMU-state round trip, data files read from ``resources/``, an
+   fmi2Error, an fmi2Discard -- gives linux64's statuses and messages exactly. The numbers: aarch64-linux
+   bit for bit (glibc's aarch64 libm returns the same doubles on every case here, and the sources'
+   ``#pragma STDC FP_CONTRACT OFF`` keeps clang from fusing a*b+c, which gave 1-3 ulp); win64 to the
+   Windows C runtime's rounding of its transcendental functions (WIN64_VECTOR_TOLERANCE says which and by
+   how much).
+4. **A whole system**: TwoCraftTether for an hour, the master driving a win64 component under wine,
+   matches the linux64 run.
+
+macOS binaries cannot be run here (no registry ships a macOS loader): structure only, as the README says.
+Each part skips with the package to install when its tool is absent.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import shutil
+import subprocess
+import zipfile
+from pathlib import Path, PureWindowsPath
+
+import lief
+import pytest
+
+import c_host
+from c_host import HOST_SOURCE, HostPlatform
+from coulombfmu.packaging import native, platforms
+from coulombfmu.packaging.fmus import discover, load_slave_class
+from test_native_host import CASES, CC, CYCLE_CASES
+
+ROOT = Path(__file__).resolve().parents[1]
+lief.logging.disable()
+
+ZIG = platforms.zig_executable()
+MINGW = platforms.mingw_compiler()
+WINE = shutil.which("wine64") or next((p for p in ["/usr/lib/wine/wine64"] if os.access(p, os.X_OK)), None)
+QEMU = shutil.which("qemu-aarch64")
+AARCH64_SYSROOT = Path("/usr/aarch64-linux-gnu")
+
+needs_zig = pytest.mark.skipif(ZIG is None, reason="the cross builds need zig: ./run setup test,platforms "
+                                                   "(PyPI ziglang)")
+needs_mingw = pytest.mark.skipif(MINGW is None, reason="win64 is built with mingw-w64: apt-get install "
+                                                       "gcc-mingw-w64-x86-64")
+needs_wine = pytest.mark.skipif(WINE is None, reason="running win64 needs wine: apt-get install wine64")
+needs_qemu = pytest.mark.skipif(QEMU is None or not (AARCH64_SYSROOT / "lib" / "ld-linux-aarch64.so.1").exists(),
+                                reason="running aarch64-linux needs qemu: apt-get install qemu-user "
+                                       "libc6-arm64-cross")
+
+FMI2_FUNCTIONS = {
+    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
+    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate",
+    "fmi2Reset", "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal",
+    "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
+    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative", "fmi2EnterEventMode", "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep", "fmi2SetTime", "fmi2SetContinuousStates",
+    "fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates",
+    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep",
+    "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+}
+# FMI 2.0.4 §2.1.1 and §4.2: the common functions and the Co-Simulation ones (no Model Exchange here)
+FMI2_CS_FUNCTIONS = FMI2_FUNCTIONS - {"fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode",
+                                      "fmi2CompletedIntegratorStep", "fmi2SetTime", "fmi2SetContinuousStates",
+                                      "fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetContinuousStates",
+                                      "fmi2GetNominalsOfContinuousStates"}
+assert len(FMI2_CS_FUNCTIONS) == 34
+
+# glibc's libraries (libpthread and libdl are glibc too) and the newest symbol version the baseline has
+ELF_LIBRARIES = {"libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2"}
+# KERNEL32 and the C runtimes that ship with Windows 10: msvcrt (every Windows) and the UCRT's api sets
+PE_LIBRARIES = {"kernel32.dll", "msvcrt.dll"}
+MACHO_LIBRARIES = {"/usr/lib/libSystem.B.dylib"}
+# symbols every dylib's linker defines and exports (not ours: the image header and the DSO handle)
+MACHO_LINKER_SYMBOLS = {"__mh_dylib_header", "___dso_handle"}
+
+
+#: win64 against linux64, relative to the largest element of the output's vector (r[1..3], C_BN[1..3,1..3], ...;
+#: a scalar is its own vector): the win64 binary's sin, cos, tan, exp, log, log10, pow, atan2, asin, acos,
+#: atan, hypot, cbrt, expm1 and tanh are the C runtime's (msvcrt; under wine, wine's own), which round
+#: differently from glibc's in the last bit for 0.02-8 % of random arguments (cbrt 48 %, from mingw-w64's
+#: libmingwex); sqrt and fmod never differ (both are exact). Measured here (2026-12-23, wine 8.0, glibc 2.36):
+#: the C host 1 of 336 values, by 1 ulp (AirlessBody's frame_acceleration); FMPy's remoting server at most
+#: 1.45 eps of the vector (AirlessBody; OrbitalPropagator 1.33: its Kepler chief orbit calls sin and cos the
+#: most). 10x that, rounded up to a power of two: 16 eps.
+WIN64_VECTOR_TOLERANCE = 16 * 2.0 ** -52
+#: the same after TwoCraftTether's coupled hour with one win64 component: ElectrostaticForce's last-bit
+#: differences, fed back through the crafts' DOP853 for 360 steps, reach 3.2 eps of craft1's velocity
+#: (PlasmaEnvironment and ChargeController: bit for bit). 10x, rounded up: 32 eps.
+SYSTEM_VECTOR_TOLERANCE = 32 * 2.0 ** -52
+
+
+def vector_of(name: str) -> str:
+    return name.split("[", 1)[0] + (name.split("]", 1)[1] if "]" in name else "")
+
+
+def vector_mismatch(got: dict, expected: dict, tolerance: float) -> list[str]:
+    """Where got and expected differ by more than tolerance x the size of the value's vector (keys: vr or
+    names; vectors from the names' brackets, names passed through `label`)."""
+    scale: dict = {}
+    for key, x in expected.items():
+        v = vector_of(str(key))
+        scale[v] = max(scale.get(v, 0.0), abs(x))
+    return [f"{key}: {got.get(key)!r} vs {x!r}" for key, x in expected.items()
+            if key not in got or not (abs(got[key] - x) <= tolerance * scale[vector_of(str(key))]
+                                      or (math.isnan(got[key]) and math.isnan(x)))]
+
+
+def version_tuple(text: str) -> tuple[int, ...]:
+    return tuple(int(x) for x in text.split("."))
+
+
+# -- the builds ----------------------------------------------------------------------------------------------
+
+def build_every_platform(out: Path, work: Path) -> dict[str, Path]:
+    plan = native.build_plan(list(platforms.ALL_PLATFORMS))
+    runtime = native.RuntimeObjects(ROOT, work)
+    built = {}
+    for src in discover(ROOT):
+        if native.has_native_model(src.path.parent):
+            built[src.name] = native.build_native_fmu(ROOT, src.path.parent, load_slave_class(src), out,
+                                                      force=True, log=lambda *_: None, plan=plan, runtime=runtime)
+    return built
+
+
+@pytest.fixture(scope="session")
+def cross_fmus(tmp_path_factory) -> dict[str, Path]:
+    if ZIG is None:
+        pytest.skip("the cross builds need zig: ./run setup test,platforms (PyPI ziglang)")
+    base = tmp_path_factory.mktemp("platforms")
+    return build_every_platform(base / "fmus", base / "work")
+
+
+def binaries(fmu: Path) -> dict[str, bytes]:
+    with zipfile.ZipFile(fmu) as z:
+        return {n: z.read(n) for n in z.namelist() if n.startswith("binaries/") and not n.endswith("/")}
+
+
+@needs_zig
+def test_every_fmu_carries_a_binary_for_every_platform(cross_fmus):
+    for name, fmu in cross_fmus.items():
+        found = {n.split("/")[1]: n.split("/")[2] for n in binaries(fmu)}
+        assert found == {p: f"{name}{platforms.SUFFIX[p]}" for p in platforms.ALL_PLATFORMS}, name
+
+
+# -- 1. structure -------------------------------------------------------------------------------------------
+
+def forbidden_paths() -> list[bytes]:
+    """Paths of this machine a binary must not carry: the checkout, the temporary folders, the home."""
+    import tempfile
+    return [p.encode() for p in {str(ROOT), tempfile.gettempdir() + "/", str(Path.home()) + "/", "/build/"}]
+
+
+def check_elf(data: bytes, arch) -> list[str]:
+    elf = lief.ELF.parse(list(data))
+    problems = []
+    if elf.header.machine_type != arch:
+        problems.append(f"machine {elf.header.machine_type}, expected {arch}")
+    exported = {f.name for f in elf.exported_functions}
+    if exported != FMI2_CS_FUNCTIONS:
+        problems.append(f"exports {sorted(exported ^ FMI2_CS_FUNCTIONS)} beyond or short of the 34 fmi2*")
+    if not set(elf.libraries) <= ELF_LIBRARIES:
+        problems.append(f"needs {sorted(set(elf.libraries) - ELF_LIBRARIES)}")
+    for req in elf.symbols_version_requirement:
+        for aux in req.get_auxiliary_symbols():
+            version = aux.name.removeprefix("GLIBC_")
+            if not aux.name.startswith("GLIBC_") or version_tuple(version) > version_tuple(platforms.GLIBC_BASELINE):
+                problems.append(f"{req.name} {aux.name} is newer than the glibc {platforms.GLIBC_BASELINE} baseline")
+    if elf.has_interpreter or any(e.tag.name in ("RPATH", "RUNPATH") for e in elf.dynamic_entries):
+        problems.append("has an interpreter or a run path")
+    return problems
+
+
+def check_pe(data: bytes) -> list[str]:
+    pe = lief.PE.parse(list(data))
+    problems = []
+    if pe.header.machine != lief.PE.Header.MACHINE_TYPES.AMD64:
+        problems.append(f"machine {pe.header.machine}")
+    exported = {f.name for f in pe.exported_functions}
+    if exported != FMI2_CS_FUNCTIONS:
+        problems.append(f"exports {sorted(exported ^ FMI2_CS_FUNCTIONS)} beyond or short of the 34 fmi2*")
+    dlls = {i.name.lower() for i in pe.imports}
+    extra = {d for d in dlls - PE_LIBRARIES if not d.startswith("api-ms-win-crt-")}
+    if extra:
+        problems.append(f"imports {sorted(extra)}")
+    oh = pe.optional_header
+    declared = (oh.major_subsystem_version, oh.minor_subsystem_version)
+    if declared > (10, 0) or (oh.major_operating_system_version, oh.minor_operating_system_version) > (10, 0):
+        problems.append(f"declares Windows {declared}, newer than 10.0")
+    if pe.header.time_date_stamps != 0:
+        problems.append("carries a link time stamp")
+    return problems
+
+
+def check_macho(data: bytes, name: str, cpus: set) -> list[str]:
+    fat = lief.MachO.parse(list(data))
+    slices = [fat.at(i) for i in range(fat.size)]
+    problems = []
+    if {b.header.cpu_type for b in slices} != cpus or len(slices) != len(cpus):
+        problems.append(f"slices {[b.header.cpu_type for b in slices]}, expected {cpus}")
+    for b in slices:
+        cpu = b.header.cpu_type
+        exported = {s.name for s in b.exported_symbols} - MACHO_LINKER_SYMBOLS
+        if exported != {"_" + f for f in FMI2_CS_FUNCTIONS}:
+            problems.append(f"{cpu}: exports {sorted(exported ^ {'_' + f for f in FMI2_CS_FUNCTIONS})}")
+        ids = [c.name for c in b.commands if c.command == lief.MachO.LoadCommand.TYPE.ID_DYLIB]
+        if ids != [f"@rpath/{name}.dylib"]:
+            problems.append(f"{cpu}: id {ids}")
+        libs = {lib.name for lib in b.libraries} - set(ids)
+        if libs != MACHO_LIBRARIES:
+            problems.append(f"{cpu}: loads {sorted(libs)}")
+        if not b.has_build_version or ".".join(map(str, b.build_version.minos[:2])) != platforms.MACOS_MINIMUM:
+            problems.append(f"{cpu}: minimum macOS {b.build_version.minos if b.has_build_version else None}")
+        if b.has_rpath:
+            problems.append(f"{cpu}: has an LC_RPATH")
+        if cpu == lief.MachO.Header.CPU_TYPE.ARM64 and not b.has_code_signature:
+            problems.append("arm64 slice without a code signature (Apple silicon loads signed code only)")
+    return problems
+
+
+@needs_zig
+def test_every_binary_exports_the_fmi2_functions_and_imports_only_its_system(cross_fmus):
+    cpu = lief.MachO.Header.CPU_TYPE
+    problems = []
+    for name, fmu in sorted(cross_fmus.items()):
+        for entry, data in binaries(fmu).items():
+            plat = entry.split("/")[1]
+            if plat == "linux64":
+                found = check_elf(data, lief.ELF.ARCH.X86_64)
+            elif plat == "aarch64-linux":
+                found = check_elf(data, lief.ELF.ARCH.AARCH64)
+            elif plat == "win64":
+                found = check_pe(data)
+            else:
+                found = check_macho(data, name, {cpu.X86_64, cpu.ARM64} if plat == "darwin64" else {cpu.ARM64})
+            found += [f"contains the path {p.decode()!r}" for p in forbidden_paths() if p in data]
+            problems += [f"{entry}: {p}" for p in found]
+    assert not problems, "\n".join(problems)
+
+
+@needs_zig
+def test_the_structural_checks_catch_a_leaked_symbol_and_a_new_glibc(tmp_path):
+    """The checks above are not vacuous: an internal symbol left exported and a glibc newer than the
+    baseline (exp has had a GLIBC_2.29 version since glibc 2.29: what the system compiler's build
+    needed before the cross builds) are both refused."""
+    src = tmp_path / "leak.c"
+    src.write_text("#include <math.h>\ndouble leaked(double x) { return exp(x); }\n")
+    leak = tmp_path / "leak.so"
+    subprocess.run([str(ZIG), "cc", "-target", "x86_64-linux-gnu.2.35", "-shared", "-fPIC",
+                    "-o", str(leak), str(src), "-lm"], check=True, capture_output=True)
+    problems = check_elf(leak.read_bytes(), lief.ELF.ARCH.X86_64)
+    assert any("leaked" in p for p in problems) and any("newer than the glibc" in p for p in problems), problems
+
+
+@needs_zig
+def test_the_builds_are_reproducible(cross_fmus, tmp_path, monkeypatch):
+    """Other folders, zig's caches empty: the same bytes for every binary of every FMU."""
+    monkeypatch.setenv("ZIG_GLOBAL_CACHE_DIR", str(tmp_path / "zig-global"))
+    monkeypatch.setenv("ZIG_LOCAL_CACHE_DIR", str(tmp_path / "zig-local"))
+    again = build_every_platform(tmp_path / "fmus", tmp_path / "work")
+    differ = [f"{name}: {entry}" for name in cross_fmus for entry, data in binaries(cross_fmus[name]).items()
+              if binaries(again[name])[entry] != data]
+    assert not differ, differ
+
+
+# -- 3. running ---------------------------------------------------------------------------------------------
+
+def wine_platform(prefix: Path) -> HostPlatform:
+    def path(p: Path) -> str:
+        return str(PureWindowsPath("Z:" + str(p)))      # wine maps / to drive Z:
+
+    def uri(p: Path) -> str:
+        return PureWindowsPath("Z:" + str(p)).as_uri()  # file:///Z:/...
+
+    return HostPlatform("win64", (WINE,), path, uri, wine_environment(prefix))
+
+
+def wine_environment(prefix: Path) -> dict:
+    # no Mono / Gecko installers, no debug chatter, no display
+    return {"WINEPREFIX": str(prefix), "WINEDEBUG": "-all", "WINEDLLOVERRIDES": "mscoree,mshtml=",
+            "PATH": f"{Path(WINE).parent}{os.pathsep}{os.environ.get('PATH', '')}", "DISPLAY": ""}
+
+
+@pytest.fixture(scope="session")
+def wine_prefix(tmp_path_factory) -> Path:
+    prefix = tmp_path_factory.mktemp("wine") / "prefix"
+    env = {**os.environ, **wine_environment(prefix)}
+    subprocess.run([WINE, "wineboot", "--init"], env=env, capture_output=True, timeout=600)
+    yield prefix
+    server = shutil.which("wineserver", path=env["PATH"])
+    if server:      # the prefix's wineserver would otherwise linger for a few seconds after the tests
+        subprocess.run([server, "-k"], env=env, capture_output=True, timeout=60)
+
+
+@pytest.fixture(scope="session")
+def native_host(tmp_path_factory) -> Path:
+    if CC is None:
+        pytest.skip("needs a C compiler")
+    out = tmp_path_factory.mktemp("host") / "fmi2_host"
+    subprocess.run([CC, "-O1", "-std=c99", "-Wall", "-Wextra", "-Werror", "-o", str(out), str(HOST_SOURCE), "-ldl"],
+                   check=True, capture_output=True)
+    return out
+
+
+@pytest.fixture(scope="session")
+def windows_host(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("host-win64") / "fmi2_host.exe"
+    subprocess.run([MINGW, "-O1", "-std=c99", "-Wall", "-Wextra", "-Werror", "-static-libgcc", "-o", str(out),
+                    str(HOST_SOURCE)], check=True, capture_output=True)
+    return out
+
+
+@pytest.fixture(scope="session")
+def aarch64_host(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("host-aarch64") / "fmi2_host"
+    subprocess.run([str(ZIG), "cc", "-target", f"aarch64-linux-gnu.{platforms.GLIBC_BASELINE}", "-O1", "-std=c99",
+                    "-Wall", "-Wextra", "-Werror", "-o", str(out), str(HOST_SOURCE), "-ldl"],
+                   check=True, capture_output=True)
+    return out
+
+
+def real_outputs(fmu: Path) -> list[str]:
+    from fmpy import read_model_description
+    return [v.name for v in read_model_description(str(fmu)).modelVariables
+            if v.causality == "output" and v.type == "Real"]
+
+
+def platform_cases() -> list[tuple[str, str, dict, float, int, dict]]:
+    """(id, FMU, start values, step, steps, options): every case of tests/test_native_host.py with an FMU
+    state round trip half-way, the data-file cases, a refused parameter (fmi2Error) and a non-finite input
+    (fmi2Discard)."""
+    cases = [(f"{n}", n, v, h, steps, {"state_at": max(1, steps // 2)}) for n, (v, h, steps) in sorted(CASES.items())]
+    cases += [(f"{n}-data", n, v, h, 2, {}) for n, (v, h) in sorted(CYCLE_CASES.items())]
+    cases += [("PlasmaCharging-error", "PlasmaCharging", {"radius": 0.0}, 1.0, 1, {}),
+              ("OrbitalPropagator-discard", "OrbitalPropagator", CASES["OrbitalPropagator"][0], 10.0, 3,
+               {"late": {"F[1]": float("nan")}})]
+    return cases
+
+
+CASE_IDS = [c[0] for c in platform_cases()]
+
+
+def comparable(run: c_host.HostRun, fmu: Path, folder: Path, platform: HostPlatform) -> tuple:
+    """What must agree between platforms: statuses, messages (with the unpacked folder's name as the
+    platform writes it replaced) and every output by name (after the run, and after the state round trip)."""
+    from fmpy import read_model_description
+    names = {v.valueReference: v.name for v in read_model_description(str(fmu)).modelVariables}
+    logs = [m.replace(platform.uri(folder), "<uri>").replace(platform.path(folder), "<dir>") for m in run.logs]
+    return (run.statuses, logs, {names[vr]: x for vr, x in run.reals.items()},
+            {names[vr]: x for vr, x in run.again.items()})
+
+
+def run_case(host, fmu, case, tmp: Path, platform: HostPlatform):
+    _, _, values, h, steps, options = case
+    run, _ = c_host.run_host(host, fmu, values, h, steps, real_outputs(fmu), tmp, platform=platform, **options)
+    assert "done" in run.stdout, run.explain()
+    return comparable(run, fmu, tmp / fmu.stem, platform)
+
+
+def bits(values: dict) -> dict:
+    return {k: c_host.real_argument(x) for k, x in values.items()}
+
+
+@needs_zig
+@pytest.mark.parametrize("case", platform_cases(), ids=CASE_IDS)
+def test_linux64_at_the_glibc_baseline_gives_the_system_compiler_s_bits(cross_fmus, fmu_paths, native_host, case,
+                                                                        tmp_path):
+    """zig's glibc-2.17 linux64 binary and the system compiler's give the same run (same libm at run time)."""
+    statuses, logs, values, again = run_case(native_host, cross_fmus[case[1]], case, tmp_path / "cross", c_host.NATIVE)
+    s2, l2, v2, a2 = run_case(native_host, fmu_paths[case[1]], case, tmp_path / "host", c_host.NATIVE)
+    assert (statuses, logs, bits(values), bits(again)) == (s2, l2, bits(v2), bits(a2))
+
+
+@needs_zig
+@needs_mingw
+@needs_wine
+@pytest.mark.parametrize("case", platform_cases(), ids=CASE_IDS)
+def test_win64_under_wine_gives_linux64_s_statuses_and_messages_and_its_numbers_to_the_libm(
+        cross_fmus, native_host, windows_host, wine_prefix, case, tmp_path):
+    expected = run_case(native_host, cross_fmus[case[1]], case, tmp_path / "linux64", c_host.NATIVE)
+    got = run_case(windows_host, cross_fmus[case[1]], case, tmp_path / "win64", wine_platform(wine_prefix))
+    assert got[:2] == expected[:2]
+    assert not vector_mismatch(got[2], expected[2], WIN64_VECTOR_TOLERANCE)
+    assert not vector_mismatch(got[3], expected[3], WIN64_VECTOR_TOLERANCE)
+    assert_the_case_proves_something(case, expected)
+    if "state_at" in case[5]:
+        assert bits(got[3]) == bits(got[2]), "the state round trip reproduces the run on win64 too, bit for bit"
+
+
+@needs_zig
+@needs_qemu
+@pytest.mark.parametrize("case", platform_cases(), ids=CASE_IDS)
+def test_aarch64_linux_under_qemu_gives_linux64_s_statuses_messages_and_bits(cross_fmus, native_host, aarch64_host,
+                                                                             case, tmp_path):
+    expected = run_case(native_host, cross_fmus[case[1]], case, tmp_path / "linux64", c_host.NATIVE)
+    qemu = HostPlatform("aarch64-linux", (QEMU, "-L", str(AARCH64_SYSROOT)))
+    got = run_case(aarch64_host, cross_fmus[case[1]], case, tmp_path / "aarch64", qemu)
+    assert got[:2] == expected[:2]
+    assert (bits(got[2]), bits(got[3])) == (bits(expected[2]), bits(expected[3]))
+    assert_the_case_proves_something(case, expected)
+
+
+def assert_the_case_proves_something(case, expected) -> None:
+    """Each kind of case reached what it is for on linux64 (so agreement is not agreement on nothing)."""
+    statuses, logs, values, again = expected
+    codes = [code for _, code in statuses]
+    if case[0].endswith("-error"):
+        assert codes[-1] == "3" and any("radius = 0.0 m is invalid" in m for m in logs), statuses
+    elif case[0].endswith("-discard"):
+        assert "2" in codes and any("F[1]" in m for m in logs), (statuses, logs)
+    else:
+        assert set(codes) == {"0"} and any(x != 0.0 for x in values.values()), statuses
+    if "state_at" in case[5]:
+        assert again and bits(again) == bits(values), "the FMU state round trip must reproduce the run"
+
+
+# -- FMPy's remoting server: a second host for win64 -----------------------------------------------------
+
+class RemotingServers:
+    """FMPy's remoting server (``fmpy/remoting/win64/server_tcp.exe``, whose FMI calls are the Reference
+    FMUs' host layer), started under wine by the test, and FMPy's linux64 client library
+    (``client_tcp.so``) loaded in its place of the FMU's binary: every FMI call of the host then runs the
+    win64 DLL.
+
+    FMPy's own way, ``simulate_fmu(remote_platform="win64")``, lets the client start the server with a
+    lock file that the server polls with a Windows share-mode open, which a Unix lock does not block:
+    under wine the server stops itself half a second after it starts, and a longer run's next call then
+    waits forever (FMPy 0.3.32). A server started without a lock file serves until it is killed. The
+    client has one connection and one port (rpclib's default), so one remoted instance at a time.
+    """
+
+    def __init__(self, environment: dict):
+        self.environment = environment
+        self.running: list[subprocess.Popen] = []
+
+    @staticmethod
+    def remoting_dir() -> Path:
+        import fmpy
+        return Path(fmpy.__file__).parent / "remoting"
+
+    def start(self, dll: Path) -> None:
+        self.stop()
+        self.running.append(subprocess.Popen(
+            [WINE, str(self.remoting_dir() / "win64" / "server_tcp.exe"), str(dll)],
+            env={**os.environ, **self.environment}, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            start_new_session=True))
+
+    def stop(self) -> None:
+        import signal
+        while self.running:
+            proc = self.running.pop()
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=60)
+
+    def slave_class(self, remoted: str):
+        """An ``FMU2Slave`` that runs model ``remoted`` through the server (the others as they are)."""
+        from fmpy.fmi2 import FMU2Slave
+
+        def make(**kwargs):
+            if kwargs.get("modelIdentifier") == remoted:
+                self.start(Path(kwargs["unzipDirectory"]) / "binaries" / "win64" / f"{remoted}.dll")
+                kwargs["libraryPath"] = str(self.remoting_dir() / "linux64" / "client_tcp.so")
+            return FMU2Slave(**kwargs)
+        return make
+
+
+@pytest.fixture
+def remoting(wine_prefix):
+    servers = RemotingServers(wine_environment(wine_prefix))
+    yield servers
+    servers.stop()
+
+
+@needs_zig
+@needs_mingw
+@needs_wine
+@pytest.mark.parametrize("name", ["OrbitalPropagator", "AirlessBody", "ElectrostaticForce"])
+def test_win64_in_fmpy_s_remoting_server_gives_linux64_s_results(cross_fmus, remoting, monkeypatch, name):
+    import fmpy.simulation
+    from fmpy import simulate_fmu
+    values, h, steps = CASES[name]
+    outputs = real_outputs(cross_fmus[name])
+    kwargs = dict(start_values=values, stop_time=h * steps, step_size=h, output_interval=h, output=outputs,
+                  fmi_type="CoSimulation")
+    local = simulate_fmu(str(cross_fmus[name]), **kwargs)
+    monkeypatch.setattr(fmpy.simulation, "FMU2Slave", remoting.slave_class(name))
+    remote = simulate_fmu(str(cross_fmus[name]), **kwargs)
+    assert remoting.running, "the run went through the remoting server"
+    assert remote.dtype.names == local.dtype.names and len(remote) == len(local) == steps + 1
+    for row, expected in zip(remote, local):
+        values_at = {n: float(row[n]) for n in outputs}
+        assert not vector_mismatch(values_at, {n: float(expected[n]) for n in outputs}, WIN64_VECTOR_TOLERANCE)
+    assert any(local[-1][n] != 0.0 for n in outputs)
+
+
+# -- 4. a whole system ------------------------------------------------------------------------------------
+
+def system_folder(folder: Path, fmus: dict[str, Path]) -> Path:
+    """ssp/TwoCraftTether's SystemStructure.ssd and parameter sets beside the FMUs."""
+    src = ROOT / "ssp" / "TwoCraftTether"
+    (folder / "resources").mkdir(parents=True)
+    shutil.copy(src / "SystemStructure.ssd", folder)
+    for f in (src / "resources").iterdir():
+        shutil.copy(f, folder / "resources")
+    for name, fmu in fmus.items():
+        shutil.copy(fmu, folder / "resources" / f"{name}.fmu")
+    return folder / "SystemStructure.ssd"
+
+
+TETHER_FMUS = ["PlasmaEnvironment", "OrbitalPropagator", "Attitude", "PlasmaCharging", "ElectrostaticForce",
+               "ChargeController"]
+#: one remoted instance at a time (RemotingServers), so each run remotes one of the system's components that
+#: are instantiated once (the crafts' FMUs are two instances each: the C host runs those on win64 above)
+REMOTED_ONCE = ["PlasmaEnvironment", "ElectrostaticForce", "ChargeController"]
+
+
+@pytest.fixture(scope="module")
+def tether_on_linux64(cross_fmus, tmp_path_factory):
+    from coulombfmu.cosim.master import run_system
+    folder = tmp_path_factory.mktemp("tether-linux64")
+    result = run_system(system_folder(folder, {n: cross_fmus[n] for n in TETHER_FMUS}), stop=3600.0, progress=False)
+    assert not result.terminated
+    # the hour was the tether's (README, systems: held near 25 m)
+    separation = math.dist(*[[result.final[c][f"r[{i}]"] for i in (1, 2, 3)] for c in ("craft1", "craft2")])
+    assert 20.0 < separation < 30.0, separation
+    return result
+
+
+@needs_zig
+@needs_mingw
+@needs_wine
+@pytest.mark.parametrize("remoted", REMOTED_ONCE)
+def test_two_craft_tether_for_an_hour_with_a_win64_component_matches_linux64(cross_fmus, tether_on_linux64,
+                                                                              remoting, monkeypatch, remoted,
+                                                                              tmp_path):
+    """The master (this project's, on FMPy) drives one component's win64 DLL through FMPy's remoting
+    server under wine for the hour, the others on linux64: every output of every component at the end as
+    the all-linux64 run's, to the libm's rounding carried through the coupled hour."""
+    import coulombfmu.cosim.fmu
+    from coulombfmu.cosim.master import run_system
+    monkeypatch.setattr(coulombfmu.cosim.fmu, "FMU2Slave", remoting.slave_class(remoted))
+    mixed = run_system(system_folder(tmp_path, {n: cross_fmus[n] for n in TETHER_FMUS}), stop=3600.0,
+                       progress=False)
+    assert remoting.running, "the run went through the remoting server"
+    assert not mixed.terminated
+    linux = tether_on_linux64.final
+    assert set(mixed.final) == set(linux)
+    problems = [f"{comp}.{m}" for comp in linux
+                for m in vector_mismatch(reals(mixed.final[comp]), reals(linux[comp]), SYSTEM_VECTOR_TOLERANCE)]
+    assert not problems, problems
+
+
+def reals(values: dict) -> dict:
+    return {k: float(v) for k, v in values.items() if isinstance(v, float)}
