@@ -268,6 +268,37 @@ def test_the_structural_checks_catch_a_leaked_symbol_and_a_new_glibc(tmp_path):
 
 
 @needs_zig
+def test_zig_s_win64_dll_gets_mingw_s_header(tmp_path):
+    """Where mingw-w64 is not installed zig links win64; its lld writes a hash as the link time stamp and
+    declares Windows 6.0 (it takes neither of mingw's flags): normalize_pe_header gives it the stamp 0 and
+    Windows 10.0 that check_pe asks of every DLL (the zig DLL then runs under wine as mingw's does)."""
+    src = tmp_path / "f.c"
+    src.write_text("__declspec(dllexport) int f(int x) { return x + 1; }\n")
+    dll = tmp_path / "f.dll"
+    target = platforms.zig_target("x86_64-windows")
+    subprocess.run([*target.cc, "-shared", "-s", "-o", str(dll), str(src)], check=True, capture_output=True)
+    pe = lief.PE.parse(str(dll))
+    assert pe.header.time_date_stamps != 0 and pe.optional_header.major_operating_system_version < 10
+    platforms.normalize_pe_header(dll)
+    pe = lief.PE.parse(str(dll))
+    oh = pe.optional_header
+    assert pe.header.time_date_stamps == 0 and [f.name for f in pe.exported_functions] == ["f"]
+    assert (oh.major_operating_system_version, oh.minor_operating_system_version,
+            oh.major_subsystem_version, oh.minor_subsystem_version) == (10, 0, 10, 0)
+
+
+@needs_zig
+def test_asking_a_compiler_its_version_leaves_nothing_behind(tmp_path, monkeypatch):
+    """``zig cc -target <other platform> --version`` links an empty a.o into the working folder (zig
+    0.17.1): the build's fingerprint asks it from a scratch folder, so a build leaves no a.o in the
+    user's checkout."""
+    monkeypatch.chdir(tmp_path)
+    for key in ("x86_64-linux", "aarch64-linux", "x86_64-darwin", "aarch64-darwin", "x86_64-windows"):
+        assert platforms.compiler_identity(platforms.zig_target(key)) != "unknown"
+    assert list(tmp_path.iterdir()) == []
+
+
+@needs_zig
 def test_the_builds_are_reproducible(cross_fmus, tmp_path, monkeypatch):
     """Other folders, zig's caches empty: the same bytes for every binary of every FMU."""
     monkeypatch.setenv("ZIG_GLOBAL_CACHE_DIR", str(tmp_path / "zig-global"))

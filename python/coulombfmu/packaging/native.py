@@ -71,13 +71,6 @@ def extra_cflags() -> list[str]:
     return os.environ.get("COULOMBFMU_CFLAGS", "").split()
 
 
-def compiler_version(cmd: list[str]) -> str:
-    try:
-        return subprocess.run([*cmd, "--version"], capture_output=True, text=True, timeout=60).stdout.splitlines()[0]
-    except (OSError, IndexError, subprocess.SubprocessError):
-        return "unknown"
-
-
 # -- generated C --------------------------------------------------------------------------------------
 
 def c_identifier(name: str) -> str:
@@ -340,6 +333,8 @@ def compile_objects(target: platforms.Target, tree: Path, sources: list[str], ob
 def link_shared(target: platforms.Target, objects: list[Path], out: Path, model_name: str) -> None:
     _run([*target.cc, *target_cflags(target), "-shared", *target.link_flags(model_name), "-o", str(out),
           *map(str, objects), *target.libs], out.parent, f"linking {out.name} for {target.key}")
+    if target.os == "windows":
+        platforms.normalize_pe_header(out)
 
 
 class RuntimeObjects:

@@ -26,6 +26,7 @@ import shutil
 import struct
 import subprocess
 import sys
+import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -156,11 +157,42 @@ def parse_platforms(text: str | None) -> list[str] | None:
 
 
 def compiler_identity(target: Target) -> str:
+    """The first line of ``--version`` (part of the build fingerprint). Run in an empty folder: ``zig cc
+    -target <non-host> --version`` also links an empty ``a.o`` into the working directory (zig 0.17.1)."""
     try:
-        out = subprocess.run([*target.cc, "--version"], capture_output=True, text=True, timeout=120).stdout
+        with tempfile.TemporaryDirectory() as scratch:
+            out = subprocess.run([*target.cc, "--version"], capture_output=True, text=True, timeout=120,
+                                 cwd=scratch).stdout
         return out.splitlines()[0] if out else "unknown"
     except (OSError, subprocess.SubprocessError):
         return "unknown"
+
+
+# -- the PE header ---------------------------------------------------------------------------------------
+
+#: the Windows version the DLLs declare as their minimum (the README's): the UCRT that zig's DLL imports
+#: ships with Windows 10
+WINDOWS_MINIMUM = (10, 0)
+
+
+def normalize_pe_header(path: Path) -> None:
+    """Zero the COFF header's link time stamp and declare WINDOWS_MINIMUM as the OS and subsystem version,
+    in place. mingw-w64's ld does both by its flags (MINGW_LDFLAGS); zig's lld takes neither flag and
+    writes a hash of the contents as the stamp and 6.0 as the versions. The PE checksum both leave 0
+    (Windows checks it for drivers only), so nothing else changes."""
+    data = bytearray(path.read_bytes())
+    pe = struct.unpack_from("<I", data, 0x3C)[0]                   # e_lfanew
+    if data[:2] != b"MZ" or data[pe:pe + 4] != b"PE\0\0":
+        raise ValueError(f"{path.name} is not a PE image")
+    coff = pe + 4
+    struct.pack_into("<I", data, coff + 4, 0)                      # TimeDateStamp
+    optional = coff + 20
+    if struct.unpack_from("<H", data, optional)[0] != 0x20B:       # PE32+
+        raise ValueError(f"{path.name} is not a PE32+ image")
+    major, minor = WINDOWS_MINIMUM
+    struct.pack_into("<HH", data, optional + 40, major, minor)     # Major/MinorOperatingSystemVersion
+    struct.pack_into("<HH", data, optional + 48, major, minor)     # Major/MinorSubsystemVersion
+    path.write_bytes(bytes(data))
 
 
 # -- a universal Mach-O ---------------------------------------------------------------------------------
