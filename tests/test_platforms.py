@@ -158,6 +158,19 @@ def test_every_fmu_carries_a_binary_for_every_platform(cross_fmus):
         assert found == {p: f"{name}{platforms.SUFFIX[p]}" for p in platforms.ALL_PLATFORMS}, name
 
 
+def test_the_readme_s_platform_table_is_what_the_build_makes():
+    """README, Platforms: one row per folder ``--platforms all`` fills, in its order, with the minimum
+    versions the builds declare."""
+    import re
+    readme = (ROOT / "README.md").read_text()
+    section = readme[readme.index("### Platforms"):]
+    rows = [line for line in section.split("\n\n", 3)[2].splitlines() if line.startswith("| ")][2:]
+    folders = [re.search(r"`binaries/([^`]+)`", row).group(1) for row in rows]
+    assert folders == list(platforms.ALL_PLATFORMS)
+    assert f"glibc {platforms.GLIBC_BASELINE}" in rows[0] and f"macOS {platforms.MACOS_MINIMUM[:-2]}" in rows[2]
+    assert f"Windows {platforms.WINDOWS_MINIMUM[0]}" in rows[1]
+
+
 # -- 1. structure -------------------------------------------------------------------------------------------
 
 def forbidden_paths() -> list[bytes]:
