@@ -236,6 +236,69 @@ def test_a_corrupt_serialized_state_is_refused_with_the_reason(native):
     fly(fmu, inputs, h, range(2))
 
 
+def fnv1a_64(data: bytes) -> int:
+    """FNV-1a, 64 bits (Fowler, Noll and Vo; the offset basis and prime of the IETF draft
+    draft-eastlake-fnv): the checksum that ends a serialized state, written here again from its
+    definition."""
+    h = 0xCBF29CE484222325
+    for byte in data:
+        h = ((h ^ byte) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def stepped_state(native, name: str, instance: str):
+    params, inputs, h, _ = CASES[name]
+    fmu = native(name, instance)
+    fmu.initialize(params)
+    fly(fmu, inputs, h, range(4))
+    state = fmu.slave.getFMUstate()
+    blob = bytes(fmu.slave.serializeFMUstate(state))
+    fmu.slave.freeFMUstate(state)
+    return fmu, blob
+
+
+@pytest.mark.parametrize("name", ["ElectrostaticForce", "OrbitalPropagator", "Attitude", "PlasmaCharging"])
+def test_every_changed_word_of_a_serialized_state_is_refused_and_the_instance_goes_on(native, name):
+    """A host may keep state bytes anywhere and hand them back: each 4-byte word set in turn to 9, 2^31-1
+    and -1 (before the checksum, these crashed the host in ElectrostaticForce and OrbitalPropagator, and
+    Attitude and PlasmaCharging took most of them with fmi2OK) gives fmi2Error, and the instance goes on."""
+    fmu, blob = stepped_state(native, name, "words")
+    assert int.from_bytes(blob[-8:], "little") == fnv1a_64(blob[:-8])
+    refused = 0
+    for offset in range(0, len(blob) - 3, 4):
+        for word in (9, 2**31 - 1, -1):
+            bad = blob[:offset] + word.to_bytes(4, "little", signed=True) + blob[offset + 4:]
+            if bad == blob:
+                continue
+            with pytest.raises(FMICallException) as info:
+                fmu.slave.deSerializeFMUstate(bad)
+            assert info.value.status == ERROR
+            refused += 1
+    assert refused > 2 * len(blob) // 4
+    params, inputs, h, n = CASES[name]
+    fly(fmu, inputs, h, range(4, n))
+
+
+def test_an_edited_state_with_its_checksum_redone_is_refused_by_its_parameters(native):
+    """n_bodies = 9 in an ElectrostaticForce state (8 bodies at most) with a valid checksum: refused at
+    deserialization with the range message of fmi2ExitInitializationMode, before any model is rebuilt
+    (it used to index past the 8 bodies in fmi2SetFMUstate)."""
+    fmu, blob = stepped_state(native, "ElectrostaticForce", "edited")
+    guid = fmu.md.guid.encode() + b"\0"
+    header = 8 + len(guid) + 2 * 8 + 4 * 4 + 2 * 8        # magic, GUID, sizes, flags, times
+    at = header + fmu.vr["n_bodies"] * 12 + 8                # each variable: its double, then its int32
+    assert int.from_bytes(blob[at:at + 4], "little") == 2
+    edited = blob[:at] + (9).to_bytes(4, "little") + blob[at + 4:-8]
+    edited += fnv1a_64(edited).to_bytes(8, "little")
+    with pytest.raises(FMICallException) as info:
+        fmu.slave.deSerializeFMUstate(edited)
+    assert info.value.status == ERROR
+    assert "parameters are invalid: n_bodies = 9 is invalid: valid range is [2, 8]" in fmu.messages(ERROR)
+    # the same edit back to 2 is this state again, accepted
+    same = blob[:at] + (2).to_bytes(4, "little") + blob[at + 4:]
+    fmu.slave.freeFMUstate(fmu.slave.deSerializeFMUstate(same))
+
+
 def test_a_state_of_another_fmu_is_refused(native):
     a, b = native("Attitude", "a"), native("OrbitalPropagator", "b")
     a.initialize()

@@ -193,29 +193,39 @@ static int check_references(Instance *inst, const fmi2ValueReference vr[], size_
     return 1;
 }
 
-/* "name = value" for the Python twin's messages */
-static void describe_value(Instance *inst, int vr, char *buf, size_t size) {
+/* "name = value" for the Python twin's messages, of the values in `values` (an instance's or a state's) */
+static void describe_value_in(const Values *values, int vr, char *buf, size_t size) {
     char value[MESSAGE_SIZE];
     const VarInfo *v = &VAR(vr);
-    if (v->type == TYPE_REAL) py_repr_double(inst->real[vr], value, sizeof value);
-    else if (v->type == TYPE_STRING) py_repr_string(inst->string[vr], value, sizeof value);
-    else if (v->type == TYPE_BOOLEAN) snprintf(value, sizeof value, "%s", inst->integer[vr] ? "True" : "False");
-    else snprintf(value, sizeof value, "%d", inst->integer[vr]);
+    if (v->type == TYPE_REAL) py_repr_double(values->real[vr], value, sizeof value);
+    else if (v->type == TYPE_STRING) py_repr_string(values->string[vr], value, sizeof value);
+    else if (v->type == TYPE_BOOLEAN) snprintf(value, sizeof value, "%s", values->integer[vr] ? "True" : "False");
+    else snprintf(value, sizeof value, "%d", values->integer[vr]);
     text_set(buf, size, "%s = %s", v->name, value);
 }
 
+static Values values_of(Instance *inst) {
+    Values values = {inst->real, inst->integer, inst->string};
+    return values;
+}
+
+static void describe_value(Instance *inst, int vr, char *buf, size_t size) {
+    Values values = values_of(inst);
+    describe_value_in(&values, vr, buf, size);
+}
+
 /* Variable.check: 1 if the parameter's value is in its range */
-static int value_ok(Instance *inst, int vr) {
+static int value_ok(const Values *values, int vr) {
     const VarInfo *v = &VAR(vr);
     if (v->type == TYPE_REAL) {
-        double x = inst->real[vr];
+        double x = values->real[vr];
         if (!isfinite(x)) return 0;
         if (v->has_min && !(v->exclusive ? x > v->min : x >= v->min)) return 0;
         if (v->has_max && !(v->exclusive ? x < v->max : x <= v->max)) return 0;
         return 1;
     }
     if (v->type == TYPE_INTEGER) {
-        int x = inst->integer[vr];
+        int x = values->integer[vr];
         if (v->n_choices) {
             int found = 0;
             for (int k = 0; k < v->n_choices; k++) found |= v->choices[k] == x;
@@ -227,19 +237,25 @@ static int value_ok(Instance *inst, int vr) {
     return 1;
 }
 
-/* all parameter problems "p = v unit is invalid: valid range is R; ..." into buf; 0 if none */
-static int parameter_problems(Instance *inst, char *buf, size_t size) {
+/* all parameter problems "p = v unit is invalid: valid range is R; ..." of `values` into buf; 0 if none
+ * (also what fmu_state.c checks a deserialized state's parameters with) */
+int parameter_problems_in(const Values *values, char *buf, size_t size) {
     int n = 0;
     buf[0] = '\0';
     for (int vr = 0; vr < N_VARS; vr++) {
-        if (VAR(vr).causality != CAUSALITY_PARAMETER || value_ok(inst, vr)) continue;
+        if (VAR(vr).causality != CAUSALITY_PARAMETER || value_ok(values, vr)) continue;
         char what[MESSAGE_SIZE];
-        describe_value(inst, vr, what, sizeof what);
+        describe_value_in(values, vr, what, sizeof what);
         text_append(buf, size, "%s%s%s is invalid: valid range is %s", n ? "; " : "", what, VAR(vr).unit_suffix,
                     VAR(vr).range_text);
         n++;
     }
     return n;
+}
+
+static int parameter_problems(Instance *inst, char *buf, size_t size) {
+    Values values = values_of(inst);
+    return parameter_problems_in(&values, buf, size);
 }
 
 /* "a = nan, b = inf" of the non-finite Real values of one causality; 0 if all finite */

@@ -1,12 +1,19 @@
 /* fmu_state.c: FMU states and their serialized form (see fmu_state.h).
  *
  * Serialized layout (native byte order; a state is read back by the same FMU build on the same kind
- * of machine, as FMI 2.0 allows): the magic "CFMUSTA1", the GUID, the number of variables and the
+ * of machine, as FMI 2.0 allows): the magic "CFMUSTA2", the GUID, the number of variables and the
  * ModelState size (both checked), phase, initialized and dirty flags, start time and time, then per
- * variable its double and its int, then every string (length, bytes) and the ModelState bytes.
+ * variable its double and its int, then every string (length, bytes), the ModelState bytes and last a
+ * checksum of everything before it (FNV-1a, 64 bits).
+ *
+ * The bytes come from outside (a host may keep them in a file or a database): before anything is built
+ * from them the checksum must match (a damaged buffer), the GUID and sizes must be this build's, the
+ * phase one of ours, the times finite, and every parameter in the range fmi2ExitInitializationMode
+ * checks (an edited buffer with its checksum redone: `n_bodies = 9` would index past the 8 bodies).
  */
 #include "numerics/numerics.h"
 
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,7 +32,18 @@ struct FmuState {
     void *model_state;
 };
 
-static const char MAGIC[8] = {'C', 'F', 'M', 'U', 'S', 'T', 'A', '1'};
+static const char MAGIC[8] = {'C', 'F', 'M', 'U', 'S', 'T', 'A', '2'};
+
+/* FNV-1a, 64 bits: any change of one byte changes it (not a defence against a forger: the parameter
+ * checks below are the defence against a deliberately edited state) */
+static uint64_t checksum(const unsigned char *p, size_t n) {
+    uint64_t h = 14695981039346656037u;
+    for (size_t i = 0; i < n; i++) {
+        h ^= p[i];
+        h *= 1099511628211u;
+    }
+    return h;
+}
 
 static void free_strings(FmuState *s) {
     if (!s->string) return;
@@ -142,7 +160,8 @@ static size_t header_size(void) {
 }
 
 size_t fmu_state_serialized_size(const FmuState *s) {
-    size_t size = header_size() + (size_t)s->n * (sizeof(double) + sizeof(int32_t)) + model_state_size;
+    size_t size = header_size() + (size_t)s->n * (sizeof(double) + sizeof(int32_t)) + model_state_size +
+                  sizeof(uint64_t);
     for (int i = 0; i < s->n; i++) size += sizeof(uint64_t) + (s->string[i] ? strlen(s->string[i]) : 0);
     return size;
 }
@@ -172,7 +191,9 @@ void fmu_state_serialize(const FmuState *s, unsigned char *out) {
         p = put(p, &len, sizeof len);
         if (len) p = put(p, s->string[i], (size_t)len);
     }
-    put(p, s->model_state, model_state_size);
+    p = put(p, s->model_state, model_state_size);
+    uint64_t sum = checksum(out, (size_t)(p - out));
+    put(p, &sum, sizeof sum);
 }
 
 typedef struct {
@@ -194,6 +215,13 @@ FmuState *fmu_state_deserialize(Instance *inst, const unsigned char *bytes, size
         model_fail(inst, "the %zu bytes are not a serialized state of a coulombfmu native FMU", size);
         return NULL;
     }
+    uint64_t sum;
+    if (size < sizeof MAGIC + sizeof sum ||
+        (memcpy(&sum, bytes + size - sizeof sum, sizeof sum), sum != checksum(bytes, size - sizeof sum))) {
+        model_fail(inst, "the serialized state is damaged: its checksum does not match its %zu bytes", size);
+        return NULL;
+    }
+    r.end -= sizeof sum;
     if ((size_t)(r.end - r.p) < glen || memcmp(r.p, model_info.guid, glen) != 0) {
         model_fail(inst, "the serialized state belongs to another FMU (its GUID is not %s)", model_info.guid);
         return NULL;
@@ -210,6 +238,8 @@ FmuState *fmu_state_deserialize(Instance *inst, const unsigned char *bytes, size
     if (!s) { model_fail(inst, "out of memory"); return NULL; }
     int ok = take(&r, flags, sizeof flags) && take(&r, &s->start_time, sizeof(double)) && take(&r, &s->time, sizeof(double));
     if (ok && !(flags[0] >= PHASE_INSTANTIATED && flags[0] <= PHASE_ERROR)) ok = 0;
+    /* stepping or terminated means a model set up from the parameters; the glue steps it without asking */
+    if (ok && (flags[0] == PHASE_STEPPING || flags[0] == PHASE_TERMINATED) && !flags[1]) ok = 0;
     s->phase = (Phase)flags[0];
     s->initialized = flags[1] != 0;
     s->inputs_changed = flags[2] != 0;
@@ -233,6 +263,18 @@ FmuState *fmu_state_deserialize(Instance *inst, const unsigned char *bytes, size
     if (!ok) {
         fmu_state_free(s);
         model_fail(inst, "the serialized state is truncated or malformed (%zu bytes)", size);
+        return NULL;
+    }
+    if (!isfinite(s->start_time) || !isfinite(s->time)) {
+        fmu_state_free(s);
+        model_fail(inst, "the serialized state's time is not finite");
+        return NULL;
+    }
+    char problems[MESSAGE_SIZE];
+    Values values = {s->real, s->integer, s->string};
+    if (s->initialized && parameter_problems_in(&values, problems, sizeof problems)) {
+        fmu_state_free(s);
+        model_fail(inst, "the serialized state's parameters are invalid: %s", problems);
         return NULL;
     }
     return s;

@@ -14,6 +14,17 @@
 
 typedef struct FmuState FmuState;
 
+/* the values of an instance or of a state, as the parameter checks read them */
+typedef struct {
+    const double *real;
+    const int *integer;
+    char *const *string;
+} Values;
+
+/* (fmi2_glue.c) every parameter of `values` outside its range, "p = v unit is invalid: valid range is R;
+ * ..." into buf; the number of them. The check of fmi2ExitInitializationMode. */
+int parameter_problems_in(const Values *values, char *buf, size_t size);
+
 /* capture into `reuse` (a state this instance returned before) or a new state; NULL if out of memory */
 FmuState *fmu_state_capture(Instance *inst, FmuState *reuse);
 
@@ -25,7 +36,8 @@ void fmu_state_free(FmuState *s);
 size_t fmu_state_serialized_size(const FmuState *s);
 void fmu_state_serialize(const FmuState *s, unsigned char *out);
 
-/* NULL with inst->message if the bytes are not a state of this FMU (GUID, sizes, truncation) */
+/* NULL with inst->message if the bytes are not a state of this FMU: not a state, damaged (checksum), another
+ * FMU (GUID) or build (sizes), truncated, or holding values the FMU refuses (phase, times, parameters) */
 FmuState *fmu_state_deserialize(Instance *inst, const unsigned char *bytes, size_t size);
 
 #endif
