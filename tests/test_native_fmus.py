@@ -139,6 +139,7 @@ def test_fmpy_builds_a_working_binary_from_the_sources_alone(fmu_paths, name, tm
         for f in sorted(unzipped.rglob("*")):
             if f.is_file():
                 z.write(f, f.relative_to(unzipped).as_posix())
+    assert exported_functions(rebuilt) == FMI2_CS     # FMPy's CMake build passes no visibility flag
     params, inputs, h, n = CASES[name]
     results = []
     for path in (fmu_paths[name], rebuilt):
@@ -151,26 +152,44 @@ def test_fmpy_builds_a_working_binary_from_the_sources_alone(fmu_paths, name, tm
     assert results[0] == results[1]    # the same C, compiled with -O2 and no fast-math: the same bits
 
 
-@pytest.mark.parametrize("name", ["OrbitalPropagator", "Attitude"])
-def test_the_by_hand_recipe_builds_a_working_binary_from_the_sources_alone(fmu_paths, name, tmp_path):
-    """fmus/native/README.md's one-line recipe, on the archive's sources/ as shipped (its layer folders and
-    exactly the runtime files of the model's include closure): the same results as the build's binary."""
+def by_hand(fmu: Path, tmp: Path) -> Path:
+    """fmus/native/README.md's one-line recipe on the archive's sources/ as shipped (its layer folders and
+    exactly the runtime files of the model's include closure; no -fvisibility=hidden: the sources hide
+    their internals themselves), packed back into a copy of the FMU."""
     cc = shutil.which(os.environ.get("COULOMBFMU_CC") or "cc")
-    if cc is None or not is_native(fmu_paths[name]):
+    if cc is None or not is_native(fmu):
         pytest.skip("needs a C compiler and the native flavor in build/fmus")
-    unzipped = tmp_path / "unzipped"
-    extract(str(fmu_paths[name]), str(unzipped))
+    unzipped = tmp / "unzipped"
+    extract(str(fmu), str(unzipped))
     sources = unzipped / "sources"
     binary = next((unzipped / "binaries" / "linux64").glob("*.so"))
     binary.unlink()
-    # cc -O2 -std=c99 -fvisibility=hidden -shared -fPIC -Isources -o <Name>.so $(find sources -name '*.c') -lm
-    subprocess.run([cc, "-O2", "-std=c99", "-fvisibility=hidden", "-shared", "-fPIC", f"-I{sources}",
-                    "-o", str(binary), *sorted(map(str, sources.rglob("*.c"))), "-lm"], check=True)
-    rebuilt = tmp_path / f"{name}.fmu"
+    # cc -O2 -std=c99 -shared -fPIC -Isources -o <Name>.so $(find sources -name '*.c') -lm
+    subprocess.run([cc, "-O2", "-std=c99", "-shared", "-fPIC", f"-I{sources}", "-o", str(binary),
+                    *sorted(map(str, sources.rglob("*.c"))), "-lm"], check=True)
+    rebuilt = tmp / fmu.name
     with zipfile.ZipFile(rebuilt, "w") as z:
         for f in sorted(unzipped.rglob("*")):
             if f.is_file():
                 z.write(f, f.relative_to(unzipped).as_posix())
+    return rebuilt
+
+
+def exported_functions(fmu: Path) -> set[str]:
+    with zipfile.ZipFile(fmu) as z:
+        data = next(z.read(n) for n in z.namelist() if n.startswith("binaries/linux64/") and n.endswith(".so"))
+    import io
+    dynsym = ELFFile(io.BytesIO(data)).get_section_by_name(".dynsym")
+    return {s.name for s in dynsym.iter_symbols()
+            if s["st_shndx"] != "SHN_UNDEF" and s["st_info"]["bind"] in ("STB_GLOBAL", "STB_WEAK") and s.name}
+
+
+@pytest.mark.parametrize("name", ["OrbitalPropagator", "Attitude"])
+def test_the_by_hand_recipe_builds_a_working_binary_from_the_sources_alone(fmu_paths, name, tmp_path):
+    """The same results as the build's binary, and only the 34 fmi2 functions exported (before
+    fmus/native/base/visibility.h, Attitude built this way exported 141 more names)."""
+    rebuilt = by_hand(fmu_paths[name], tmp_path)
+    assert exported_functions(rebuilt) == FMI2_CS
     params, inputs, h, n = CASES[name]
     results = []
     for path in (fmu_paths[name], rebuilt):
@@ -181,6 +200,28 @@ def test_the_by_hand_recipe_builds_a_working_binary_from_the_sources_alone(fmu_p
         finally:
             fmu.close()
     assert results[0] == results[1]
+
+
+def test_two_fmus_built_by_hand_and_loaded_rtld_global_each_stay_themselves(fmu_paths, tmp_path):
+    """A host that loads with RTLD_GLOBAL (some do, to share a runtime) puts every exported name in the
+    process's global scope: with internal names exported, ChargeController's fmi2Instantiate bound to
+    Attitude's model_info and refused its own GUID."""
+    import ctypes
+    first = by_hand(fmu_paths["Attitude"], tmp_path / "a")
+    second = by_hand(fmu_paths["ChargeController"], tmp_path / "c")
+    kept = []
+    for fmu in (first, second):
+        unzipped = tmp_path / f"global-{fmu.stem}"
+        extract(str(fmu), str(unzipped))
+        kept.append(ctypes.CDLL(str(next((unzipped / "binaries" / "linux64").glob("*.so"))), mode=ctypes.RTLD_GLOBAL))
+    for fmu, case in ((first, "Attitude"), (second, "ChargeController")):
+        loaded = LoadedFmu(fmu, f"global-{case}")
+        try:
+            params, inputs, h, n = CASES[case]
+            loaded.initialize(params)
+            assert fly(loaded, inputs, h, range(3))
+        finally:
+            loaded.close()
 
 
 # -- FMU state ---------------------------------------------------------------------------------------------

@@ -1,4 +1,6 @@
 /* json.c: a recursive-descent JSON reader (see json.h). */
+#include "base/visibility.h"     /* first: see there */
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

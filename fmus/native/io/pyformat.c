@@ -1,4 +1,6 @@
 /* pyformat.c: Python's repr() of floats and strings, in C (see pyformat.h). */
+#include "base/visibility.h"     /* first: see there */
+
 #include <locale.h>
 #include <math.h>
 #include <stdarg.h>

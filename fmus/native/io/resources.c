@@ -3,6 +3,8 @@
  * C99 has no directory listing: the build writes resources/<kind>/index.txt, one library name per
  * line, which library_names reads for the messages that list the choices.
  */
+#include "base/visibility.h"     /* first: see there */
+
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>

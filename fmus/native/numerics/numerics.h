@@ -1,4 +1,5 @@
-/* numerics.h: included first by every source file of the native runtime.
+/* numerics.h: included first by every source file of the native runtime above io/ (it includes
+ * base/visibility.h first).
  *
  * The kernels are twins of python/coulombfmu/physics/ and evaluate the same expressions in the same
  * order, so that on one machine they give the Python twin's bits where it works on plain floats.
@@ -8,6 +9,8 @@
  */
 #ifndef COULOMBFMU_NUMERICS_H
 #define COULOMBFMU_NUMERICS_H
+
+#include "base/visibility.h"     /* first: see there */
 
 #if defined(__clang__)
 #pragma STDC FP_CONTRACT OFF
