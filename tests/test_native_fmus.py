@@ -8,6 +8,7 @@ test_native_matches_the_pythonfmu_twin below flies each FMU's cases through both
 
 from __future__ import annotations
 
+import ctypes
 import math
 import os
 import re
@@ -24,7 +25,7 @@ from elftools.elf.elffile import ELFFile
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 
-from conftest import ERROR, DISCARD, is_native
+from conftest import ERROR, DISCARD, WARNING, is_native
 from coulombfmu.cosim.fmu import LoadedFmu
 
 NAMES = ["AirlessBody", "Attitude", "ChargeController", "EGliderController", "ElectrostaticForce", "FieldForce",
@@ -206,7 +207,6 @@ def test_two_fmus_built_by_hand_and_loaded_rtld_global_each_stay_themselves(fmu_
     """A host that loads with RTLD_GLOBAL (some do, to share a runtime) puts every exported name in the
     process's global scope: with internal names exported, ChargeController's fmi2Instantiate bound to
     Attitude's model_info and refused its own GUID."""
-    import ctypes
     first = by_hand(fmu_paths["Attitude"], tmp_path / "a")
     second = by_hand(fmu_paths["ChargeController"], tmp_path / "c")
     kept = []
@@ -222,6 +222,77 @@ def test_two_fmus_built_by_hand_and_loaded_rtld_global_each_stay_themselves(fmu_
             assert fly(loaded, inputs, h, range(3))
         finally:
             loaded.close()
+
+
+# -- instantiation messages -------------------------------------------------------------------------------
+
+def raw_instantiate(fmu: Path, tmp: Path, guid: str | None = None, resources: str | None = None):
+    """fmi2Instantiate called directly, with a logger that records the format it is given (a ctypes
+    logger receives no variadic arguments: what it gets must be the whole message)."""
+    from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CoSimulation
+    md = read_model_description(str(fmu))
+    unzipped = tmp / "raw"
+    extract(str(fmu), str(unzipped))
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=str(unzipped), modelIdentifier=md.coSimulation.modelIdentifier,
+                      instanceName="raw")
+    messages = []
+
+    def log(env, name, status, category, message):
+        messages.append((status, category.decode(), message.decode()))
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(log)
+    callbacks.allocateMemory = defaultCallbacks.allocateMemory
+    callbacks.freeMemory = defaultCallbacks.freeMemory
+    slave.callbacks = callbacks         # kept alive as long as the slave: the FMU calls its logger later
+    location = (unzipped / "resources").as_uri() if resources is None else resources
+    component = slave.fmi2Instantiate(b"raw", fmi2CoSimulation, (guid or md.guid).encode(), location.encode(),
+                                      ctypes.byref(callbacks), False, False)
+    return slave, component, messages
+
+
+def test_a_refused_instantiation_says_why_in_the_message_itself(fmu_paths, tmp_path):
+    """Before, fmi2Instantiate passed the format "%s" and the text as its argument: a logger that prints
+    the format (FMPy's, libraries' ctypes loggers) showed a literal %s."""
+    if not is_native(fmu_paths["ChargeController"]):
+        pytest.skip("the native flavor")
+    slave, component, messages = raw_instantiate(fmu_paths["ChargeController"], tmp_path, guid="{not-this-one}")
+    assert component is None
+    assert messages and messages[-1][:2] == (ERROR, "logStatusError")
+    text = messages[-1][2]
+    assert "%s" not in text and "GUID {not-this-one} does not match" in text, text
+    slave.freeLibrary()
+
+
+@pytest.mark.parametrize("uri,usable", [("FILE:///{dir}", True), ("file://LOCALHOST/{dir}", True),
+                                        ("{dir}", False), ("http://example.com/x", False)])
+def test_a_resource_location_is_judged_at_instantiation(fmu_paths, tmp_path, uri, usable):
+    """URI schemes and hosts are case-insensitive (RFC 3986 §3.1, §3.2.2), so FILE: is a file URI; a plain
+    path or another scheme is said at fmi2Instantiate, not first when a data file is missing."""
+    if not is_native(fmu_paths["ElectrostaticForce"]):
+        pytest.skip("the native flavor")
+    resources = (tmp_path / "raw" / "resources").as_posix().lstrip("/")
+    slave, component, messages = raw_instantiate(fmu_paths["ElectrostaticForce"], tmp_path,
+                                                 resources=uri.format(dir=resources if "//" in uri else "/" + resources))
+    try:
+        assert component is not None
+        warnings = [m for s, _, m in messages if s == WARNING]
+        if usable:
+            # and the FMU reads its body model from that folder (resources/bodies/)
+            assert warnings == []
+            slave.component = component
+            md = read_model_description(str(fmu_paths["ElectrostaticForce"]))
+            vr = {v.name: v.valueReference for v in md.modelVariables}
+            slave.setupExperiment(startTime=0.0)
+            slave.setInteger([vr["model"]], [2])
+            slave.setString([vr["body[2].geometry"]], ["cylinder_3x1_vmsm3"])
+            slave.enterInitializationMode()
+            slave.exitInitializationMode()
+        else:
+            assert len(warnings) == 1 and "is not a local file: URI" in warnings[0], messages
+    finally:
+        slave.fmi2FreeInstance(component)
+        slave.freeLibrary()
 
 
 # -- FMU state ---------------------------------------------------------------------------------------------

@@ -20,12 +20,23 @@ static int hex_value(char c) {
     return -1;
 }
 
+/* does text start with prefix, ASCII letters compared without case (URI schemes and host names are
+ * case-insensitive, RFC 3986 §3.1 and §3.2.2; strncasecmp is POSIX, not C99) */
+static int starts_with_nocase(const char *text, const char *prefix) {
+    for (; *prefix; text++, prefix++) {
+        char a = *text, b = *prefix;
+        if (a >= 'A' && a <= 'Z') a = (char)(a - 'A' + 'a');
+        if (a != b) return 0;
+    }
+    return 1;
+}
+
 char *resource_path_from_uri(const char *uri) {
-    if (!uri || strncmp(uri, "file:", 5) != 0) return NULL;
+    if (!uri || !starts_with_nocase(uri, "file:")) return NULL;
     const char *p = uri + 5;
     if (strncmp(p, "//", 2) == 0) {          /* file://host/path: only an empty host or localhost */
         p += 2;
-        if (strncmp(p, "localhost", 9) == 0) p += 9;
+        if (starts_with_nocase(p, "localhost")) p += 9;
         if (*p != '/') return NULL;
     }
     size_t n = strlen(p);

@@ -50,17 +50,24 @@ static const char *category_of(fmi2Status status) {
 /* The logger's message is a printf format (FMI 2.0 §2.1.5). The text goes as the format itself with every
  * '%' doubled, and no arguments: a formatting logger prints the text, and a logger that cannot format (a
  * ctypes callback, which cannot receive variadic arguments) still gets all of it, with "%%" for '%'. */
-static void log_text(Instance *inst, fmi2Status status, const char *text) {
+/* The logger gets the text itself as its format, every '%' doubled, and no arguments: a logger that
+ * formats prints the text, and one that cannot (FMPy-style ctypes loggers print the format) shows it whole. */
+static void send_text(fmi2CallbackLogger logger, fmi2ComponentEnvironment env, const char *name,
+                      fmi2Status status, const char *text) {
     char escaped[4 * MESSAGE_SIZE];
     size_t n = 0;
-    if (!inst->logger) return;
-    if (status == fmi2OK && !inst->debug_logging) return;
+    if (!logger) return;
     for (const char *c = text; *c && n + 2 < sizeof escaped; c++) {
         if (*c == '%') escaped[n++] = '%';
         escaped[n++] = *c;
     }
     escaped[n] = '\0';
-    inst->logger(inst->environment, inst->name, status, category_of(status), escaped);
+    logger(env, name, status, category_of(status), escaped);
+}
+
+static void log_text(Instance *inst, fmi2Status status, const char *text) {
+    if (status == fmi2OK && !inst->debug_logging) return;
+    send_text(inst->logger, inst->environment, inst->name, status, text);
 }
 
 /* "<Model> '<instance>': " + message, at the given status */
@@ -397,18 +404,22 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     if (fmuType != fmi2CoSimulation) {
         text_set(text, sizeof text, "%s '%s': fmi2Instantiate: this FMU implements FMI 2.0 Co-Simulation only, "
                  "not Model Exchange", model_info.model_name, name);
-        if (logger) logger(env, name, fmi2Error, "logStatusError", "%s", text);
+        send_text(logger, env, name, fmi2Error, text);
         return NULL;
     }
     if (!fmuGUID || strcmp(fmuGUID, model_info.guid) != 0) {
         text_set(text, sizeof text, "%s '%s': fmi2Instantiate: GUID %s does not match this binary's %s: the "
                  "modelDescription.xml belongs to another build", model_info.model_name, name,
                  fmuGUID ? fmuGUID : "(null)", model_info.guid);
-        if (logger) logger(env, name, fmi2Error, "logStatusError", "%s", text);
+        send_text(logger, env, name, fmi2Error, text);
         return NULL;
     }
+    text_set(text, sizeof text, "%s '%s': fmi2Instantiate: out of memory", model_info.model_name, name);
     Instance *inst = calloc(1, sizeof *inst);
-    if (!inst) return NULL;
+    if (!inst) {
+        send_text(logger, env, name, fmi2Fatal, text);
+        return NULL;
+    }
     inst->logger = logger;
     inst->environment = env;
     inst->debug_logging = loggingOn != fmi2False;
@@ -425,6 +436,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     if (!inst->name || !inst->real || !inst->integer || !inst->string || !inst->state || !inst->saved_real ||
         !inst->saved_integer || !inst->saved_state || !inst->real_inputs || !inst->real_outputs) {
         free_instance(inst);
+        send_text(logger, env, name, fmi2Fatal, text);
         return NULL;
     }
     for (int vr = 0; vr < N_VARS; vr++) {
@@ -433,6 +445,10 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         if (VAR(vr).causality == CAUSALITY_OUTPUT) inst->real_outputs[inst->n_real_outputs++] = vr;
     }
     inst->resource_dir = resource_path_from_uri(fmuResourceLocation);
+    if (!inst->resource_dir && fmuResourceLocation && fmuResourceLocation[0])
+        /* said now, not first when a data file is not found (FMI 2.0 §2.1.5: a file: URI, RFC 8089) */
+        log_labelled(inst, fmi2Warning, "fmi2Instantiate: fmuResourceLocation '%s' is not a local file: URI "
+                     "(file:///path): the FMU's data files in resources/ cannot be read", fmuResourceLocation);
     inst->phase = PHASE_INSTANTIATED;
     set_start_values(inst);
     return inst;
