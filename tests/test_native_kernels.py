@@ -524,6 +524,44 @@ def test_numbers_in_messages_read_as_python_s_repr(lib):
             assert lib.k_parse_double(repr(x).encode(), ctypes.byref(consumed)) == x
 
 
+def test_fmt_g_is_printf_s_g_in_the_c_locale(lib):
+    """fmt_g (messages' %g without the C library's locale): Python's '%.{p}g' % x, which is C's printf in
+    the C locale, on random doubles of every magnitude and every precision the messages use."""
+    g = rng(24)
+    buf = ctypes.create_string_buffer(64)
+    xs = [0.0, -0.0, 1.0, 1e-4, 9.9999e-05, 123456.0, 1234567.0, 0.5, 2.5, 1e16, 5e-324, math.inf, -math.inf,
+          math.nan, 999999.5, 9.9999995e-5]
+    xs += [float(v) for v in g.normal(size=3000) * 10 ** g.uniform(-30, 30, size=3000)]
+    for x in xs:
+        for precision in (3, 6, 9, 12):
+            lib.k_fmt_g(D(x), precision, buf)
+            assert buf.value.decode() == f"%.{precision}g" % x, (x, precision)
+
+
+def test_parse_double_reads_every_spelling_as_float_does(lib):
+    """parse_double gives strtod digits and an exponent only, never a decimal point: every spelling of a
+    number (leading zeros, no integer or fraction part, exponents, 800+ digits, signs, inf/nan words) reads
+    as Python's float() reads it, and it says how much it read."""
+    g = rng(25)
+    lib.k_parse_double.restype = D
+    consumed = ctypes.c_int()
+    texts = ["1.5", "0.05", ".5", "5.", "-0.0", "+3e2", "1E-3", "007.250", "1e400", "-1e-400", "2.5e-324",
+             "0." + "0" * 400 + "1", "1" * 820 + ".5", "0.1" + "0" * 900 + "1", "Infinity", "-inf", "nan", " 4.25",
+             "1.7976931348623157e308", "4.9406564584124654e-324", "2.2250738585072011e-308"]
+    for _ in range(2000):
+        digits = "".join(str(int(d)) for d in g.integers(0, 10, size=int(g.integers(1, 25))))
+        point = int(g.integers(0, len(digits) + 1))
+        texts.append(digits[:point] + "." + digits[point:] + f"e{int(g.integers(-330, 310))}")
+    for text in texts:
+        x = lib.k_parse_double(text.encode(), ctypes.byref(consumed))
+        expected = float(text)
+        assert x == expected or (math.isnan(x) and math.isnan(expected)), text
+        assert consumed.value == len(text), text
+    assert lib.k_parse_double(b"1.5,3", ctypes.byref(consumed)) == 1.5 and consumed.value == 3
+    lib.k_parse_double(b"x", ctypes.byref(consumed))
+    assert consumed.value == 0
+
+
 def test_json_errors_read_as_python_s(lib):
     """The body, environment and gravity files are JSON read by the C runtime's parser: each refusal
     must name the fault, line and column as Python's json module does (the pythonfmu twin's message)."""

@@ -77,9 +77,9 @@ Status model_evaluate(Instance *inst) {
     char v[300], g1[40], g2[40];
     if (!(dist > R(radius))) {
         py_repr_vector(r, 3, v, sizeof v);
-        text_set(g1, sizeof g1, "%g", R(radius));
-        return model_fail(inst, "r = %s m is inside the body (|r| = %.6g m, radius = %s m): valid range is |r| > radius",
-                          v, dist, g1);
+        fmt_g(g1, R(radius), 6);
+        return model_fail(inst, "r = %s m is inside the body (|r| = %s m, radius = %s m): valid range is |r| > radius",
+                          v, fmt_g(g2, dist, 6), g1);
     }
     double nu, d, nu_dot, nu_ddot, g[3], G[3][3], phi = 0.0, E[3] = {0.0, 0.0, 0.0}, Ge[3][3] = {{0.0}};
     heliocentric_state(&st->orbit, st->time, &nu, &d, &nu_dot, &nu_ddot);
@@ -88,8 +88,8 @@ Status model_evaluate(Instance *inst) {
     } else {
         if (!(dist > st->inner_radius)) {
             py_repr_vector(r, 3, v, sizeof v);
-            text_set(g1, sizeof g1, "%g", s->harmonics->field.R);
-            text_set(g2, sizeof g2, "%g", st->inner_radius);
+            fmt_g(g1, s->harmonics->field.R, 6);
+            fmt_g(g2, st->inner_radius, 6);
             return model_fail(inst, "r = %s m is inside the reference sphere of the spherical-harmonics field (radius %s "
                               "m), where the expansion diverges: valid range is |r| > %s m", v, g1, g2);
         }

@@ -91,7 +91,10 @@ Status model_initialize(Instance *inst) {
         py_repr_vector(q0, 4, v, sizeof v);
         return model_fail(inst, "q0 = %s is invalid: valid range is any non-zero quaternion of finite norm", v);
     }
-    if (fabs(norm - 1.0) > 1e-9) model_warn(inst, "q0 has norm %.12g; it was normalized", norm);
+    if (fabs(norm - 1.0) > 1e-9) {
+        char g[FMT_G_SIZE];
+        model_warn(inst, "q0 has norm %s; it was normalized", fmt_g(g, norm, 12));
+    }
     s->gravity_gradient = inst->integer[VR_gravity_gradient] != 0;
     s->mu = R(mu);
     double rtol = R(tolerance);
@@ -129,9 +132,11 @@ Status model_step(Instance *inst, double t, double h) {
         return model_fail(inst, "integrator failed: %s", reason);
     double n = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
     double drift = fabs(n - 1.0);
-    if (drift > QUATERNION_NORM_DRIFT_LIMIT)
-        return model_fail(inst, "quaternion norm drifted by %.3g in one step (limit %g): reduce tolerance or the step size",
-                          drift, QUATERNION_NORM_DRIFT_LIMIT);
+    if (drift > QUATERNION_NORM_DRIFT_LIMIT) {
+        char g1[FMT_G_SIZE], g2[FMT_G_SIZE];
+        return model_fail(inst, "quaternion norm drifted by %s in one step (limit %s): reduce tolerance or the step size",
+                          fmt_g(g1, drift, 3), fmt_g(g2, QUATERNION_NORM_DRIFT_LIMIT, 6));
+    }
     for (int i = 0; i < 4; i++) s->y[i] = x[i] / n;
     for (int i = 4; i < 7; i++) s->y[i] = x[i];
     publish(inst);

@@ -193,7 +193,7 @@ Status model_initialize(Instance *inst) {
     if (s->model == 5 && !(r0n > s->inner_radius)) {
         py_repr_vector(r0, 3, w, sizeof w);
         char g[40];
-        text_set(g, sizeof g, "%g", s->inner_radius);
+        fmt_g(g, s->inner_radius, 6);
         return model_fail(inst, "r0 = %s m is inside the body or its gravity field's reference sphere (radius = %s m): "
                           "valid range is |r0| > %s m", w, g, g);
     }
@@ -242,11 +242,11 @@ Status model_step(Instance *inst, double t, double h) {
         if (dop853_integrate(&s->integrator, f, &a, t, X, t + h, why, sizeof why) != 0)
             return model_fail(inst, "integrator failed: %s", why);
         if (s->model == 5 && !(sqrt(X[0] * X[0] + X[1] * X[1] + X[2] * X[2]) > s->inner_radius)) {
-            char r[300], g[40];
+            char r[300], g[FMT_G_SIZE], gt[FMT_G_SIZE];
             py_repr_vector(X, 3, r, sizeof r);
-            text_set(g, sizeof g, "%g", s->inner_radius);
-            return model_fail(inst, "r = %s m at t = %.9g s is inside the body or its gravity field's reference sphere "
-                              "(radius = %s m): %s", r, t + h, g, s->inner_radius == s->body_radius ?
+            fmt_g(g, s->inner_radius, 6);
+            return model_fail(inst, "r = %s m at t = %s s is inside the body or its gravity field's reference sphere "
+                              "(radius = %s m): %s", r, fmt_g(gt, t + h, 9), g, s->inner_radius == s->body_radius ?
                               "the craft hit its surface" :
                               "the craft entered the gravity field's reference sphere, where the expansion diverges");
         }

@@ -30,9 +30,9 @@ static Status publish(Instance *inst, double t) {
         double value = local_time_debye(&s->debye_model, M, R(Kp));
         if (!(value > 0.0)) {
             char v[40], m[40], kp[40];
-            snprintf(v, sizeof v, "%.6g", value);
-            snprintf(m, sizeof m, "%.6g", M);
-            snprintf(kp, sizeof kp, "%g", R(Kp));
+            fmt_g(v, value, 6);
+            fmt_g(m, M, 6);
+            fmt_g(kp, R(Kp), 6);
             return model_fail(inst, "the local-time Debye model gives lambda_D = %s m at M = %s rad, Kp = %s: valid "
                               "range is (0, inf); reduce the Fourier coefficients", v, m, kp);
         }

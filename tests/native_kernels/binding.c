@@ -390,6 +390,8 @@ API void k_split_charge_product(double Q12, double radius1, double radius2, doub
 
 API void k_repr(double x, char *buf, size_t size) { py_repr_double(x, buf, size); }
 
+API void k_fmt_g(double x, int precision, char *buf) { fmt_g(buf, x, precision); }
+
 API double k_parse_double(const char *text, int *consumed) {
     char *end;
     double x = parse_double(text, &end);

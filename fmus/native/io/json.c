@@ -142,7 +142,9 @@ static int parse_number(Parser *ps, JsonValue *v) {
     memcpy(buf, s, n);
     buf[n] = '\0';
     v->type = JSON_NUMBER;
-    v->number = parse_double(buf, NULL);
+    char *end;
+    v->number = parse_double(buf, &end);
+    if (end != buf + n) return fail(ps, "Invalid number", s);    /* the grammar above: cannot happen */
     ps->p = c;
     return 1;
 }

@@ -1,7 +1,6 @@
 /* pyformat.c: Python's repr() of floats and strings, in C (see pyformat.h). */
 #include "base/visibility.h"     /* first: see there */
 
-#include <locale.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -10,33 +9,122 @@
 
 #include "io/pyformat.h"
 
-static char locale_point(void) {
-    const struct lconv *lc = localeconv();
-    return (lc && lc->decimal_point && lc->decimal_point[0]) ? lc->decimal_point[0] : '.';
-}
+/* -- numbers without the locale ----------------------------------------------------------------------
+ *
+ * A host may call setlocale(LC_ALL, "") (GUI toolkits do): then printf writes, and strtod reads, the
+ * locale's decimal point, which may be ',' or a multibyte character (U+066B in ps_AF). Nothing here
+ * formats or parses a decimal point through the C library: printf's "%.*e" gives the digits and the
+ * exponent (ASCII in every locale), and strtod is given digits and an exponent only ("15e-1" for
+ * "1.5"), which it reads the same in every locale and, being correctly rounded, to the same double. */
 
-void py_fix_decimal_point(char *text) {
-    char p = locale_point();
-    if (p == '.') return;
-    for (char *c = text; *c; c++)
-        if (*c == p) *c = '.';
+/* d.ddd of a digit string and a decimal exponent: sign, digits (no point), exponent of the first digit */
+static void decimal_digits(double x, int precision, char *digits, int *exponent) {
+    char tmp[64];
+    snprintf(tmp, sizeof tmp, "%.*e", precision - 1, x);
+    const char *c = tmp;
+    int n = 0;
+    if (*c == '-') c++;
+    for (; *c && *c != 'e' && *c != 'E'; c++)
+        if (*c >= '0' && *c <= '9' && n < 40) digits[n++] = *c;
+    digits[n] = '\0';
+    *exponent = (*c == 'e' || *c == 'E') ? atoi(c + 1) : 0;
 }
 
 double parse_double(const char *text, char **end) {
-    char p = locale_point();
-    if (p == '.') return strtod(text, end);
-    /* copy the number's characters with the locale's point, then parse that */
-    char buf[512];
+    const char *c = text;
+    char buf[900];
     size_t n = 0;
-    while (text[n] && n < sizeof buf - 1 && strchr("0123456789+-.eEinfatyINFATY", text[n])) {
-        buf[n] = text[n] == '.' ? p : text[n];
-        n++;
+    int sign = 0;
+    if (end) *end = (char *)text;
+    while (*c == ' ' || (*c >= '\t' && *c <= '\r')) c++;     /* as strtod */
+    if (*c == '+' || *c == '-') sign = *c++;
+    /* inf, infinity, nan (any case), as float() reads them */
+    static const char *const words[] = {"infinity", "inf", "nan"};
+    for (int w = 0; w < 3; w++) {
+        size_t k = 0;
+        while (words[w][k] && (c[k] | 0x20) == words[w][k]) k++;
+        if (!words[w][k]) {
+            if (end) *end = (char *)c + k;
+            double v = w < 2 ? HUGE_VAL : NAN;
+            return sign == '-' ? -v : v;
+        }
     }
-    buf[n] = '\0';
-    char *e;
-    double x = strtod(buf, &e);
-    if (end) *end = (char *)text + (e - buf);
-    return x;
+    if (sign) buf[n++] = (char)sign;
+    long shift = 0;          /* the exponent correction for the digits after the point */
+    int digits = 0, kept = 0, sticky = 0;
+    for (int part = 0; part < 2; part++) {
+        for (; *c >= '0' && *c <= '9'; c++, digits++) {
+            if (kept == 0 && *c == '0') { if (part) shift--; continue; }   /* leading zeros */
+            if (kept < 800) { buf[n++] = *c; kept++; if (part) shift--; }
+            else { sticky |= *c != '0'; if (!part) shift++; }            /* beyond double's reach */
+        }
+        if (part == 0) {
+            if (*c != '.') break;
+            c++;
+        }
+    }
+    if (!digits) return 0.0;
+    if (sticky) buf[n++] = '1';              /* a nonzero digit far below the last kept one: rounds right */
+    if (kept == 0) buf[n++] = '0';
+    if (*c == 'e' || *c == 'E') {
+        const char *e = c + 1;
+        int esign = 1;
+        if (*e == '+' || *e == '-') esign = *e++ == '-' ? -1 : 1;
+        if (*e >= '0' && *e <= '9') {
+            long x = 0;
+            for (; *e >= '0' && *e <= '9'; e++) if (x < 100000) x = 10 * x + (*e - '0');
+            shift += esign * x;
+            c = e;
+        }
+    }
+    if (sticky) shift--;
+    if (shift > 100000) shift = 100000;
+    if (shift < -100000) shift = -100000;
+    snprintf(buf + n, sizeof buf - n, "e%ld", shift);
+    if (end) *end = (char *)c;
+    return strtod(buf, NULL);
+}
+
+char *fmt_g(char *buf, double x, int precision) {
+    /* printf's %.{precision}g: exponent notation below 1e-4 or at 10^precision and above, trailing
+     * zeros dropped; "inf", "-inf", "nan" */
+    if (precision < 1) precision = 1;
+    if (precision > 17) precision = 17;
+    if (isnan(x)) { snprintf(buf, FMT_G_SIZE, "nan"); return buf; }
+    if (isinf(x)) { snprintf(buf, FMT_G_SIZE, x < 0 ? "-inf" : "inf"); return buf; }
+    char digits[48];
+    int exp10, k = 0;
+    decimal_digits(x, precision, digits, &exp10);
+    int nd = (int)strlen(digits);
+    while (nd > 1 && digits[nd - 1] == '0') nd--;
+    if (x == 0.0) exp10 = 0;
+    char out[FMT_G_SIZE];
+    if (signbit(x)) out[k++] = '-';
+    if (exp10 < -4 || exp10 >= precision) {
+        out[k++] = digits[0];
+        if (nd > 1) {
+            out[k++] = '.';
+            for (int i = 1; i < nd; i++) out[k++] = digits[i];
+        }
+        out[k] = '\0';
+        snprintf(buf, FMT_G_SIZE, "%se%c%02d", out, exp10 < 0 ? '-' : '+', exp10 < 0 ? -exp10 : exp10);
+        return buf;
+    }
+    if (exp10 < 0) {
+        out[k++] = '0';
+        out[k++] = '.';
+        for (int i = 0; i < -exp10 - 1; i++) out[k++] = '0';
+        for (int i = 0; i < nd; i++) out[k++] = digits[i];
+    } else {
+        for (int i = 0; i <= exp10; i++) out[k++] = i < nd ? digits[i] : '0';
+        if (nd > exp10 + 1) {
+            out[k++] = '.';
+            for (int i = exp10 + 1; i < nd; i++) out[k++] = digits[i];
+        }
+    }
+    out[k] = '\0';
+    snprintf(buf, FMT_G_SIZE, "%s", out);
+    return buf;
 }
 
 char *text_copy(const char *s) {
@@ -52,7 +140,6 @@ void text_set(char *buf, size_t size, const char *fmt, ...) {
     va_start(ap, fmt);
     vsnprintf(buf, size, fmt, ap);
     va_end(ap);
-    py_fix_decimal_point(buf);
 }
 
 size_t text_append(char *buf, size_t size, const char *fmt, ...) {
@@ -62,26 +149,20 @@ size_t text_append(char *buf, size_t size, const char *fmt, ...) {
     va_start(ap, fmt);
     vsnprintf(buf + len, size - len, fmt, ap);
     va_end(ap);
-    py_fix_decimal_point(buf + len);
     return strlen(buf);
 }
 
-/* the shortest %.{p}e that reads back exactly: digits (no point) and decimal exponent */
+/* the shortest digits that read back exactly, and the decimal exponent of the first */
 static void shortest_digits(double x, char *digits, int *exponent) {
-    char tmp[40];
-    for (int p = 0; p < 17; p++) {
-        snprintf(tmp, sizeof tmp, "%.*e", p, x);
-        if (parse_double(tmp, NULL) == x || p == 16) break;
+    for (int p = 1; p <= 17; p++) {
+        decimal_digits(x, p, digits, exponent);
+        char back[64];
+        snprintf(back, sizeof back, "%s%se%d", x < 0 ? "-" : "", digits, *exponent - (int)strlen(digits) + 1);
+        if (parse_double(back, NULL) == x) break;
     }
-    /* tmp is [-]d[.ddd]e[+-]xx in the locale's notation */
-    const char *c = tmp;
-    if (*c == '-') c++;
-    int n = 0;
-    for (; *c && *c != 'e' && *c != 'E'; c++)
-        if (*c >= '0' && *c <= '9') digits[n++] = *c;
+    int n = (int)strlen(digits);
     while (n > 1 && digits[n - 1] == '0') n--;    /* %.{p}e may pad: keep the significant digits */
     digits[n] = '\0';
-    *exponent = atoi(c + 1);
 }
 
 void py_repr_double(double x, char *buf, size_t size) {

@@ -2,7 +2,8 @@
  *
  * The pythonfmu flavor's messages use repr() (`mass = -1.0 kg is invalid`, `geometry = 'x'`); the
  * native flavor's must read the same, so that a user (and a test) sees one message for one fault.
- * Output is locale-independent ('.' as the decimal point whatever LC_NUMERIC the host set).
+ * Output and input are locale-independent ('.' as the decimal point whatever LC_NUMERIC the host set):
+ * no decimal point passes through printf or strtod (pyformat.c says how).
  */
 #ifndef COULOMBFMU_PYFORMAT_H
 #define COULOMBFMU_PYFORMAT_H
@@ -19,8 +20,10 @@ void py_repr_vector(const double *x, int n, char *buf, size_t size);
 /* repr(str) for the usual strings: single quotes, backslash escapes for \, ', \n, \t, \r */
 void py_repr_string(const char *s, char *buf, size_t size);
 
-/* format(x, '.9g') and friends use printf; this makes printf's output locale-independent too */
-void py_fix_decimal_point(char *text);
+/* printf's "%.{precision}g" of x into buf (FMT_G_SIZE bytes), with '.' whatever the host's locale; returns
+ * buf. Messages format numbers with it (or py_repr_double), never with printf's %g / %f / %e. */
+#define FMT_G_SIZE 40
+char *fmt_g(char *buf, double x, int precision);
 
 /* append printf-formatted text to buf (size total), always terminated; returns the new length */
 size_t text_append(char *buf, size_t size, const char *fmt, ...)
@@ -39,7 +42,9 @@ void text_set(char *buf, size_t size, const char *fmt, ...)
 #endif
     ;
 
-/* strtod that reads '.' as the decimal point whatever the locale; *end as strtod's */
+/* strtod that reads '.' as the decimal point whatever the locale (also multibyte points), and inf,
+ * infinity, nan in any case; *end past the number's last character (text if none), as strtod's. Callers
+ * check that the whole token was read. */
 double parse_double(const char *text, char **end);
 
 #endif

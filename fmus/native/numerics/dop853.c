@@ -93,7 +93,10 @@ static int advance(Dop853 *I, OdeRhs f, void *ctx, double t, double *y, double *
     double y_new[DOP853_MAX_N], f_new[DOP853_MAX_N];
     for (;;) {
         if (h < 10 * fabs(nextafter(t, INFINITY) - t)) {
-            text_set(why, why_size, "the step size fell to %.3g s at t = %.9g s", h, t);
+            {
+                char g1[FMT_G_SIZE], g2[FMT_G_SIZE];
+                text_set(why, why_size, "the step size fell to %s s at t = %s s", fmt_g(g1, h, 3), fmt_g(g2, t, 9));
+            }
             return -1;
         }
         double e5, e3;
@@ -101,7 +104,10 @@ static int advance(Dop853 *I, OdeRhs f, void *ctx, double t, double *y, double *
         I->evaluations += DOP853_N_STAGES;
         double norm = (e5 == 0 && e3 == 0) ? 0.0 : h * e5 / sqrt((e5 + 0.01 * e3) * n);
         if (!isfinite(norm)) {
-            text_set(why, why_size, "non-finite derivative at t = %.9g s", t);
+            {
+                char g[FMT_G_SIZE];
+                text_set(why, why_size, "non-finite derivative at t = %s s", fmt_g(g, t, 9));
+            }
             return -1;
         }
         if (norm < 1.0) {

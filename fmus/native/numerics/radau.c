@@ -82,7 +82,10 @@ static int step(Radau5Scalar *R, ScalarRhs f, void *ctx, double t, double *y_io,
     int rejected = 0;
     for (;;) {
         if (h < 10 * fabs(nextafter(t, INFINITY) - t)) {
-            text_set(why, why_size, "the step size fell to %.3g s at t = %.9g s", h, t);
+            {
+                char g1[FMT_G_SIZE], g2[FMT_G_SIZE];
+                text_set(why, why_size, "the step size fell to %s s at t = %s s", fmt_g(g1, h, 3), fmt_g(g2, t, 9));
+            }
             return -1;
         }
         double scale = R->atol + fabs(y) * R->rtol, Z[3];
@@ -105,7 +108,10 @@ static int step(Radau5Scalar *R, ScalarRhs f, void *ctx, double t, double *y_io,
         }
         double safety = SAFETY * (2 * RADAU_NEWTON_MAXITER + 1) / (2 * RADAU_NEWTON_MAXITER + n_iter);
         if (!isfinite(error_norm)) {
-            text_set(why, why_size, "non-finite derivative at t = %.9g s", t);
+            {
+                char g[FMT_G_SIZE];
+                text_set(why, why_size, "non-finite derivative at t = %s s", fmt_g(g, t, 9));
+            }
             return -1;
         }
         if (error_norm > 1.0) {

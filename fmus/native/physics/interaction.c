@@ -9,8 +9,9 @@
 #include "io/pyformat.h"
 
 void separation_message(int a, int b, double d, double limit, const char *reason, char *why, size_t why_size) {
-    text_set(why, why_size, "bodies %d and %d are %.6g m apart, which is not more than the sum of their bounding radii "
-             "(%.6g m): %s", a, b, d, limit, reason && reason[0] ? reason : "they overlap");
+    char g1[FMT_G_SIZE], g2[FMT_G_SIZE];
+    text_set(why, why_size, "bodies %d and %d are %s m apart, which is not more than the sum of their bounding radii "
+             "(%s m): %s", a, b, fmt_g(g1, d, 6), fmt_g(g2, limit, 6), reason && reason[0] ? reason : "they overlap");
 }
 
 int check_separation(const BodyModel *models, int n, const double *r, char *why, size_t why_size) {

@@ -76,8 +76,9 @@ int msm_setup(Msm *m, const BodyModel *models, int n_bodies, int need_full, char
         m->S = malloc(sizeof(double) * (size_t)M * (size_t)M);
         m->piv = malloc(sizeof(int) * (size_t)M);
         if (!m->S || !m->piv) {
-            text_set(why, why_size, "the full MSM system of %d spheres needs %.3g GB, more than is free (use msm_solver 2 "
-                     "or 3, or fewer spheres)", M, 8.0 * M * (double)M / 1e9);
+            char g[FMT_G_SIZE];
+            text_set(why, why_size, "the full MSM system of %d spheres needs %s GB, more than is free (use msm_solver 2 "
+                     "or 3, or fewer spheres)", M, fmt_g(g, 8.0 * M * (double)M / 1e9, 3));
             msm_free(m);
             return -1;
         }
@@ -129,8 +130,9 @@ int msm_check_overlap(const BodyModel *models, int n, const double *r, const dou
         double x = c[1][0] - c[0][0], y = c[1][1] - c[0][1], z = c[1][2] - c[0][2];
         double gap = sqrt(x * x + y * y + z * z) - models[0].radii[0] - models[1].radii[0];
         if (!(gap > 0.0)) {
-            text_set(why, why_size, "sphere 1 of body 1 and sphere 1 of body 2 overlap: their surfaces are %.6g m apart "
-                     "(valid range: > 0)", gap);
+            char g[FMT_G_SIZE];
+            text_set(why, why_size, "sphere 1 of body 1 and sphere 1 of body 2 overlap: their surfaces are %s m apart "
+                     "(valid range: > 0)", fmt_g(g, gap, 6));
             return -1;
         }
         return 0;
@@ -159,8 +161,9 @@ int msm_check_overlap(const BodyModel *models, int n, const double *r, const dou
                 }
             }
             if (!(best > 0.0)) {
-                text_set(why, why_size, "sphere %d of body %d and sphere %d of body %d overlap: their surfaces are %.6g m "
-                         "apart (valid range: > 0)", ba + 1, i + 1, bb + 1, j + 1, best);
+                char g[FMT_G_SIZE];
+                text_set(why, why_size, "sphere %d of body %d and sphere %d of body %d overlap: their surfaces are %s m "
+                         "apart (valid range: > 0)", ba + 1, i + 1, bb + 1, j + 1, fmt_g(g, best, 6));
                 return -1;
             }
         }

@@ -96,8 +96,7 @@ double sphere_capacitance_sheath(double radius, double debye) { return sphere_ca
 void solar_wind(double d, Environment *env) {
     memset(env, 0, sizeof *env);
     char g[40];
-    snprintf(g, sizeof g, "%g", d);
-    py_fix_decimal_point(g);
+    fmt_g(g, d, 6);
     text_set(env->name, sizeof env->name, "solar wind at %s AU", g);
     double n = 5e6 / square(d);
     env->n_electrons = env->n_ions = 1;

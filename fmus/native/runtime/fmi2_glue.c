@@ -84,7 +84,6 @@ static void log_labelled(Instance *inst, fmi2Status status, const char *fmt, ...
     va_start(ap, fmt);
     if (k >= 0 && (size_t)k < sizeof text) vsnprintf(text + k, sizeof text - (size_t)k, fmt, ap);
     va_end(ap);
-    py_fix_decimal_point(text + (k > 0 ? k : 0));
     log_text(inst, status, text);
 }
 
@@ -93,7 +92,6 @@ Status model_fail(Instance *inst, const char *fmt, ...) {
     va_start(ap, fmt);
     vsnprintf(inst->message, sizeof inst->message, fmt, ap);
     va_end(ap);
-    py_fix_decimal_point(inst->message);
     return STATUS_ERROR;
 }
 
@@ -104,7 +102,6 @@ void model_warn(Instance *inst, const char *fmt, ...) {
     va_start(ap, fmt);
     vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
-    py_fix_decimal_point(text);
     log_labelled(inst, fmi2Warning, "%s", text);
 }
 
@@ -461,8 +458,9 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
     INSTANCE(c, "fmi2SetupExperiment", IN_INSTANTIATED, fmi2Error)
     (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
     if (!isfinite(startTime)) {
-        log_labelled(inst, fmi2Error, "fmi2SetupExperiment: start time = %g s is invalid: valid range is finite",
-                     startTime);
+        char g[FMT_G_SIZE];
+        log_labelled(inst, fmi2Error, "fmi2SetupExperiment: start time = %s s is invalid: valid range is finite",
+                     fmt_g(g, startTime, 6));
         return fmi2Error;
     }
     inst->start_time = inst->time = startTime;
@@ -715,8 +713,9 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSet
         return fmi2Error;
     }
     if (!(isfinite(t) && fabs(t - inst->time) <= 1e-9 * fmax(1.0, fabs(inst->time)))) {
-        log_labelled(inst, fmi2Error, "communication point %.9g s is not where the last step ended (%.9g s): a step "
-                     "cannot jump back or skip time", t, inst->time);
+        char g1[FMT_G_SIZE], g2[FMT_G_SIZE];
+        log_labelled(inst, fmi2Error, "communication point %s s is not where the last step ended (%s s): a step "
+                     "cannot jump back or skip time", fmt_g(g1, t, 9), fmt_g(g2, inst->time, 9));
         return fmi2Error;
     }
     if (!(isfinite(h) && h > 0.0)) {
@@ -725,10 +724,12 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSet
         log_labelled(inst, fmi2Error, "communication step size = %s s is invalid: valid range is (0, inf)", v);
         return fmi2Error;
     }
-    char bad[MESSAGE_SIZE];
+    char bad[MESSAGE_SIZE], gt[FMT_G_SIZE], gh[FMT_G_SIZE];
+    fmt_g(gt, t, 9);
+    fmt_g(gh, h, 9);
     if (non_finite(inst, CAUSALITY_INPUT, bad, sizeof bad)) {
-        log_labelled(inst, fmi2Error, "at t = %.9g s, non-finite input: %s (valid range: finite); the step was "
-                     "rejected and the state kept", t, bad);
+        log_labelled(inst, fmi2Error, "at t = %s s, non-finite input: %s (valid range: finite); the step was "
+                     "rejected and the state kept", gt, bad);
         return fmi2Discard;
     }
     Saved s;
@@ -736,14 +737,14 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSet
     inst->message[0] = '\0';
     int ok = model_step(inst, t - inst->start_time, h) == STATUS_OK;
     if (ok && non_finite(inst, CAUSALITY_OUTPUT, bad, sizeof bad)) {
-        text_set(inst->message, sizeof inst->message, "the step from t = %.9g s produced non-finite outputs: %s", t, bad);
+        text_set(inst->message, sizeof inst->message, "the step from t = %s s produced non-finite outputs: %s", gt, bad);
         ok = 0;
     }
     if (!ok) {
         restore(inst, &s);
         discard_saved(&s);
-        log_labelled(inst, fmi2Error, "step from t = %.9g s by %.9g s failed: %s; the state was kept at its last valid "
-                     "value", t, h, inst->message);
+        log_labelled(inst, fmi2Error, "step from t = %s s by %s s failed: %s; the state was kept at its last valid "
+                     "value", gt, gh, inst->message);
         return fmi2Discard;
     }
     discard_saved(&s);
