@@ -21,6 +21,7 @@ import math
 import os
 import shutil
 import struct
+import sys
 import subprocess
 from pathlib import Path
 
@@ -560,6 +561,28 @@ def test_parse_double_reads_every_spelling_as_float_does(lib):
     assert lib.k_parse_double(b"1.5,3", ctypes.byref(consumed)) == 1.5 and consumed.value == 3
     lib.k_parse_double(b"x", ctypes.byref(consumed))
     assert consumed.value == 0
+
+
+def test_a_large_body_file_is_read_in_one_pass(lib, tmp_path):
+    """16 MB of spheres, one per line, with a syntax error at the very end: refused with Python's message
+    and position. The reader used to count lines from the start for every value (a 2.4 MB file took 72 s
+    to be refused, this one would take about an hour): it now counts on from the last position. The
+    subprocess's bound is not a timing claim but a hang guard, 100x the linear reader's 0.3 s here."""
+    sphere = '{"position": [0.125, -1.5, 2.25], "radius": 0.0625}'
+    lines = ",\n".join([sphere] * 310_000)
+    text = '{"name": "big", "spheres": [\n' + lines + "\n]"          # the closing brace is missing
+    assert len(text) > 16e6
+    doc = tmp_path / "big.json"
+    doc.write_text(text)
+    try:
+        json.loads(text)
+    except json.JSONDecodeError as exc:
+        expected = str(exc)
+    script = ("import ctypes, sys\nlib = ctypes.CDLL(sys.argv[1])\nbuf = ctypes.create_string_buffer(512)\n"
+              "text = open(sys.argv[2], 'rb').read()\nprint(lib.k_json_error(text, buf, 512), buf.value.decode())")
+    res = subprocess.run([sys.executable, "-c", script, lib._name, str(doc)], capture_output=True, text=True,
+                         timeout=60)
+    assert res.stdout.split(" ", 1)[1].strip() == expected, (res.stdout, res.stderr)
 
 
 def test_json_errors_read_as_python_s(lib):

@@ -14,14 +14,23 @@ typedef struct {
     char *why;
     size_t why_size;
     int failed;
+    /* lines counted so far: `line` is the line of `counted` and `line_start` where that line starts. The
+     * parser asks for positions moving forward, so counting on from the last one keeps reading O(size)
+     * (counting from the start every time made a 2.4 MB file take 72 s) */
+    const char *counted, *line_start;
+    int line;
 } Parser;
 
-static void position(const Parser *ps, const char *at, int *line, int *column) {
-    *line = 1;
-    const char *start = ps->text;
-    for (const char *c = ps->text; c < at; c++)
-        if (*c == '\n') { (*line)++; start = c + 1; }
-    *column = (int)(at - start) + 1;
+static void position(Parser *ps, const char *at, int *line, int *column) {
+    if (at < ps->counted) {                 /* behind the last position (an error message): count again */
+        ps->counted = ps->line_start = ps->text;
+        ps->line = 1;
+    }
+    for (const char *c = ps->counted; c < at; c++)
+        if (*c == '\n') { ps->line++; ps->line_start = c + 1; }
+    ps->counted = at;
+    *line = ps->line;
+    *column = (int)(at - ps->line_start) + 1;
 }
 
 static int fail(Parser *ps, const char *what, const char *at) {
@@ -39,7 +48,7 @@ static void skip_space(Parser *ps) {
 
 static int parse_value(Parser *ps, JsonValue *v, int depth);
 
-static int line_of(const Parser *ps, const char *at) {
+static int line_of(Parser *ps, const char *at) {
     int line, column;
     position(ps, at, &line, &column);
     return line;
@@ -231,7 +240,7 @@ void json_free(JsonValue *v) {
 }
 
 JsonValue *json_parse(const char *text, char *why, size_t why_size) {
-    Parser ps = {text, text, why, why_size, 0};
+    Parser ps = {text, text, why, why_size, 0, text, text, 1};
     JsonValue *v = calloc(1, sizeof *v);
     if (!v) { text_set(why, why_size, "out of memory"); return NULL; }
     if (parse_value(&ps, v, 0)) {
