@@ -224,6 +224,23 @@ def test_two_fmus_built_by_hand_and_loaded_rtld_global_each_stay_themselves(fmu_
             loaded.close()
 
 
+@pytest.mark.parametrize("function", ["fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString",
+                                      "fmi2SetReal", "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString"])
+def test_a_null_value_array_is_refused_not_dereferenced(native, function):
+    """fmi2Get*/fmi2Set* with value references but value = NULL: fmi2Error naming it (it was written or read
+    through, and the host crashed)."""
+    from fmpy.fmi2 import fmi2ValueReference
+    kind = function[len("fmi2Get"):]
+    name = "ElectrostaticForce" if kind == "String" else "ChargeController"
+    fmu = native(name, "null")
+    fmu.initialize(CASES[name][0])
+    var = next(v for v in fmu.md.modelVariables if v.type == kind)
+    with pytest.raises(FMICallException) as info:
+        getattr(fmu.slave, function)(fmu.slave.component, (fmi2ValueReference * 1)(var.valueReference), 1, None)
+    assert info.value.status == ERROR and "the value array is NULL" in fmu.messages(ERROR)
+    fly(fmu, CASES[name][1], 10.0, range(2))
+
+
 # -- instantiation messages -------------------------------------------------------------------------------
 
 def raw_instantiate(fmu: Path, tmp: Path, guid: str | None = None, resources: str | None = None):

@@ -174,10 +174,13 @@ static const char *type_name(VarType t) {
     return t == TYPE_REAL ? "Real" : t == TYPE_INTEGER ? "Integer" : t == TYPE_BOOLEAN ? "Boolean" : "String";
 }
 
-/* every value reference in range and of the call's type, else fmi2Error naming the first bad one */
-static int check_references(Instance *inst, const fmi2ValueReference vr[], size_t nvr, VarType type, const char *call) {
-    if (nvr > 0 && !vr) {
-        log_labelled(inst, fmi2Error, "%s: the value reference array is NULL", call);
+/* both arrays given, every value reference in range and of the call's type, else fmi2Error naming the
+ * first bad one */
+static int check_references(Instance *inst, const fmi2ValueReference vr[], size_t nvr, const void *values,
+                            VarType type, const char *call) {
+    if (nvr > 0 && (!vr || !values)) {
+        log_labelled(inst, fmi2Error, "%s: the %s array is NULL (%zu values asked for)", call,
+                     vr ? "value" : "value reference", nvr);
         return 0;
     }
     for (size_t i = 0; i < nvr; i++) {
@@ -554,7 +557,7 @@ static void before_get(Instance *inst) {
 
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
     INSTANCE(c, "fmi2GetReal", GET_PHASES, fmi2Error)
-    if (!check_references(inst, vr, nvr, TYPE_REAL, "getReal")) return fmi2Error;
+    if (!check_references(inst, vr, nvr, value, TYPE_REAL, "getReal")) return fmi2Error;
     before_get(inst);
     for (size_t i = 0; i < nvr; i++) value[i] = inst->real[vr[i]];
     return fmi2OK;
@@ -562,7 +565,7 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
 
 fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[]) {
     INSTANCE(c, "fmi2GetInteger", GET_PHASES, fmi2Error)
-    if (!check_references(inst, vr, nvr, TYPE_INTEGER, "getInteger")) return fmi2Error;
+    if (!check_references(inst, vr, nvr, value, TYPE_INTEGER, "getInteger")) return fmi2Error;
     before_get(inst);
     for (size_t i = 0; i < nvr; i++) value[i] = inst->integer[vr[i]];
     return fmi2OK;
@@ -570,7 +573,7 @@ fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
 
 fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[]) {
     INSTANCE(c, "fmi2GetBoolean", GET_PHASES, fmi2Error)
-    if (!check_references(inst, vr, nvr, TYPE_BOOLEAN, "getBoolean")) return fmi2Error;
+    if (!check_references(inst, vr, nvr, value, TYPE_BOOLEAN, "getBoolean")) return fmi2Error;
     before_get(inst);
     for (size_t i = 0; i < nvr; i++) value[i] = inst->integer[vr[i]] ? fmi2True : fmi2False;
     return fmi2OK;
@@ -578,7 +581,7 @@ fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
 
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
     INSTANCE(c, "fmi2GetString", GET_PHASES, fmi2Error)
-    if (!check_references(inst, vr, nvr, TYPE_STRING, "getString")) return fmi2Error;
+    if (!check_references(inst, vr, nvr, value, TYPE_STRING, "getString")) return fmi2Error;
     for (size_t i = 0; i < nvr; i++) value[i] = inst->string[vr[i]];
     return fmi2OK;
 }
@@ -617,7 +620,7 @@ static void after_set(Instance *inst) {
 
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
     INSTANCE(c, "fmi2SetReal", SET_PHASES, fmi2Error)
-    if (!check_references(inst, vr, nvr, TYPE_REAL, "setReal") || !check_settable(inst, vr, nvr, "setReal"))
+    if (!check_references(inst, vr, nvr, value, TYPE_REAL, "setReal") || !check_settable(inst, vr, nvr, "setReal"))
         return fmi2Error;
     for (size_t i = 0; i < nvr; i++) inst->real[vr[i]] = value[i];
     after_set(inst);
@@ -626,7 +629,7 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
 
 fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[]) {
     INSTANCE(c, "fmi2SetInteger", SET_PHASES, fmi2Error)
-    if (!check_references(inst, vr, nvr, TYPE_INTEGER, "setInteger") || !check_settable(inst, vr, nvr, "setInteger"))
+    if (!check_references(inst, vr, nvr, value, TYPE_INTEGER, "setInteger") || !check_settable(inst, vr, nvr, "setInteger"))
         return fmi2Error;
     for (size_t i = 0; i < nvr; i++) inst->integer[vr[i]] = value[i];
     after_set(inst);
@@ -635,7 +638,7 @@ fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
 
 fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[]) {
     INSTANCE(c, "fmi2SetBoolean", SET_PHASES, fmi2Error)
-    if (!check_references(inst, vr, nvr, TYPE_BOOLEAN, "setBoolean") || !check_settable(inst, vr, nvr, "setBoolean"))
+    if (!check_references(inst, vr, nvr, value, TYPE_BOOLEAN, "setBoolean") || !check_settable(inst, vr, nvr, "setBoolean"))
         return fmi2Error;
     for (size_t i = 0; i < nvr; i++) inst->integer[vr[i]] = value[i] != fmi2False;
     after_set(inst);
@@ -647,7 +650,7 @@ fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
 
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[]) {
     INSTANCE(c, "fmi2SetString", SET_PHASES, fmi2Error)
-    if (!check_references(inst, vr, nvr, TYPE_STRING, "setString") || !check_settable(inst, vr, nvr, "setString"))
+    if (!check_references(inst, vr, nvr, value, TYPE_STRING, "setString") || !check_settable(inst, vr, nvr, "setString"))
         return fmi2Error;
     for (size_t i = 0; i < nvr; i++) {
         const char *s = value[i] ? value[i] : "";
