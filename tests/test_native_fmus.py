@@ -241,6 +241,26 @@ def test_a_null_value_array_is_refused_not_dereferenced(native, function):
     fly(fmu, CASES[name][1], 10.0, range(2))
 
 
+@pytest.mark.parametrize("name,values,warning", [
+    ("Attitude", {"q0[1]": 1.0, "q0[2]": 1.0}, "q0 has norm 1.41421356237; it was normalized"),
+    ("ElectrostaticForce", {"body[2].r[1]": 0.5}, "outputs not updated at initialization"),
+    ("OrbitalPropagator", {"F[1]": math.nan}, "non-finite input start value F[1] = nan"),
+    ("Attitude", {}, None)])
+def test_exit_initialization_returns_the_status_it_logged(native, name, values, warning):
+    """FMI 2.0 §2.1.3: the status returned and the category logged agree. A warning at
+    fmi2ExitInitializationMode (a normalized quaternion, inputs the outputs cannot be computed from yet,
+    a non-finite input start) used to come with fmi2OK."""
+    fmu = native(name, "warned")
+    fmu.slave.setupExperiment(startTime=0.0)
+    fmu.slave.enterInitializationMode()
+    fmu.set(values)
+    status = fmu.slave.exitInitializationMode()
+    if warning is None:
+        assert status == 0 and fmu.messages(WARNING) == ""
+    else:
+        assert status == WARNING and warning in fmu.messages(WARNING), (status, fmu.messages())
+
+
 # -- instantiation messages -------------------------------------------------------------------------------
 
 def raw_instantiate(fmu: Path, tmp: Path, guid: str | None = None, resources: str | None = None):

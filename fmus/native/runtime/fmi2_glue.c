@@ -66,6 +66,7 @@ static void send_text(fmi2CallbackLogger logger, fmi2ComponentEnvironment env, c
 }
 
 static void log_text(Instance *inst, fmi2Status status, const char *text) {
+    if (status == fmi2Warning) inst->warned = 1;
     if (status == fmi2OK && !inst->debug_logging) return;
     send_text(inst->logger, inst->environment, inst->name, status, text);
 }
@@ -479,6 +480,10 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     INSTANCE(c, "fmi2ExitInitializationMode", IN_INITIALIZATION, fmi2Error)
+    /* a warning logged here is fmi2Warning returned: a normalized q0, a non-finite input start value,
+     * initial outputs that the inputs do not allow yet (not fmi2Error: masters differ in what the inputs
+     * hold now -- libcosim copies not-yet-initialized outputs into them -- so only parameters fail) */
+    inst->warned = 0;
     char problems[MESSAGE_SIZE];
     if (parameter_problems(inst, problems, sizeof problems)) {
         log_labelled(inst, fmi2Error, "%s", problems);
@@ -515,7 +520,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     inst->time = inst->start_time;
     if (model_info.direct_feedthrough) {
         refresh_outputs(inst, fmi2Warning, "at initialization");
-        return fmi2OK;
+        return inst->warned ? fmi2Warning : fmi2OK;
     }
     if (non_finite(inst, CAUSALITY_OUTPUT, bad, sizeof bad)) {
         log_labelled(inst, fmi2Error, "initialization produced non-finite outputs: %s", bad);
@@ -525,7 +530,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
         return fmi2Error;
     }
     inst->inputs_changed = 0;
-    return fmi2OK;
+    return inst->warned ? fmi2Warning : fmi2OK;
 }
 
 fmi2Status fmi2Terminate(fmi2Component c) {

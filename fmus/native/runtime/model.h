@@ -76,6 +76,7 @@ typedef struct Instance {
     int inputs_changed;        /* direct feedthrough: outputs must be recomputed before the next get */
     int init_dirty;            /* initialization mode: provisional outputs are stale */
     int provisional;           /* computing provisional outputs: warnings are not logged */
+    int warned;                /* a warning was logged since the glue last cleared this (the call returns fmi2Warning) */
     char message[MESSAGE_SIZE];/* the detail of the last failure (model_fail) */
     /* the glue's own: what a failed step restores (allocated once), and the Real inputs and outputs */
     double *saved_real;
