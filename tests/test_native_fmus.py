@@ -135,22 +135,30 @@ def test_fmpy_builds_a_working_binary_from_the_sources_alone(fmu_paths, name, tm
     extract(str(fmu_paths[name]), str(unzipped))
     shutil.rmtree(unzipped / "binaries")
     build_platform_binary(unzipped, build_dir=build_dir)
-    rebuilt = tmp_path / f"{name}.fmu"
-    with zipfile.ZipFile(rebuilt, "w") as z:
+    rebuilt = pack(unzipped, tmp_path / f"{name}.fmu")
+    assert exported_functions(rebuilt) == FMI2_CS     # FMPy's CMake build passes no visibility flag
+    # the same C, compiled with -O2 and no fast-math: the same bits
+    assert flown(fmu_paths[name], name, "rebuilt") == flown(rebuilt, name, "rebuilt")
+
+
+def pack(unzipped: Path, fmu: Path) -> Path:
+    """An unzipped FMU folder zipped back into ``fmu``."""
+    with zipfile.ZipFile(fmu, "w") as z:
         for f in sorted(unzipped.rglob("*")):
             if f.is_file():
                 z.write(f, f.relative_to(unzipped).as_posix())
-    assert exported_functions(rebuilt) == FMI2_CS     # FMPy's CMake build passes no visibility flag
+    return fmu
+
+
+def flown(path: Path, name: str, instance: str) -> list[list[float]]:
+    """The outputs of CASES[name] flown on the FMU at ``path``."""
     params, inputs, h, n = CASES[name]
-    results = []
-    for path in (fmu_paths[name], rebuilt):
-        fmu = LoadedFmu(path, "rebuilt")
-        try:
-            fmu.initialize(params)
-            results.append(fly(fmu, inputs, h, range(n)))
-        finally:
-            fmu.close()
-    assert results[0] == results[1]    # the same C, compiled with -O2 and no fast-math: the same bits
+    fmu = LoadedFmu(path, instance)
+    try:
+        fmu.initialize(params)
+        return fly(fmu, inputs, h, range(n))
+    finally:
+        fmu.close()
 
 
 def by_hand(fmu: Path, tmp: Path) -> Path:
@@ -168,12 +176,7 @@ def by_hand(fmu: Path, tmp: Path) -> Path:
     # cc -O2 -std=c99 -shared -fPIC -Isources -o <Name>.so $(find sources -name '*.c') -lm
     subprocess.run([cc, "-O2", "-std=c99", "-shared", "-fPIC", f"-I{sources}", "-o", str(binary),
                     *sorted(map(str, sources.rglob("*.c"))), "-lm"], check=True)
-    rebuilt = tmp / fmu.name
-    with zipfile.ZipFile(rebuilt, "w") as z:
-        for f in sorted(unzipped.rglob("*")):
-            if f.is_file():
-                z.write(f, f.relative_to(unzipped).as_posix())
-    return rebuilt
+    return pack(unzipped, tmp / fmu.name)
 
 
 def exported_functions(fmu: Path) -> set[str]:
@@ -191,16 +194,7 @@ def test_the_by_hand_recipe_builds_a_working_binary_from_the_sources_alone(fmu_p
     fmus/native/base/visibility.h, Attitude built this way exported 141 more names)."""
     rebuilt = by_hand(fmu_paths[name], tmp_path)
     assert exported_functions(rebuilt) == FMI2_CS
-    params, inputs, h, n = CASES[name]
-    results = []
-    for path in (fmu_paths[name], rebuilt):
-        fmu = LoadedFmu(path, "by-hand")
-        try:
-            fmu.initialize(params)
-            results.append(fly(fmu, inputs, h, range(n)))
-        finally:
-            fmu.close()
-    assert results[0] == results[1]
+    assert flown(fmu_paths[name], name, "by-hand") == flown(rebuilt, name, "by-hand")
 
 
 def test_two_fmus_built_by_hand_and_loaded_rtld_global_each_stay_themselves(fmu_paths, tmp_path):

@@ -42,6 +42,7 @@ import c_host
 from c_host import HOST_SOURCE, HostPlatform
 from coulombfmu.packaging import native, platforms
 from coulombfmu.packaging.fmus import discover, load_slave_class
+from test_native_fmus import FMI2_CS
 from test_native_host import CASES, CC, CYCLE_CASES
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -62,24 +63,6 @@ needs_qemu = pytest.mark.skipif(QEMU is None or not (AARCH64_SYSROOT / "lib" / "
                                 reason="running aarch64-linux needs qemu: apt-get install qemu-user "
                                        "libc6-arm64-cross")
 
-FMI2_FUNCTIONS = {
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
-    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate",
-    "fmi2Reset", "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal",
-    "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
-    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative", "fmi2EnterEventMode", "fmi2NewDiscreteStates",
-    "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep", "fmi2SetTime", "fmi2SetContinuousStates",
-    "fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates",
-    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep",
-    "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus",
-}
-# FMI 2.0.4 §2.1.1 and §4.2: the common functions and the Co-Simulation ones (no Model Exchange here)
-FMI2_CS_FUNCTIONS = FMI2_FUNCTIONS - {"fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode",
-                                      "fmi2CompletedIntegratorStep", "fmi2SetTime", "fmi2SetContinuousStates",
-                                      "fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetContinuousStates",
-                                      "fmi2GetNominalsOfContinuousStates"}
-assert len(FMI2_CS_FUNCTIONS) == 34
 
 # glibc's libraries (libpthread and libdl are glibc too) and the newest symbol version the baseline has
 ELF_LIBRARIES = {"libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2"}
@@ -185,8 +168,8 @@ def check_elf(data: bytes, arch) -> list[str]:
     if elf.header.machine_type != arch:
         problems.append(f"machine {elf.header.machine_type}, expected {arch}")
     exported = {f.name for f in elf.exported_functions}
-    if exported != FMI2_CS_FUNCTIONS:
-        problems.append(f"exports {sorted(exported ^ FMI2_CS_FUNCTIONS)} beyond or short of the 34 fmi2*")
+    if exported != FMI2_CS:
+        problems.append(f"exports {sorted(exported ^ FMI2_CS)} beyond or short of the 34 fmi2*")
     if not set(elf.libraries) <= ELF_LIBRARIES:
         problems.append(f"needs {sorted(set(elf.libraries) - ELF_LIBRARIES)}")
     for req in elf.symbols_version_requirement:
@@ -205,8 +188,8 @@ def check_pe(data: bytes) -> list[str]:
     if pe.header.machine != lief.PE.Header.MACHINE_TYPES.AMD64:
         problems.append(f"machine {pe.header.machine}")
     exported = {f.name for f in pe.exported_functions}
-    if exported != FMI2_CS_FUNCTIONS:
-        problems.append(f"exports {sorted(exported ^ FMI2_CS_FUNCTIONS)} beyond or short of the 34 fmi2*")
+    if exported != FMI2_CS:
+        problems.append(f"exports {sorted(exported ^ FMI2_CS)} beyond or short of the 34 fmi2*")
     dlls = {i.name.lower() for i in pe.imports}
     extra = {d for d in dlls - PE_LIBRARIES if not d.startswith("api-ms-win-crt-")}
     if extra:
@@ -229,8 +212,8 @@ def check_macho(data: bytes, name: str, cpus: set) -> list[str]:
     for b in slices:
         cpu = b.header.cpu_type
         exported = {s.name for s in b.exported_symbols} - MACHO_LINKER_SYMBOLS
-        if exported != {"_" + f for f in FMI2_CS_FUNCTIONS}:
-            problems.append(f"{cpu}: exports {sorted(exported ^ {'_' + f for f in FMI2_CS_FUNCTIONS})}")
+        if exported != {"_" + f for f in FMI2_CS}:
+            problems.append(f"{cpu}: exports {sorted(exported ^ {'_' + f for f in FMI2_CS})}")
         ids = [c.name for c in b.commands if c.command == lief.MachO.LoadCommand.TYPE.ID_DYLIB]
         if ids != [f"@rpath/{name}.dylib"]:
             problems.append(f"{cpu}: id {ids}")
