@@ -732,12 +732,10 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSet
         log_labelled(inst, fmi2Error, "communication step size = %s s is invalid: valid range is (0, inf)", v);
         return fmi2Error;
     }
-    char bad[MESSAGE_SIZE], gt[FMT_G_SIZE], gh[FMT_G_SIZE];
-    fmt_g(gt, t, 9);
-    fmt_g(gh, h, 9);
+    char bad[MESSAGE_SIZE], gt[FMT_G_SIZE], gh[FMT_G_SIZE];     /* formatted only for a message */
     if (non_finite(inst, CAUSALITY_INPUT, bad, sizeof bad)) {
         log_labelled(inst, fmi2Error, "at t = %s s, non-finite input: %s (valid range: finite); the step was "
-                     "rejected and the state kept", gt, bad);
+                     "rejected and the state kept", fmt_g(gt, t, 9), bad);
         return fmi2Discard;
     }
     Saved s;
@@ -745,14 +743,15 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSet
     inst->message[0] = '\0';
     int ok = model_step(inst, t - inst->start_time, h) == STATUS_OK;
     if (ok && non_finite(inst, CAUSALITY_OUTPUT, bad, sizeof bad)) {
-        text_set(inst->message, sizeof inst->message, "the step from t = %s s produced non-finite outputs: %s", gt, bad);
+        text_set(inst->message, sizeof inst->message, "the step from t = %s s produced non-finite outputs: %s",
+                 fmt_g(gt, t, 9), bad);
         ok = 0;
     }
     if (!ok) {
         restore(inst, &s);
         discard_saved(&s);
         log_labelled(inst, fmi2Error, "step from t = %s s by %s s failed: %s; the state was kept at its last valid "
-                     "value", gt, gh, inst->message);
+                     "value", fmt_g(gt, t, 9), fmt_g(gh, h, 9), inst->message);
         return fmi2Discard;
     }
     discard_saved(&s);
