@@ -37,6 +37,19 @@ def init_failure(fmu: LoadedFmu) -> int:
     return ERROR if fmu.flavor == "native" else FATAL
 
 
+def retry_point(fmu: LoadedFmu):
+    """Where a master goes back to after an fmi2Discard (FMI 2.0 §4.2.3: redoing a step is fmi2SetFMUstate to a
+    state stored before it): the native FMUs are in stepFailed after a discard, where nothing else steps on.
+    pythonfmu 0.7.0 has no FMU state and goes on from where it is: None."""
+    return fmu.slave.getFMUstate() if fmu.flavor == "native" else None
+
+
+def go_back(fmu: LoadedFmu, state) -> None:
+    """fmi2SetFMUstate to what :func:`retry_point` stored (nothing for pythonfmu)."""
+    if state is not None:
+        fmu.slave.setFMUstate(state)
+
+
 def sequence_failure(fmu: LoadedFmu) -> int:
     """The status of a call FMI 2.0 forbids at that moment (a step that jumps back, after fmi2Terminate):
     fmi2Error natively, fmi2Discard from pythonfmu 0.7.0 (a falsy do_step is all it maps)."""

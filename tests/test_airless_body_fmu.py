@@ -10,6 +10,7 @@ from coulombfmu.physics import airless_body as ab
 from coulombfmu.physics import kepler
 from coulombfmu.physics.field_grid import load_field_grid
 from coulombfmu import library
+from conftest import go_back, retry_point
 
 OUT3 = lambda n: [f"{n}[{i}]" for i in (1, 2, 3)]
 OUT33 = lambda n: [f"{n}[{i},{j}]" for i in (1, 2, 3) for j in (1, 2, 3)]
@@ -81,11 +82,13 @@ def test_a_query_inside_the_body_is_discarded_with_the_reason(load):
     fmu.initialize()
     fmu.step(0.0, 1.0)
     before = fmu.get(OUT3("g"))
+    good = retry_point(fmu)
     fmu.set({"r[1]": -900.0})
     with pytest.raises(FMICallException):
         fmu.step(1.0, 1.0)
     assert "is inside the body (|r| = 900 m, radius = 1000 m)" in fmu.messages()
     assert fmu.get(OUT3("g")) == before
+    go_back(fmu, good)
     fmu.set({"r[1]": -1500.0})
     fmu.step(1.0, 1.0)
 

@@ -84,3 +84,21 @@ def test_dcm_output_matches_quaternion_output(load):
     fmu.step(0.0, 100.0)
     C = np.array(fmu.get([f"C_BN[{i},{j}]" for i in (1, 2, 3) for j in (1, 2, 3)])).reshape(3, 3)
     assert np.allclose(C, dcm_from_quaternion(np.array(fmu.get(Q))), atol=1e-15)
+
+
+def test_a_step_that_needs_more_internal_steps_than_the_limit_is_discarded_naming_it(load):
+    """max_internal_steps bounds one doStep's work: a tumbling body (0.5 rad/s, asymmetric inertia) over
+    10^4 s at 1e-13 tolerance needs far more than 5 DOP853 steps; the default limit lets it through."""
+    from fmpy.fmi1 import FMICallException
+    params = {"omega0[1]": 0.5, "omega0[2]": 0.1, "J[1,1]": 100.0, "J[2,2]": 60.0, "J[3,3]": 50.0,
+              "tolerance": 1e-13}
+    fmu = load("Attitude", "limit")
+    fmu.initialize({**params, "max_internal_steps": 5})
+    with pytest.raises(FMICallException) as info:
+        fmu.step(0.0, 1e4)
+    assert info.value.status == 2
+    assert "(max_internal_steps = 5)" in fmu.messages(2)
+    ok = load("Attitude", "default-limit")
+    ok.initialize(params)
+    ok.step(0.0, 1e4)
+    assert all(math.isfinite(x) for x in ok.get(["q[1]", "q[2]", "q[3]", "q[4]"]))

@@ -11,7 +11,7 @@ from coulombfmu.physics.interaction import AfmModel, MsmModel, PointChargeModel
 from coulombfmu.physics.relative_motion import hill_dcm_NH
 from coulombfmu.physics.rotations import dcm_from_quaternion, quaternion_from_dcm, quaternion_multiply
 
-from conftest import init_failure, sequence_failure
+from conftest import ERROR, DISCARD, go_back, init_failure, retry_point, sequence_failure
 
 GEOMETRIES = ["sphere_r1m", "cylinder_3x1_vmsm3", "sphere_d1m", "box_panel_smsm"]
 
@@ -121,12 +121,17 @@ def test_bad_inputs_discard_the_step_with_a_clear_message(load, inputs, message)
     fmu.initialize({"body[1].V": 1e3, "body[2].V": 1e3})
     before = outputs(fmu, 2)
     fmu.set(inputs)
-    after_get = outputs(fmu, 2)            # reading logs the problem, keeps valid outputs
-    assert all(np.array_equal(x, y) for x, y in zip(before, after_get))
+    if fmu.flavor == "native":             # the outputs cannot be computed: a get says fmi2Error
+        with pytest.raises(FMICallException) as info:
+            outputs(fmu, 2)
+        assert info.value.status == ERROR and message in fmu.messages(ERROR), fmu.messages()
+    else:                                  # pythonfmu 0.7.0 could only say fmi2Fatal: it logs, keeps the outputs
+        after_get = outputs(fmu, 2)
+        assert all(np.array_equal(x, y) for x, y in zip(before, after_get))
     with pytest.raises(FMICallException) as info:
         fmu.step(0.0, 1.0)
     assert info.value.status == DISCARD
-    assert message in fmu.messages(ERROR), fmu.messages()
+    assert message in fmu.messages(DISCARD), fmu.messages()
 
 
 @pytest.mark.parametrize("params, message", [
@@ -159,12 +164,32 @@ def test_two_point_charges_check_quaternions_and_separation_like_the_general_pat
     fmu.step(0.0, 1.0)
     F = fmu.get(["body[2].F[1]"])[0]
     assert F < 0                                               # opposite charges attract
+    good = retry_point(fmu)
     fmu.set({f"body[2].q[{i}]": 0.0 for i in (1, 2, 3, 4)})
     with pytest.raises(FMICallException):
         fmu.step(1.0, 1.0)
     assert "body[2].q = [0.0, 0.0, 0.0, 0.0] is invalid: valid range is any non-zero quaternion" in fmu.messages()
+    go_back(fmu, good)
     fmu.set({"body[2].q[1]": 1.0, "body[2].r[1]": 1.5})
     with pytest.raises(FMICallException):
         fmu.step(1.0, 1.0)
     assert "bodies 1 and 2 are 1.5 m apart, which is not more than the sum of their bounding radii (2 m)" in fmu.messages()
+    go_back(fmu, good)
     assert fmu.get(["body[2].F[1]"])[0] == F                   # the last valid outputs are kept
+
+
+def test_an_msm_beyond_the_sphere_limit_is_refused_before_any_allocation(load, tmp_path):
+    """Three bodies of 1700 spheres each (a body may have 2000): 5100 > MSM_MAX_SPHERES = 5000, refused at
+    initialization with the limit named (it used to ask for the full system's memory, which Linux
+    overcommit grants and the first touch of which can kill the host: 8 bodies of 2000 spheres asked for
+    2 GB)."""
+    import json
+    grid = [[0.5 * i, 0.5 * j, 0.5 * k] for i in range(12) for j in range(12) for k in range(12)][:1700]
+    body = tmp_path / "grid1700.json"
+    body.write_text(json.dumps({"name": "grid1700", "spheres": [{"position": p, "radius": 0.1} for p in grid]}))
+    fmu = load("ElectrostaticForce", "big")
+    with pytest.raises(FMICallException) as info:
+        fmu.initialize({"model": 2, "n_bodies": 3, **{f"body[{b}].geometry": str(body) for b in (1, 2, 3)},
+                        "body[2].r[1]": 100.0, "body[3].r[1]": 200.0})
+    assert info.value.status == init_failure(fmu)
+    assert "the bodies have 5100 spheres together: the MSM solves at most 5000 (MSM_MAX_SPHERES" in fmu.messages()

@@ -67,7 +67,7 @@ def test_a_nan_input_at_initialization_is_discarded_at_the_step(load):
     assert all(math.isfinite(x) for x in fmu.get(outputs))
     with pytest.raises(FMICallException) as info:                   # and the step is discarded
         fmu.step(0.0, 1e-3)
-    assert info.value.status == DISCARD and "non-finite input: V_cmd = nan" in fmu.messages(ERROR)
+    assert info.value.status == DISCARD and "non-finite input: V_cmd = nan" in fmu.messages(DISCARD)
 
 
 def test_an_unknown_value_reference_is_named_and_the_host_goes_on(load):
@@ -110,7 +110,9 @@ def test_the_call_sequence_is_enforced(load):
     fmu.slave.terminate()
     with pytest.raises(FMICallException) as info:                 # doStep after fmi2Terminate
         fmu.slave.doStep(20.0, 10.0)
-    assert info.value.status == sequence_failure(fmu) and "after fmi2Terminate" in fmu.messages(ERROR)
+    assert info.value.status == sequence_failure(fmu) and \
+        ("after fmi2Terminate" if fmu.flavor == "python" else "fmi2DoStep called in state terminated") \
+        in fmu.messages(ERROR)
     fmu.slave.freeInstance()
     fmu.fatal = True                                              # already freed: the fixture must not close it
 
@@ -158,11 +160,17 @@ def test_msm_matches_basilisk_s_three_body_truth_case(load, tmp_path):
 
 def test_afm_refuses_bodies_inside_each_other_s_bounding_sphere_with_the_reason(load):
     fmu = load("ElectrostaticForce", "afm")
-    fmu.initialize({"model": 3, "body[1].geometry": "cylinder_3x1_smsm", "body[2].geometry": "cylinder_3x1_smsm",
-                    "body[2].r[1]": 2.5})
+    params = {"model": 3, "body[1].geometry": "cylinder_3x1_smsm", "body[2].geometry": "cylinder_3x1_smsm",
+              "body[2].r[1]": 2.5}
+    if fmu.flavor == "native":            # the force cannot be computed from these inputs: fmi2Error at once
+        with pytest.raises(FMICallException) as info:
+            fmu.initialize(params)
+        assert info.value.status == ERROR and "valid only outside its bounding sphere" in fmu.messages(ERROR)
+        return
+    fmu.initialize(params)                # pythonfmu: a warning, then the step is discarded
     with pytest.raises(FMICallException) as info:
         fmu.step(0.0, 1.0)
-    assert info.value.status == DISCARD and "valid only outside its bounding sphere" in fmu.messages(ERROR)
+    assert info.value.status == DISCARD and "valid only outside its bounding sphere" in fmu.messages(DISCARD)
 
 
 def test_results_do_not_depend_on_the_blas_thread_count(fmu_paths, tmp_path):
@@ -194,4 +202,4 @@ def test_msm_refuses_touching_spheres_only(load, x2, ok):
     else:
         with pytest.raises(FMICallException) as info:
             fmu.step(0.0, 1.0)
-        assert info.value.status == DISCARD and "overlap: their surfaces are -0.1 m apart" in fmu.messages(ERROR)
+        assert info.value.status == DISCARD and "overlap: their surfaces are -0.1 m apart" in fmu.messages(DISCARD)

@@ -6,7 +6,7 @@ import math
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from conftest import init_failure, sequence_failure
+from conftest import go_back, init_failure, retry_point, sequence_failure
 
 FATAL, DISCARD, ERROR = 4, 2, 3
 
@@ -54,14 +54,16 @@ def test_non_finite_input_discards_the_step_and_keeps_the_state(load, name, inpu
     fmu.step(0.0, 10.0)
     outputs = [v.name for v in fmu.md.modelVariables if v.causality == "output" and v.type == "Real"]
     before = fmu.get(outputs)
+    good = retry_point(fmu)
     fmu.set(inputs)
     with pytest.raises(FMICallException) as info:
         fmu.step(10.0, 10.0)
     assert info.value.status == DISCARD
     var = next(iter(inputs))
-    assert f"non-finite input: {var} = {inputs[var]!r}" in fmu.messages(ERROR)
+    assert f"non-finite input: {var} = {inputs[var]!r}" in fmu.messages(DISCARD)
     assert fmu.get(outputs) == before  # nothing NaN, nothing lost
-    # with a valid input the same instance continues
+    # with a valid input the same instance continues (native: from the state before the discarded step)
+    go_back(fmu, good)
     fmu.set({var: 0.0})
     fmu.step(10.0, 10.0)
     assert all(math.isfinite(x) for x in fmu.get(outputs))

@@ -94,6 +94,7 @@ def test_no_unused_parameters(component):
 #: FMU variables the Modelica component does not have, and why (models/README.md says the same)
 FMU_ONLY = {
     "tolerance": "the tool's solver tolerance applies",
+    "max_internal_steps": "the tool's solver has its own limits",
     "environment": "a data-file name: the populations are parameters (env_n_e, ...)",
     "distance_au": "only the solar_wind data file uses it",
     "mutual_capacitance": "FMU only",

@@ -24,6 +24,7 @@ from elftools.elf.dynamic import DynamicSection
 from elftools.elf.elffile import ELFFile
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import fmi2True
 
 from conftest import ERROR, DISCARD, WARNING, is_native
 from coulombfmu.cosim.fmu import LoadedFmu
@@ -237,7 +238,6 @@ def test_a_null_value_array_is_refused_not_dereferenced(native, function):
 
 @pytest.mark.parametrize("name,values,warning", [
     ("Attitude", {"q0[1]": 1.0, "q0[2]": 1.0}, "q0 has norm 1.41421356237; it was normalized"),
-    ("ElectrostaticForce", {"body[2].r[1]": 0.5}, "outputs not updated at initialization"),
     ("OrbitalPropagator", {"F[1]": math.nan}, "non-finite input start value F[1] = nan"),
     ("Attitude", {}, None)])
 def test_exit_initialization_returns_the_status_it_logged(native, name, values, warning):
@@ -253,6 +253,74 @@ def test_exit_initialization_returns_the_status_it_logged(native, name, values, 
         assert status == 0 and fmu.messages(WARNING) == ""
     else:
         assert status == WARNING and warning in fmu.messages(WARNING), (status, fmu.messages())
+
+
+def test_uncomputable_outputs_are_an_error_until_an_input_makes_them_computable(native):
+    """Direct feedthrough, FMI 2.0 §2.1.3: two ElectrostaticForce bodies 0.5 m apart (inside each other's
+    bounding spheres) leave the force uncomputable. fmi2ExitInitializationMode and every get of an output
+    return fmi2Error -- they used to return fmi2OK (a warning at initialization, the previous force at a get),
+    and a Jacobi master passed the stale force on. Inputs and parameters can still be read, and an input
+    that separates the bodies makes the outputs computable again."""
+    fmu = native("ElectrostaticForce", "apart")
+    fmu.slave.setupExperiment(startTime=0.0)
+    fmu.slave.enterInitializationMode()
+    fmu.set({"body[2].r[1]": 0.5})
+    with pytest.raises(FMICallException) as info:
+        fmu.slave.exitInitializationMode()
+    assert info.value.status == ERROR and "the outputs cannot be computed" in fmu.messages(ERROR)
+    fmu.set({"body[2].r[1]": 20.0})
+    F = fmu.get(["body[2].F[1]"])[0]
+    assert math.isfinite(F)
+    fmu.set({"body[2].r[1]": 0.5})
+    for _ in range(2):                                  # every get, not only the first after the set
+        fmu.log.clear()
+        with pytest.raises(FMICallException) as info:
+            fmu.get(["body[2].F[1]"])
+        assert info.value.status == ERROR and "bodies 1 and 2 are 0.5 m apart" in fmu.messages(ERROR)
+    assert fmu.get(["body[2].r[1]"]) == [0.5]           # an input is not an output: it reads
+    fmu.set({"body[2].r[1]": 20.0})
+    assert fmu.get(["body[2].F[1]"]) == [F]
+
+
+def test_a_data_file_of_exactly_the_size_limit_is_read_and_one_byte_more_is_refused(native, tmp_path):
+    """read_text_file's limit is the most it reads: a PlasmaEnvironment file of exactly 1 MiB (the
+    environment limit) used to be refused as "larger than 1048576 bytes"."""
+    text = (Path(__file__).resolve().parents[1] / "python" / "coulombfmu" / "data" / "environments" /
+            "geo_average.json").read_text()
+    limit = 1 << 20
+    exact, over = tmp_path / "exact.json", tmp_path / "over.json"
+    exact.write_text(text + " " * (limit - len(text.encode())))
+    over.write_text(text + " " * (limit + 1 - len(text.encode())))
+    assert exact.stat().st_size == limit and over.stat().st_size == limit + 1
+    fmu = native("PlasmaEnvironment", "exact")
+    fmu.initialize({"environment": str(exact)})
+    refused = native("PlasmaEnvironment", "over")
+    with pytest.raises(FMICallException) as info:
+        refused.initialize({"environment": str(over)})
+    assert info.value.status == ERROR and "is larger than 1048576 bytes, the most this FMU reads" in \
+        refused.messages(ERROR)
+
+
+def test_initialization_mode_reads_data_files_again_only_when_a_parameter_changes(native, tmp_path):
+    """libcosim sets inputs and gets outputs many times in initialization mode: the provisional setup is
+    kept while only inputs change (a direct-feedthrough model then only evaluates), so its body files are
+    not read again at every get (they used to be, each time from the start). Seen through a body file
+    broken after the first read: input changes still give new forces; a parameter set reads it again."""
+    body = tmp_path / "one.json"
+    body.write_text('{"name": "one", "spheres": [{"position": [0, 0, 0], "radius": 1.0}]}')
+    fmu = native("ElectrostaticForce", "reads")
+    fmu.slave.setupExperiment(startTime=0.0)
+    fmu.slave.enterInitializationMode()
+    fmu.set({"body[1].geometry": str(body), "body[1].V": 1e4, "body[2].V": 1e4, "body[2].r[1]": 20.0})
+    F20 = fmu.get(["body[2].F[1]"])[0]
+    body.write_text("{ broken")
+    fmu.set({"body[2].r[1]": 25.0})
+    F25 = fmu.get(["body[2].F[1]"])[0]
+    assert 0.0 < F25 < F20                          # evaluated from the kept setup: the file was not read
+    fmu.set({"body[1].geometry": str(body)})         # a parameter: the setup is built again, from the file
+    with pytest.raises(FMICallException) as info:
+        fmu.slave.exitInitializationMode()
+    assert info.value.status == ERROR and "body[1].geometry" in fmu.messages(ERROR)
 
 
 # -- instantiation messages -------------------------------------------------------------------------------
@@ -280,6 +348,71 @@ def raw_instantiate(fmu: Path, tmp: Path, guid: str | None = None, resources: st
     component = slave.fmi2Instantiate(b"raw", fmi2CoSimulation, (guid or md.guid).encode(), location.encode(),
                                       ctypes.byref(callbacks), False, False)
     return slave, component, messages
+
+
+def test_log_categories_are_honoured_and_each_message_goes_in_its_status_category(fmu_paths, tmp_path):
+    """FMI 2.0 §2.1.5: fmi2SetDebugLogging chooses among the LogCategories of modelDescription.xml. It
+    used to ignore them (and loggingOn): warnings could not be switched off, nothing came at fmi2OK.
+    Events (file reads, the initialization summary) go as logEvents at fmi2OK, every other message in its
+    status's category; fmi2Error messages cannot be switched off."""
+    slave, component, messages = raw_instantiate(fmu_paths["ElectrostaticForce"], tmp_path)
+    slave.component = component
+    md = read_model_description(str(fmu_paths["ElectrostaticForce"]))
+    declared = [c for c in md.logCategories] if md.logCategories and isinstance(md.logCategories[0], str) \
+        else [c.name for c in md.logCategories]
+    assert declared == ["logEvents", "logStatusWarning", "logStatusDiscard", "logStatusError", "logStatusFatal",
+                        "logAll"]
+    try:
+        for name in declared:                               # every declared category is known
+            slave.setDebugLogging(True, [name])
+        with pytest.raises(FMICallException) as info:
+            slave.setDebugLogging(True, ["logEverything"])
+        assert info.value.status == ERROR and "'logEverything' is not a log category" in messages[-1][2]
+        slave.setDebugLogging(False, [])                     # all off
+        slave.setDebugLogging(True, ["logEvents"])
+        slave.setupExperiment(startTime=0.0)
+        slave.enterInitializationMode()
+        slave.exitInitializationMode()
+        events = [m for m in messages if m[1] == "logEvents"]
+        assert all(status == 0 for status, _, _ in events)
+        assert any("body[1].geometry = 'sphere_r1m' read: 1 sphere" in m for _, _, m in events), events
+        assert any("initialized at t = 0 s" in m for _, _, m in events), events
+        # a discarded step: logStatusDiscard, and only when that category is on
+        vr = read_model_description(str(fmu_paths["ElectrostaticForce"])).modelVariables
+        r1 = next(v.valueReference for v in vr if v.name == "body[2].r[1]")
+        good = slave.getFMUstate()
+        slave.setReal([r1], [math.nan])
+        before = len(messages)
+        assert slave._functions["fmi2DoStep"](component, 0.0, 1.0, fmi2True) == DISCARD
+        assert messages[before:] == []                       # logStatusDiscard is off
+        slave.setFMUstate(good)
+        slave.setDebugLogging(True, ["logStatusDiscard"])
+        slave.setReal([r1], [math.nan])
+        assert slave._functions["fmi2DoStep"](component, 0.0, 1.0, fmi2True) == DISCARD
+        assert [(s, c) for s, c, _ in messages[-1:]] == [(DISCARD, "logStatusDiscard")]
+        # an error goes out whatever was chosen, in logStatusError
+        slave.setDebugLogging(False, ["logAll"])
+        before = len(messages)
+        assert slave._functions["fmi2DoStep"](component, 0.0, 1.0, fmi2True) == ERROR      # in stepFailed
+        assert [(s, c) for s, c, _ in messages[before:]] == [(ERROR, "logStatusError")]
+        slave.freeFMUstate(good)
+    finally:
+        slave.fmi2FreeInstance(component)
+
+
+def test_warnings_can_be_switched_off_and_the_status_still_says_warning(fmu_paths, tmp_path):
+    slave, component, messages = raw_instantiate(fmu_paths["Attitude"], tmp_path)
+    slave.component = component
+    try:
+        vr = {v.name: v.valueReference for v in read_model_description(str(fmu_paths["Attitude"])).modelVariables}
+        slave.setDebugLogging(False, ["logStatusWarning"])
+        slave.setupExperiment(startTime=0.0)
+        slave.enterInitializationMode()
+        slave.setReal([vr["q0[1]"], vr["q0[2]"]], [1.0, 1.0])
+        assert slave.fmi2ExitInitializationMode(component) == WARNING
+        assert not any(s == WARNING for s, _, _ in messages), messages
+    finally:
+        slave.fmi2FreeInstance(component)
 
 
 def test_a_refused_instantiation_says_why_in_the_message_itself(fmu_paths, tmp_path):
@@ -440,6 +573,74 @@ def test_an_edited_state_with_its_checksum_redone_is_refused_by_its_parameters(n
     # the same edit back to 2 is this state again, accepted
     same = blob[:at] + (2).to_bytes(4, "little") + blob[at + 4:]
     fmu.slave.freeFMUstate(fmu.slave.deSerializeFMUstate(same))
+
+
+def resigned(blob: bytes) -> bytes:
+    """A serialized state with its checksum made right again: what a host that edits the bytes (or a
+    flipped bit in storage, with a checksum computed after it) hands back."""
+    return blob[:-8] + fnv1a_64(blob[:-8]).to_bytes(8, "little")
+
+
+@pytest.mark.parametrize("name", ["OrbitalPropagator", "Attitude", "PlasmaCharging", "ChargeController",
+                                  "EGliderController", "PlasmaEnvironment", "AirlessBody"])
+def test_every_edited_word_of_a_model_state_is_refused_or_steps_finitely(native, name):
+    """The model's own state (integrator dimension and tolerances, derived settings, cached matrices, the
+    environment's population counts) is checked by the model's hook before anything is rebuilt: each
+    4-byte word of it set in turn to 9, 2^31-1 and -1, with the checksum redone, is refused with fmi2Error,
+    or is a state the model can step from (a changed step counter, a slightly different position) -- the
+    step then returns fmi2OK with finite outputs or fmi2Discard with a reason. Before the hooks the
+    integrator's dimension was trusted (a 9 indexed past its 7 components) and so were the population
+    counts (up to 2) and the derived settings."""
+    fmu, blob = stepped_state(native, name, "model-state")
+    params, inputs, h, n = CASES[name]
+    guid = fmu.md.guid.encode() + b"\0"
+    size = int.from_bytes(blob[8 + len(guid) + 8:8 + len(guid) + 16], "little")      # the ModelState's size
+    start = len(blob) - 8 - size
+    good = fmu.slave.getFMUstate()
+    outs = outputs_of(fmu)
+    refused = accepted = 0
+    for offset in range(start, len(blob) - 8 - 3, 4):
+        for word in (9, 2**31 - 1, -1):
+            bad = resigned(blob[:offset] + word.to_bytes(4, "little", signed=True) + blob[offset + 4:])
+            if bad == blob:
+                continue
+            try:
+                state = fmu.slave.deSerializeFMUstate(bad)
+            except FMICallException as exc:
+                assert exc.status == ERROR and "model state is invalid" in fmu.messages(ERROR), fmu.messages()
+                refused += 1
+                continue
+            accepted += 1
+            fmu.slave.setFMUstate(state)
+            fmu.slave.freeFMUstate(state)
+            try:
+                fmu.set(inputs(4))
+                fmu.step(4 * h, h)
+                assert all(math.isfinite(x) for x in fmu.get(outs)), (offset, word)
+            except FMICallException as exc:
+                assert exc.status == DISCARD, (offset, word, fmu.messages())
+            fmu.slave.setFMUstate(good)
+    fmu.slave.freeFMUstate(good)
+    assert refused > 0, "no edit of the model state was refused"
+    fly(fmu, inputs, h, range(4, n))
+
+
+def test_an_integrator_of_another_dimension_is_refused(native):
+    """Attitude's DOP853 integrator keeps its dimension (7) in the state: 9 with the checksum redone used
+    to be accepted and indexed past the 7 components."""
+    fmu, blob = stepped_state(native, "Attitude", "dimension")
+    guid = fmu.md.guid.encode() + b"\0"
+    size = int.from_bytes(blob[8 + len(guid) + 8:8 + len(guid) + 16], "little")
+    model = blob[len(blob) - 8 - size:len(blob) - 8]
+    # the ModelState: J[3][3], J_inv[3][3], y[7] (doubles), gravity_gradient, then mu and the integrator,
+    # whose first field is its dimension n = 7 (an int)
+    at = len(blob) - 8 - size + model.index((7).to_bytes(4, "little"), (9 + 9 + 7) * 8)
+    edited = resigned(blob[:at] + (9).to_bytes(4, "little") + blob[at + 4:])
+    with pytest.raises(FMICallException) as info:
+        fmu.slave.deSerializeFMUstate(edited)
+    assert info.value.status == ERROR
+    assert "the serialized state's Attitude model state is invalid: the integrator's dimension is not the model's" \
+        in fmu.messages(ERROR)
 
 
 def test_a_state_of_another_fmu_is_refused(native):
@@ -665,7 +866,8 @@ def test_a_missing_data_file_lists_the_library(native):
 
 @pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
 def test_every_real_input_refuses_non_finite_values_at_the_step(native, value):
-    # every input of every FMU: the step is discarded, the outputs stay what they were
+    # every input of every FMU: the step is discarded (state stepFailed), the outputs stay those of the last
+    # successful step, and the master goes back with fmi2SetFMUstate (FMI 2.0 §4.2.3)
     for name in NAMES:
         params, inputs, h, _ = CASES[name]
         fmu = native(name, "nonfinite")
@@ -674,14 +876,15 @@ def test_every_real_input_refuses_non_finite_values_at_the_step(native, value):
         fmu.step(0.0, h)
         outs = outputs_of(fmu)
         before = fmu.get(outs)
+        good = fmu.slave.getFMUstate()
         for v in fmu.md.modelVariables:
             if v.causality != "input" or v.type != "Real":
                 continue
-            keep = fmu.get([v.name])[0]
             fmu.set({v.name: value})
             with pytest.raises(FMICallException) as info:
                 fmu.step(h, h)
             assert info.value.status == DISCARD, (name, v.name)
             assert fmu.get(outs) == before, (name, v.name)
-            fmu.set({v.name: keep})
+            fmu.slave.setFMUstate(good)
+        fmu.slave.freeFMUstate(good)
         fmu.step(h, h)

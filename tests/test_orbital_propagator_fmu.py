@@ -1,9 +1,11 @@
 """OrbitalPropagator FMU, loaded through FMPy, against closed forms and independent integrations."""
 
 import math
+import re
 
 import numpy as np
 import pytest
+from fmpy.fmi1 import FMICallException
 from scipy.integrate import solve_ivp
 
 from coulombfmu.constants import MU_EARTH, R_GEO
@@ -14,6 +16,7 @@ N = math.sqrt(MU_EARTH / R_GEO**3)
 PERIOD = 2 * math.pi / N
 STATE = [f"r[{i}]" for i in (1, 2, 3)] + [f"v[{i}]" for i in (1, 2, 3)]
 MASS = 150.0
+DISCARD = 2
 
 
 def start_values(model, X0, **extra):
@@ -315,3 +318,46 @@ def test_body_centred_model_with_the_rotating_mascon_field_agrees_with_its_point
     for k in range(int(T / h)):
         pm.step(k * h, h)
     assert np.abs(np.array(pm.get(STATE))[0:3] - r_ref).max() > 1.0
+
+
+@pytest.mark.parametrize("h", [10.0, 1000.0])
+def test_surface_contact_between_communication_points_is_found_and_timed(load, h):
+    """A craft coasting at 2 m/s on a line 300 m from the centre of the 1 km body (model 5, its gravity and
+    the Sun's made negligible: body_mu = 1e-6 m3/s2, mean_motion = 1e-12 rad/s, no SRP) meets the surface when
+    |r0 + v0 t| = R: t = (5000 - sqrt(1000^2 - 300^2)) / 2 = 2023.0304 s (closed form). At a 1000 s step
+    the ends of the steps (x = -1000 and +1000 m, |r| = 1044 m) are outside: the surface used to be checked
+    there only, and the craft passed through the body with fmi2OK. Now every internal step is checked (at
+    points of its interpolant) and the crossing bisected: fmi2Discard naming the contact time, whatever h.
+    Tolerance 1e-3 s: the neglected accelerations move the craft by < 1e-4 m over the approach (< 5e-5 s
+    at 2 m/s), and the bisection resolves 2^-40 of a step."""
+    fmu = load("OrbitalPropagator", "contact")
+    fmu.initialize({"model": 5, "mean_motion": 1e-12, "body_mu": 1e-6, "srp_area": 0.0,
+                    "r0[1]": -5000.0, "r0[2]": 300.0, "v0[1]": 2.0})
+    good, t = fmu.get(STATE), 0.0
+    with pytest.raises(FMICallException) as info:
+        while t < 4000.0:
+            fmu.step(t, h)
+            good, t = fmu.get(STATE), t + h
+    assert info.value.status == DISCARD
+    found = re.search(r"at t = ([0-9.e+-]+) s is inside the body .* the craft hit its surface", fmu.messages(DISCARD))
+    assert found, fmu.messages()
+    assert abs(float(found.group(1)) - (5000.0 - math.sqrt(1000.0**2 - 300.0**2)) / 2.0) < 1e-3
+    assert t == 2000.0 if h == 1000.0 else 2020.0     # the step that contains the contact is the one discarded
+    assert fmu.get(STATE) == good                      # and the state is that of its start
+
+
+def test_a_step_that_needs_more_internal_steps_than_the_limit_is_discarded_naming_it(load):
+    """max_internal_steps bounds the work of one doStep (a synchronous host must not hang on inputs that
+    force tiny steps): a 200 km radial offset at 1e-13 tolerance needs far more than 5 DOP853 steps over
+    a day, so the step is discarded naming the limit, and with the default limit it succeeds."""
+    fmu = load("OrbitalPropagator", "limit")
+    params = {"model": 2, "r0[1]": 2e5, "v0[2]": -30.0, "tolerance": 1e-13}
+    fmu.initialize({**params, "max_internal_steps": 5})
+    with pytest.raises(FMICallException) as info:
+        fmu.step(0.0, 86400.0)
+    assert info.value.status == DISCARD
+    assert "internal steps from t = 0 s did not reach t = 86400 s (max_internal_steps = 5)" in fmu.messages(DISCARD)
+    ok = load("OrbitalPropagator", "default-limit")
+    ok.initialize(params)
+    ok.step(0.0, 86400.0)
+    assert all(math.isfinite(x) for x in ok.get(STATE))

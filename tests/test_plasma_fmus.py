@@ -134,7 +134,7 @@ def test_bad_charging_inputs_discard(load, inputs, message):
     fmu.set(inputs)
     with pytest.raises(FMICallException) as info:
         fmu.step(0.0, 1.0)
-    assert info.value.status == DISCARD and message in fmu.messages(ERROR)
+    assert info.value.status == DISCARD and message in fmu.messages(DISCARD)
 
 
 @pytest.mark.parametrize("name, params, message", [

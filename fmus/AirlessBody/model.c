@@ -36,6 +36,16 @@ void model_release(Instance *inst) {
     inst->setup = NULL;
 }
 
+const char *model_state_problem(const Values *v, const void *model_state, char *buf, size_t size) {
+    (void)buf; (void)size;
+    const ModelState *st = model_state;
+    HeliocentricOrbit orbit = {v->real[VR_orbit_sma], v->real[VR_orbit_eccentricity], v->real[VR_orbit_M0], MU_SUN};
+    if (memcmp(&st->orbit, &orbit, sizeof orbit) != 0) return "the heliocentric orbit is not the parameters' orbit";
+    if (!isfinite(st->time)) return "the time is not finite";
+    if (!(isfinite(st->inner_radius) && st->inner_radius >= v->real[VR_radius])) return "the inner radius is below the body's";
+    return NULL;
+}
+
 Status model_initialize(Instance *inst) {
     ModelState *st = inst->state;
     memset(st, 0, sizeof *st);
@@ -61,6 +71,8 @@ Status model_initialize(Instance *inst) {
             py_repr_string(inst->string[VR_field_file], quoted, sizeof quoted);
             return model_fail(inst, "field_file = %s is invalid: %s", quoted, why);
         }
+        py_repr_string(inst->string[VR_field_file], quoted, sizeof quoted);
+        model_event(inst, "field_file = %s read: a %d x %d grid", quoted, s->grid->nx, s->grid->nr);
     }
     st->time = 0.0;
     inst->real[VR_sun_dir_1] = -1.0;   /* the Sun is along -X of RIC by the frame's definition */

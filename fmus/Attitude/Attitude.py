@@ -28,6 +28,9 @@ VARIABLES = [
              description="gravitational parameter for the gravity-gradient torque"),
     Variable("tolerance", "parameter", start=1e-12, min=1e-14, max=1e-3,
              description="relative tolerance of the embedded Runge-Kutta integrator"),
+    Variable("max_internal_steps", "parameter", "Integer", start=100000, min=1, max=1000000000,
+             description="limit on the integrator's accepted steps within one doStep (more: the step is "
+                         "discarded, naming this limit; a synchronous host never waits unbounded)"),
     *vector("L", 3, "input", "external torque about the centre of mass, in B", "N.m"),
     *vector("R_N", 3, "input", "position of the craft from the centre of the central body, in N "
             "(gravity gradient only)", "m", start=[R_GEO, 0.0, 0.0]),
@@ -90,7 +93,8 @@ class Attitude(Fmi2Slave):
             # at rest with no torque: q' = 0 and omega' = 0 exactly (seed 002 Eq. 4.22-4.23), and the
             # outputs, functions of the state alone, stand as published
             return
-        x = self.integrate(self._rhs, t, h, self.state.tolist(), (L_B, R_N), self.rtol, self.atol)
+        x = self.integrate(self._rhs, t, h, self.state.tolist(), (L_B, R_N), self.rtol, self.atol,
+                           self.values["max_internal_steps"])
         n = math.sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3])
         drift = abs(n - 1.0)
         if drift > QUATERNION_NORM_DRIFT_LIMIT:

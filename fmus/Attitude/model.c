@@ -63,6 +63,22 @@ static void publish(Instance *inst) {
     R(energy) = 0.5 * (w[0] * Jw[0] + w[1] * Jw[1] + w[2] * Jw[2]);
 }
 
+const char *model_state_problem(const Values *v, const void *model_state, char *buf, size_t size) {
+    (void)buf; (void)size;
+    const ModelState *s = model_state;
+    double J_inv[3][3];
+    if (memcmp(s->J, &v->real[VR_J_1_1], sizeof s->J) != 0) return "the inertia tensor is not the parameter J";
+    inverse_3x3(s->J, J_inv);
+    if (memcmp(s->J_inv, J_inv, sizeof J_inv) != 0) return "the inverse inertia tensor is not the inverse of J";
+    if (s->gravity_gradient != (v->integer[VR_gravity_gradient] != 0) || s->mu != v->real[VR_mu])
+        return "the gravity-gradient settings are not the parameters'";
+    if (!all_finite(s->y, 7)) return "the attitude or the body rate is not finite";
+    double qq = s->y[0] * s->y[0] + s->y[1] * s->y[1] + s->y[2] * s->y[2] + s->y[3] * s->y[3];
+    if (!(fabs(qq - 1.0) < 1e-6)) return "the attitude quaternion is not of unit norm";
+    if (s->integrator.max_steps != v->integer[VR_max_internal_steps]) return "the step limit is not max_internal_steps";
+    return dop853_problem(&s->integrator, 7);
+}
+
 Status model_initialize(Instance *inst) {
     ModelState *s = inst->state;
     memset(s, 0, sizeof *s);
@@ -102,6 +118,7 @@ Status model_initialize(Instance *inst) {
     double w_scale = fmax(sqrt(w0[0] * w0[0] + w0[1] * w0[1] + w0[2] * w0[2]), 1e-6);
     double atol[7] = {rtol, rtol, rtol, rtol, rtol * w_scale, rtol * w_scale, rtol * w_scale};
     dop853_init(&s->integrator, 7, rtol, atol);
+    s->integrator.max_steps = inst->integer[VR_max_internal_steps];
     for (int i = 0; i < 4; i++) s->y[i] = q0[i] / norm;
     for (int i = 0; i < 3; i++) s->y[4 + i] = w0[i];
     publish(inst);

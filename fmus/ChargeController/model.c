@@ -23,17 +23,37 @@ const size_t model_state_size = sizeof(ModelState);
 
 #define R(name) (inst->real[VR_##name])
 
+/* law 2's periodic orbit from the parameters; 0, or -1 with the reason in why */
+static int orbit_of(const Values *v, PeriodicOrbit *o, char *why, size_t size) {
+#define P(name) (v->real[VR_##name])
+    TwoCraft sys = {P(body_1_mass), P(body_2_mass), P(pp_lambda_D), P(mean_motion), TABLE2_K_C, P(body_1_radius)};
+    int case_b = v->integer[VR_pp_case] != 1;
+    return P(pp_Az) > 0 ? full_state_orbit(case_b, P(pp_Ax), P(pp_Az), P(pp_Bz), &sys, o, why, size)
+                        : in_plane_orbit(case_b, P(pp_Ax), P(pp_period), &sys, o, why, size);
+#undef P
+}
+
+const char *model_state_problem(const Values *v, const void *model_state, char *buf, size_t size) {
+    const ModelState *s = model_state;
+    if (s->law != v->integer[VR_law]) return "the control law is not the parameter law";
+    if (!isfinite(s->time)) return "the time is not finite";
+    if (s->law == 2) {
+        PeriodicOrbit o;
+        memset(&o, 0, sizeof o);
+        if (orbit_of(v, &o, buf, size) != 0 || memcmp(&o, &s->orbit, sizeof o) != 0)
+            return "the periodic orbit is not the one the parameters give";
+    }
+    return NULL;
+}
+
 Status model_initialize(Instance *inst) {
     ModelState *s = inst->state;
     memset(s, 0, sizeof *s);
     s->law = inst->integer[VR_law];
     if (s->law == 2) {
-        TwoCraft sys = {R(body_1_mass), R(body_2_mass), R(pp_lambda_D), R(mean_motion), TABLE2_K_C, R(body_1_radius)};
         char why[512];
-        int case_b = inst->integer[VR_pp_case] != 1;
-        int rc = R(pp_Az) > 0 ? full_state_orbit(case_b, R(pp_Ax), R(pp_Az), R(pp_Bz), &sys, &s->orbit, why, sizeof why)
-                              : in_plane_orbit(case_b, R(pp_Ax), R(pp_period), &sys, &s->orbit, why, sizeof why);
-        if (rc != 0)
+        Values v = {inst->real, inst->integer, inst->string};
+        if (orbit_of(&v, &s->orbit, why, sizeof why) != 0)
             return model_fail(inst, "the periodic orbit requested by pp_case, pp_Ax, pp_Az, pp_Bz is inadmissible: %s", why);
     }
     s->time = 0.0;

@@ -20,24 +20,39 @@ const size_t model_state_size = sizeof(ModelState);
 
 #define R(name) (inst->real[VR_##name])
 
+/* the controller's parameters from the Real values (at initialization, and to check a restored state) */
+static void params_of(const double *real, EGliderParams *p) {
+    memset(p, 0, sizeof *p);
+    p->mass = real[VR_mass];
+    p->inertia = real[VR_inertia];
+    p->arm = real[VR_arm];
+    p->Q0 = real[VR_Q0];
+    for (int i = 0; i < 3; i++) {
+        p->target[i] = real[VR_target_1 + i];
+        p->kp[i] = real[VR_kp_1 + i];
+        p->ki[i] = real[VR_ki_1 + i];
+        p->kd[i] = real[VR_kd_1 + i];
+    }
+    p->integral_limit = real[VR_integral_limit];
+    p->Q_max = real[VR_Q_max];
+    p->q_max = real[VR_q_max];
+    p->deadband = real[VR_deadband];
+}
+
+const char *model_state_problem(const Values *v, const void *model_state, char *buf, size_t size) {
+    (void)buf; (void)size;
+    const ModelState *s = model_state;
+    EGliderParams p;
+    params_of(v->real, &p);
+    if (memcmp(&p, &s->params, sizeof p) != 0) return "the controller settings are not the parameters'";
+    if (!(isfinite(s->integral) && fabs(s->integral) <= p.integral_limit)) return "the integral is outside its limit";
+    return NULL;
+}
+
 Status model_initialize(Instance *inst) {
     ModelState *s = inst->state;
     memset(s, 0, sizeof *s);
-    EGliderParams *p = &s->params;
-    p->mass = R(mass);
-    p->inertia = R(inertia);
-    p->arm = R(arm);
-    p->Q0 = R(Q0);
-    for (int i = 0; i < 3; i++) {
-        p->target[i] = inst->real[VR_target_1 + i];
-        p->kp[i] = inst->real[VR_kp_1 + i];
-        p->ki[i] = inst->real[VR_ki_1 + i];
-        p->kd[i] = inst->real[VR_kd_1 + i];
-    }
-    p->integral_limit = R(integral_limit);
-    p->Q_max = R(Q_max);
-    p->q_max = R(q_max);
-    p->deadband = R(deadband);
+    params_of(inst->real, &s->params);
     s->integral = 0.0;
     return STATUS_OK;
 }

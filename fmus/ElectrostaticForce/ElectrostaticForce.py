@@ -101,7 +101,10 @@ class ElectrostaticForce(Fmi2Slave):
         if kind == 1:
             self.model = PointChargeModel(models, law, bool(p["mutual_capacitance"]))
         elif kind == 2:
-            self.model = MsmModel(models, exact=True, shielding=bool(p["debye_shielding"]), law=law)
+            try:
+                self.model = MsmModel(models, exact=True, shielding=bool(p["debye_shielding"]), law=law)
+            except ValueError as exc:
+                self.fail(str(exc))
             self.exact, self.method = SOLVERS[p["msm_solver"]]
         else:
             self.model = AfmModel(models, p["afm_order"])

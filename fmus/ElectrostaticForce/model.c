@@ -47,6 +47,11 @@ void model_release(Instance *inst) {
     inst->setup = NULL;
 }
 
+const char *model_state_problem(const Values *v, const void *model_state, char *buf, size_t size) {
+    (void)v; (void)buf; (void)size;
+    return ((const ModelState *)model_state)->unused == 0 ? NULL : "a state-less model's state is not empty";
+}
+
 Status model_initialize(Instance *inst) {
     model_release(inst);
     Setup *s = model_alloc(inst, 1, sizeof(Setup));
@@ -67,6 +72,9 @@ Status model_initialize(Instance *inst) {
             py_repr_string(name, quoted, sizeof quoted);
             return model_fail(inst, "body[%d].geometry = %s is invalid: %s", b, quoted, why);
         }
+        py_repr_string(name, quoted, sizeof quoted);
+        model_event(inst, "body[%d].geometry = %s read: %d sphere%s", b, quoted, s->bodies[b - 1].n,
+                    s->bodies[b - 1].n == 1 ? "" : "s");
     }
     if (s->kind == MODEL_MSM) {
         if (msm_setup(&s->msm, s->bodies, s->n, s->solver != MSM_FIRST_ORDER, why, sizeof why) != 0)

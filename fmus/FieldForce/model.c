@@ -43,6 +43,11 @@ void model_release(Instance *inst) {
     inst->setup = NULL;
 }
 
+const char *model_state_problem(const Values *v, const void *model_state, char *buf, size_t size) {
+    (void)v; (void)buf; (void)size;
+    return ((const ModelState *)model_state)->unused == 0 ? NULL : "a state-less model's state is not empty";
+}
+
 Status model_initialize(Instance *inst) {
     Setup *s = model_alloc(inst, 1, sizeof(Setup));
     if (!s) return STATUS_ERROR;
@@ -54,6 +59,8 @@ Status model_initialize(Instance *inst) {
             py_repr_string(inst->string[VR_geometry], quoted, sizeof quoted);
             return model_fail(inst, "geometry = %s is invalid: %s", quoted, why);
         }
+        py_repr_string(inst->string[VR_geometry], quoted, sizeof quoted);
+        model_event(inst, "geometry = %s read: %d sphere%s", quoted, s->body.n, s->body.n == 1 ? "" : "s");
         /* sphere charges at 1 V: the body alone in vacuum (its size << the Debye length, README) */
         int n = s->body.n;
         double *S = model_alloc(inst, (size_t)n * n, sizeof(double));
@@ -88,6 +95,8 @@ Status model_initialize(Instance *inst) {
             py_repr_string(inst->string[VR_field_file], quoted, sizeof quoted);
             return model_fail(inst, "field_file = %s is invalid: %s", quoted, why);
         }
+        py_repr_string(inst->string[VR_field_file], quoted, sizeof quoted);
+        model_event(inst, "field_file = %s read: a %d x %d grid", quoted, s->grid->nx, s->grid->nr);
     }
     return STATUS_OK;
 }

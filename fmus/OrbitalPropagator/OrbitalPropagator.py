@@ -13,6 +13,7 @@ from coulombfmu.constants import MU_EARTH, N_GEO, SOLAR_FLUX_1AU
 from coulombfmu.fmi import Fmi2Slave, FmuError, Variable, body_gravity, vector
 from coulombfmu.physics import cw, relative_motion as rm
 from coulombfmu.physics.floats import norm3
+from coulombfmu.physics.integrators import RegionLeft
 from coulombfmu.physics.srp import SUN_DIRECTION_SEED004, srp_force
 
 
@@ -50,7 +51,10 @@ VARIABLES = [
     *vector("sun_dir", 3, "parameter", "unit vector from the craft toward the Sun, in N "
             "(seed 004 Eq. 36 default)", start=list(SUN_DIRECTION_SEED004)),
     Variable("tolerance", "parameter", start=1e-11, min=1e-14, max=1e-3,
-             description="relative tolerance of the embedded Runge-Kutta integrator (models 2-4)"),
+             description="relative tolerance of the embedded Runge-Kutta integrator (models 2-5)"),
+    Variable("max_internal_steps", "parameter", "Integer", start=100000, min=1, max=1000000000,
+             description="limit on the integrator's accepted steps (models 2-5) within one doStep (more: the step is "
+                         "discarded, naming this limit; a synchronous host never waits unbounded)"),
     *vector("F", 3, "input", "external force on the craft, held constant in H over a step, in H", "N"),
     *vector("r", 3, "output", "position relative to the reference orbit, in H", "m"),
     *vector("v", 3, "output", "velocity relative to the rotating H frame, in H", "m/s"),
@@ -125,26 +129,31 @@ class OrbitalPropagator(Fmi2Slave):
 
     def step(self, t, h):
         a_H = self.vec("F", 3) / self.mass
+        limit = self.values["max_internal_steps"]
         if self.model == 1:
             self.state = cw.propagate(self.state, self.n, h, a_H)
         elif self.model == 2:
             self.state = np.array(self.integrate(rm.rotating_frame_rhs_list, t, h, self.state.tolist(),
-                                                 (self.chief, a_H.tolist()), self.rtol, self.atol))
+                                                 (self.chief, a_H.tolist()), self.rtol, self.atol, limit))
         elif self.model == 5:
-            X = self.integrate(rm.body_centred_rhs_list, t, h, self.state.tolist() + [self.theta],
-                               (self.chief, a_H.tolist(), self.body_field, self.body_radius, self.srp_1au),
-                               self.rtol, self.atol_anomaly)
-            if not norm3(X[0:3]) > self.inner_radius:
-                what = ("the craft hit its surface" if self.inner_radius == self.body_radius else
+            # the surface is checked after every internal step, and a crossing bisected: a craft cannot pass
+            # through the body between two communication points
+            inner = self.inner_radius
+            try:
+                X = self.integrate(rm.body_centred_rhs_list, t, h, self.state.tolist() + [self.theta],
+                                   (self.chief, a_H.tolist(), self.body_field, self.body_radius, self.srp_1au),
+                                   self.rtol, self.atol_anomaly, limit, outside=lambda y: not norm3(y[0:3]) > inner)
+            except RegionLeft as contact:
+                what = ("the craft hit its surface" if inner == self.body_radius else
                         "the craft entered the gravity field's reference sphere, where the expansion diverges")
-                raise FmuError(f"r = {X[0:3]} m at t = {t + h:.9g} s is inside the body or its gravity field's "
-                               f"reference sphere (radius = {self.inner_radius:g} m): {what}")
+                raise FmuError(f"r = {contact.y[0:3]} m at t = {contact.t:.9g} s is inside the body or "
+                               f"its gravity field's reference sphere (radius = {inner:g} m): {what}") from None
             self.state = np.array(X[0:6])
         elif self.model == 3:
             # the chief's true anomaly rides along as a state, started from the exact (Kepler) value
             # that the last output used: one Kepler solve per step instead of one per evaluation
             X = self.integrate(rm.rotating_frame_anomaly_rhs_list, t, h, self.state.tolist() + [self.theta],
-                               (self.chief, a_H.tolist()), self.rtol, self.atol_anomaly)
+                               (self.chief, a_H.tolist()), self.rtol, self.atol_anomaly, limit)
             self.state = np.array(X[0:6])
         else:
             ax, ay, az = a_H.tolist()
@@ -155,7 +164,7 @@ class OrbitalPropagator(Fmi2Slave):
                 return [c * ax - s * ay + srp[0], s * ax + c * ay + srp[1], az + srp[2]]
             self.state = np.array(self.integrate(rm.encke_rhs_list, t, h, self.state.tolist(),
                                                  (self.chief.mu, self.radius, self.n, self.chief.M0, accel_N),
-                                                 self.rtol, self.atol))
+                                                 self.rtol, self.atol, limit))
         self._publish(t + h)
 
     def _publish(self, t):

@@ -25,7 +25,6 @@ typedef struct {
     double theta;              /* the published chief anomaly */
     double srp_accel_N[3], srp_1au;
     double body_mu, body_radius, inner_radius;
-    int has_field;             /* model 5 with a spherical-harmonics file (setup holds the field) */
     double rtol, atol[7];
     Dop853 integrator;
     double cw_h, Phi[6][6], Gamma[6][3];   /* the CW transition matrices of the last step size */
@@ -147,6 +146,34 @@ static void publish(Instance *inst, double t) {
 
 /* -- lifecycle ---------------------------------------------------------------------------------------- */
 
+const char *model_state_problem(const Values *v, const void *model_state, char *buf, size_t size) {
+    (void)buf; (void)size;
+    const ModelState *s = model_state;
+    ChiefOrbit chief;
+    if (s->model != v->integer[VR_model] || s->mass != v->real[VR_mass] || s->n != v->real[VR_mean_motion] ||
+        s->rtol != v->real[VR_tolerance] || s->body_mu != v->real[VR_body_mu] || s->body_radius != v->real[VR_body_radius])
+        return "the model settings are not the parameters'";
+    chief_init(&chief, v->real[VR_mu], s->n, v->real[VR_eccentricity], v->real[VR_M0]);
+    if (memcmp(&chief, &s->chief, sizeof chief) != 0 || s->radius != chief.a) return "the chief orbit is not the parameters'";
+    if (!(isfinite(s->inner_radius) && s->inner_radius >= s->body_radius)) return "the inner radius is below the body's";
+    if (!all_finite(s->X, 7) || !isfinite(s->theta) || !all_finite(s->srp_accel_N, 3) || !isfinite(s->srp_1au))
+        return "the relative state, the anomaly or the SRP acceleration is not finite";
+    for (int i = 0; i < 7; i++)
+        if (!(isfinite(s->atol[i]) && s->atol[i] > 0.0)) return "an absolute tolerance is not positive and finite";
+    if (s->model == 1 && s->cw_h != 0.0) {
+        /* the cached transition matrices must be those of the cached step */
+        double Phi[6][6], Gamma[6][3];
+        if (!(isfinite(s->cw_h) && s->cw_h > 0.0)) return "the cached step size is not positive and finite";
+        cw_stm(s->n, s->cw_h, Phi);
+        cw_forced_response(s->n, s->cw_h, Gamma);
+        if (memcmp(Phi, s->Phi, sizeof Phi) != 0 || memcmp(Gamma, s->Gamma, sizeof Gamma) != 0)
+            return "the cached transition matrices are not those of the cached step";
+    }
+    if (s->model < 2) return NULL;
+    if (s->integrator.max_steps != v->integer[VR_max_internal_steps]) return "the step limit is not max_internal_steps";
+    return dop853_problem(&s->integrator, (s->model == 3 || s->model == 5) ? 7 : 6);
+}
+
 Status model_initialize(Instance *inst) {
     ModelState *s = inst->state;
     memset(s, 0, sizeof *s);
@@ -186,8 +213,7 @@ Status model_initialize(Instance *inst) {
         RotatingBodyGravity *field;
         Status st = body_gravity_setup(inst, "body_", s->body_mu, 1, &field, &s->inner_radius);
         if (st != STATUS_OK) return st;
-        inst->setup = field;
-        s->has_field = field != NULL;
+        inst->setup = field;      /* NULL without a spherical-harmonics file: a point mass */
     }
     double r0n = sqrt(r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2]);
     if (s->model == 5 && !(r0n > s->inner_radius)) {
@@ -204,7 +230,10 @@ Status model_initialize(Instance *inst) {
         s->atol[3 + i] = tol * scale * s->n;
     }
     s->atol[6] = tol;
-    if (s->model >= 2) dop853_init(&s->integrator, (s->model == 3 || s->model == 5) ? 7 : 6, s->rtol, s->atol);
+    if (s->model >= 2) {
+        dop853_init(&s->integrator, (s->model == 3 || s->model == 5) ? 7 : 6, s->rtol, s->atol);
+        s->integrator.max_steps = inst->integer[VR_max_internal_steps];
+    }
     if (s->model == 4) {
         hill_to_inertial(r0, v0, R(M0), s->n, s->X, s->X + 3);
     } else {
@@ -222,9 +251,16 @@ Status model_evaluate(Instance *inst) {
     return STATUS_OK;
 }
 
+/* model 5's region: outside the body's surface (or its field's reference sphere) */
+static int inside_body(const double *X, void *ctx) {
+    const ModelState *s = ctx;
+    return !(sqrt(X[0] * X[0] + X[1] * X[1] + X[2] * X[2]) > s->inner_radius);
+}
+
 Status model_step(Instance *inst, double t, double h) {
     ModelState *s = inst->state;
-    Args a = {s, s->has_field ? (const RotatingBodyGravity *)inst->setup : NULL, {0}};
+    /* the field is the setup's (built from the parameters), never a flag of the state's */
+    Args a = {s, s->model == 5 ? (const RotatingBodyGravity *)inst->setup : NULL, {0}};
     for (int i = 0; i < 3; i++) a.a_H[i] = inst->real[VR_F_1 + i] / s->mass;
     char why[256];
     if (s->model == 1) {
@@ -239,14 +275,18 @@ Status model_step(Instance *inst, double t, double h) {
         memcpy(X, s->X, sizeof X);
         OdeRhs f = s->model == 2 ? rotating_rhs : s->model == 3 ? anomaly_rhs : s->model == 4 ? encke_rhs : body_centred_rhs;
         if (s->model == 3 || s->model == 5) X[6] = s->theta;  /* the anomaly starts from the exact (Kepler) value */
-        if (dop853_integrate(&s->integrator, f, &a, t, X, t + h, why, sizeof why) != 0)
-            return model_fail(inst, "integrator failed: %s", why);
-        if (s->model == 5 && !(sqrt(X[0] * X[0] + X[1] * X[1] + X[2] * X[2]) > s->inner_radius)) {
+        /* model 5: the surface is checked after every internal step, and a crossing bisected: a craft
+         * cannot pass through the body between two communication points */
+        double t_contact = t + h;
+        int rc = dop853_integrate_inside(&s->integrator, f, &a, t, X, t + h, s->model == 5 ? inside_body : NULL,
+                                         (void *)s, &t_contact, why, sizeof why);
+        if (rc < 0) return model_fail(inst, "integrator failed: %s", why);
+        if (rc > 0) {
             char r[300], g[FMT_G_SIZE], gt[FMT_G_SIZE];
             py_repr_vector(X, 3, r, sizeof r);
             fmt_g(g, s->inner_radius, 6);
             return model_fail(inst, "r = %s m at t = %s s is inside the body or its gravity field's reference sphere "
-                              "(radius = %s m): %s", r, fmt_g(gt, t + h, 9), g, s->inner_radius == s->body_radius ?
+                              "(radius = %s m): %s", r, fmt_g(gt, t_contact, 9), g, s->inner_radius == s->body_radius ?
                               "the craft hit its surface" :
                               "the craft entered the gravity field's reference sphere, where the expansion diverges");
         }

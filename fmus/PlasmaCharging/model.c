@@ -118,6 +118,11 @@ static Status step_result(Instance *inst, double h, ChargingStep *r) {
     return STATUS_OK;
 }
 
+const char *model_state_problem(const Values *v, const void *model_state, char *buf, size_t size) {
+    (void)v; (void)buf; (void)size;
+    return isfinite(((const ModelState *)model_state)->V) ? NULL : "the potential is not finite";
+}
+
 Status model_initialize(Instance *inst) {
     ModelState *s = inst->state;
     double C = R(capacitance);

@@ -44,6 +44,31 @@ static Status publish(Instance *inst, double t) {
     return STATUS_OK;
 }
 
+const char *model_state_problem(const Values *v, const void *model_state, char *buf, size_t size) {
+    const ModelState *s = model_state;
+    const Environment *env = &s->env;
+    if (!memchr(env->name, '\0', sizeof env->name)) return "the environment's name is not terminated";
+    if (env->n_electrons < 1 || env->n_electrons > 2 || env->n_ions < 1 || env->n_ions > 2)
+        return "the environment's population counts are outside 1 to 2";
+    for (int k = 0; k < env->n_electrons + env->n_ions; k++) {
+        const Population *p = k < env->n_electrons ? &env->electrons[k] : &env->ions[k - env->n_electrons];
+        const char *why = population_problem(p, buf, size);
+        if (why) return why;
+        if (p->charge_number != (k < env->n_electrons ? -1 : +1)) return "a population's charge number is not its kind's";
+    }
+    if (!(isfinite(env->photo_current_density) && isfinite(env->photo_temperature)))
+        return "the photoelectron current or temperature is not finite";
+    if (!(s->debye_const > 0.0)) return "the Debye length is not positive";
+    LocalTimeDebye d = {v->real[VR_lambda_mean], {0}, {0}, v->real[VR_kp_sensitivity]};
+    for (int k = 0; k < 3; k++) {
+        d.cos_k[k] = v->real[VR_lambda_cos_1 + k];
+        d.sin_k[k] = v->real[VR_lambda_sin_1 + k];
+    }
+    if (memcmp(&d, &s->debye_model, sizeof d) != 0 || s->fixed != (v->integer[VR_debye_model] == 0))
+        return "the Debye-length model is not the parameters'";
+    return NULL;
+}
+
 Status model_initialize(Instance *inst) {
     ModelState *s = inst->state;
     char why[4096], quoted[4200];
@@ -52,6 +77,9 @@ Status model_initialize(Instance *inst) {
         py_repr_string(inst->string[VR_environment], quoted, sizeof quoted);
         return model_fail(inst, "environment = %s is invalid: %s", quoted, why);
     }
+    py_repr_string(inst->string[VR_environment], quoted, sizeof quoted);
+    model_event(inst, "environment = %s read: %d electron and %d ion population%s", quoted, s->env.n_electrons,
+                s->env.n_ions, s->env.n_ions == 1 ? "" : "s");
     const char *kinds[2] = {"electron", "ion"};
     int counts[2] = {s->env.n_electrons, s->env.n_ions};
     for (int k = 0; k < 2; k++) {

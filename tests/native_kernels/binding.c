@@ -42,6 +42,7 @@
 Status model_fail(Instance *inst, const char *fmt, ...) { (void)inst; (void)fmt; return STATUS_ERROR; }
 void *model_alloc(Instance *inst, size_t count, size_t size) { (void)inst; return calloc(count, size); }
 int variable_reference(const char *name) { (void)name; return -1; }
+void model_event(Instance *inst, const char *fmt, ...) { (void)inst; (void)fmt; }
 
 static void to_matrix(const double *flat, double M[3][3]) {
     for (int i = 0; i < 3; i++)

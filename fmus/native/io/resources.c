@@ -130,6 +130,8 @@ char *read_text_file(const char *path, size_t max_bytes, size_t *length, char *w
     }
     for (;;) {
         if (n == cap) {
+            /* exactly max_bytes is allowed: refused only if a byte follows */
+            if (cap >= max_bytes && fgetc(f) == EOF) break;
             if (cap >= max_bytes) {
                 free(buf);
                 fclose(f);

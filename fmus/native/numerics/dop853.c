@@ -21,6 +21,18 @@ void dop853_init(Dop853 *I, int n, double rtol, const double *atol) {
     I->max_step = INFINITY;
 }
 
+const char *dop853_problem(const Dop853 *I, int n) {
+    if (I->n != n) return "the integrator's dimension is not the model's";
+    if (!(isfinite(I->rtol) && I->rtol > 0.0)) return "the integrator's relative tolerance is not positive and finite";
+    for (int i = 0; i < n; i++)
+        if (!(isfinite(I->atol[i]) && I->atol[i] > 0.0)) return "an absolute tolerance is not positive and finite";
+    if (!(I->max_step > 0.0)) return "the integrator's step limit is not positive";
+    if (I->has_h != 0 && I->has_h != 1) return "the integrator's step flag is neither 0 nor 1";
+    if (I->has_h && !(isfinite(I->h) && I->h > 0.0)) return "the integrator's next step size is not positive and finite";
+    if (I->steps < 0 || I->evaluations < 0 || I->max_steps < 0) return "the integrator's counters are negative";
+    return NULL;
+}
+
 static double scaled_norm(int n, const double *v, const double *scale) {
     double acc = 0.0;
     for (int i = 0; i < n; i++) {
@@ -125,11 +137,61 @@ static int advance(Dop853 *I, OdeRhs f, void *ctx, double t, double *y, double *
     }
 }
 
-int dop853_integrate(Dop853 *I, OdeRhs f, void *ctx, double t0, double *y_io, double t1, char *why, size_t why_size) {
+/* the region is checked at EVENT_SAMPLES points of each accepted step (the cubic Hermite interpolant of its
+ * ends, the end itself last), so that a solution cannot cross it between two steps' ends; a crossing is then
+ * bisected EVENT_BISECTIONS times (the time to 2^-40 of the step), every trial an RK step from the step's start */
+#define EVENT_SAMPLES 16
+#define EVENT_BISECTIONS 40
+
+/* did the step (t, y0, f0) -> (t + h, y1, f1) leave the region? 1 with the first time outside in *t_event and the
+ * state there in y_event; 0 if it stayed inside (an interpolated point outside that no RK step confirms is not
+ * a crossing) */
+static int left_region(Dop853 *I, OdeRhs f, void *ctx, double t, const double *y0, const double *f0, const double *y1,
+                       const double *f1, double h, OdeOutside outside, void *outside_ctx, double *t_event,
+                       double *y_event) {
     int n = I->n;
-    double y[DOP853_MAX_N], fy[DOP853_MAX_N];
+    double ys[DOP853_MAX_N], y_mid[DOP853_MAX_N], f_mid[DOP853_MAX_N], y_hit[DOP853_MAX_N], e5, e3;
+    for (int k = 1; k <= EVENT_SAMPLES; k++) {
+        double s = (double)k / EVENT_SAMPLES;
+        if (k == EVENT_SAMPLES) {
+            memcpy(ys, y1, sizeof(double) * (size_t)n);
+        } else {
+            double h00 = 2 * s * s * s - 3 * s * s + 1, h10 = s * s * s - 2 * s * s + s;
+            double h01 = -2 * s * s * s + 3 * s * s, h11 = s * s * s - s * s;
+            for (int i = 0; i < n; i++) ys[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i];
+        }
+        if (!outside(ys, outside_ctx)) continue;
+        double lo = (double)(k - 1) / EVENT_SAMPLES * h, hi = s * h;
+        int found = k == EVENT_SAMPLES;
+        memcpy(y_hit, ys, sizeof(double) * (size_t)n);
+        for (int b = 0; b < EVENT_BISECTIONS; b++) {
+            double mid = 0.5 * (lo + hi);
+            try_step(I, f, ctx, t, y0, f0, mid, y_mid, f_mid, &e5, &e3);
+            I->evaluations += DOP853_N_STAGES;
+            if (outside(y_mid, outside_ctx)) {
+                hi = mid;
+                memcpy(y_hit, y_mid, sizeof(double) * (size_t)n);
+                found = 1;
+            } else {
+                lo = mid;
+            }
+        }
+        if (found) {
+            *t_event = t + hi;
+            memcpy(y_event, y_hit, sizeof(double) * (size_t)n);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+int dop853_integrate_inside(Dop853 *I, OdeRhs f, void *ctx, double t0, double *y_io, double t1, OdeOutside outside,
+                            void *outside_ctx, double *t_event, char *why, size_t why_size) {
+    int n = I->n;
+    double y[DOP853_MAX_N], fy[DOP853_MAX_N], y0[DOP853_MAX_N], f0[DOP853_MAX_N];
     memcpy(y, y_io, sizeof(double) * (size_t)n);
     double t = t0;
+    long taken = 0;
     f(t, y, fy, ctx);
     I->evaluations++;
     if (!I->has_h) {
@@ -137,12 +199,23 @@ int dop853_integrate(Dop853 *I, OdeRhs f, void *ctx, double t0, double *y_io, do
         I->has_h = 1;
     }
     while (t < t1) {
+        if (I->max_steps > 0 && taken >= I->max_steps) {
+            char g1[FMT_G_SIZE], g2[FMT_G_SIZE];
+            text_set(why, why_size, "%ld internal steps from t = %s s did not reach t = %s s (max_internal_steps = "
+                     "%ld): the motion needs smaller steps than that at this tolerance", taken, fmt_g(g1, t0, 9),
+                     fmt_g(g2, t1, 9), I->max_steps);
+            return -1;
+        }
         double proposed = I->h;
         double h = fmin(proposed, I->max_step);
         int last = h >= t1 - t;
         if (last) h = t1 - t;
         double h_used, h_next;
+        memcpy(y0, y, sizeof(double) * (size_t)n);
+        memcpy(f0, fy, sizeof(double) * (size_t)n);
         if (advance(I, f, ctx, t, y, fy, h, &h_used, &h_next, why, why_size) != 0) return -1;
+        taken++;
+        if (outside && left_region(I, f, ctx, t, y0, f0, y, fy, h_used, outside, outside_ctx, t_event, y_io)) return 1;
         int rejected = h_used < h;
         last = last && !rejected;               /* a rejected last step falls short of t1: go on */
         t = last ? t1 : t + h_used;
@@ -152,4 +225,9 @@ int dop853_integrate(Dop853 *I, OdeRhs f, void *ctx, double t0, double *y_io, do
     }
     memcpy(y_io, y, sizeof(double) * (size_t)n);
     return 0;
+}
+
+int dop853_integrate(Dop853 *I, OdeRhs f, void *ctx, double t0, double *y_io, double t1, char *why, size_t why_size) {
+    double unused;
+    return dop853_integrate_inside(I, f, ctx, t0, y_io, t1, NULL, NULL, &unused, why, why_size);
 }

@@ -48,6 +48,13 @@ static void self_block(const BodyModel *b, double *S) {
 
 int msm_setup(Msm *m, const BodyModel *models, int n_bodies, int need_full, char *why, size_t why_size) {
     memset(m, 0, sizeof *m);
+    long spheres = 0;
+    for (int b = 0; b < n_bodies; b++) spheres += models[b].n;
+    if (spheres > MSM_MAX_SPHERES) {
+        text_set(why, why_size, "the bodies have %ld spheres together: the MSM solves at most %d (MSM_MAX_SPHERES, "
+                 "about 0.5 GB); use body models with fewer spheres", spheres, MSM_MAX_SPHERES);
+        return -1;
+    }
     m->n_bodies = n_bodies;
     m->models = models;
     m->offset = calloc((size_t)n_bodies + 1, sizeof(int));

@@ -12,6 +12,11 @@
 
 enum { MSM_DIRECT = 1, MSM_BLOCK = 2, MSM_FIRST_ORDER = 3 };
 
+/* the most spheres (all bodies together) msm_setup takes: the full system of 5000 needs 200 MB and the
+ * pair arrays up to 300 MB more; beyond it the FMU refuses rather than ask the host for gigabytes that
+ * Linux overcommit grants and the first touch of which kills it (physics/msm.py MAX_SPHERES, the twin) */
+#define MSM_MAX_SPHERES 5000
+
 typedef struct {
     int n_bodies, total;
     const BodyModel *models;

@@ -42,6 +42,8 @@ Status body_gravity_setup(Instance *inst, const char *prefix, double mu, int opt
     b->angle0 = inst->real[reference(prefix, "rotation_angle0")];
     *field = b;
     if (b->field.R > *inner_radius) *inner_radius = b->field.R;
+    py_repr_string(file, quoted, sizeof quoted);
+    model_event(inst, "%sgravity_file = %s read: degree and order %d", prefix, quoted, b->field.degree);
     return STATUS_OK;
 }
 

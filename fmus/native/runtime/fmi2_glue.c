@@ -7,14 +7,18 @@
  * - the call sequence of FMI 2.0 §4.2.4: a call in a state that does not allow it returns fmi2Error
  *   with a message saying what was called when, and leaves the instance as it was;
  * - get/set by value reference: every reference is bounds- and type-checked (fmi2Error naming it);
- *   a fixed parameter after fmi2ExitInitializationMode, an output, anything after fmi2Terminate is
- *   refused with fmi2Error;
+ *   a fixed parameter after fmi2ExitInitializationMode or an output is refused with fmi2Error;
  * - parameters are range-checked at fmi2ExitInitializationMode with the Python twin's messages
  *   (`<Model> '<instance>': mass = -1.0 kg is invalid: valid range is (0, inf)`): fmi2Error, and the
  *   instance can still be reset or freed;
  * - fmi2DoStep: non-finite inputs and failed steps return fmi2Discard with the state and outputs
- *   kept at their last valid values (the instance goes on once its inputs are valid);
- * - direct feedthrough: outputs recomputed from the inputs at the next get after a set;
+ *   kept at their last valid values, in state stepFailed: the master goes back with fmi2SetFMUstate
+ *   (and retries, say with a smaller step) or terminates;
+ * - direct feedthrough: outputs recomputed from the inputs at the next get of an output after a set; if
+ *   the inputs leave them uncomputable, that get returns fmi2Error, as every one after it until an
+ *   input makes them computable (never the previous outputs with fmi2OK);
+ * - the status returned is the status logged: a warning logged makes the call return fmi2Warning, and
+ *   every message goes out in the category of its status (logStatusDiscard for an fmi2Discard);
  * - initialization mode: a get computes provisional outputs from the values set so far (libcosim
  *   iterates initial values that way); problems are reported at fmi2ExitInitializationMode;
  * - FMU state: get/set/free and serialization (fmu_state.c);
@@ -37,21 +41,30 @@
 
 /* -- logging -------------------------------------------------------------------------------------- */
 
-static const char *category_of(fmi2Status status) {
+/* The LogCategories of modelDescription.xml (packaging/model_description.py LOG_CATEGORIES), by the
+ * bit an instance keeps for each: a message at fmi2OK goes out as logEvents, every other one in the
+ * category of its status. "logAll" names them all. */
+enum { LOG_EVENTS, LOG_WARNING, LOG_DISCARD, LOG_ERROR, LOG_FATAL, N_LOG_CATEGORIES };
+static const char *const LOG_CATEGORY[N_LOG_CATEGORIES] = {
+    "logEvents", "logStatusWarning", "logStatusDiscard", "logStatusError", "logStatusFatal"};
+#define LOG_ALL ((1u << N_LOG_CATEGORIES) - 1u)
+/* loggingOn = fmi2False at fmi2Instantiate: what went wrong or needs attention, not the events */
+#define LOG_STATUS (LOG_ALL & ~(1u << LOG_EVENTS))
+
+static int category_index(fmi2Status status) {
     switch (status) {
-    case fmi2Warning: return "logStatusWarning";
-    case fmi2Discard: return "logStatusDiscard";
-    case fmi2Error: return "logStatusError";
-    case fmi2Fatal: return "logStatusFatal";
-    default: return "logAll";
+    case fmi2Warning: return LOG_WARNING;
+    case fmi2Discard: return LOG_DISCARD;
+    case fmi2Error: return LOG_ERROR;
+    case fmi2Fatal: return LOG_FATAL;
+    default: return LOG_EVENTS;
     }
 }
 
 /* The logger's message is a printf format (FMI 2.0 §2.1.5). The text goes as the format itself with every
  * '%' doubled, and no arguments: a formatting logger prints the text, and a logger that cannot format (a
- * ctypes callback, which cannot receive variadic arguments) still gets all of it, with "%%" for '%'. */
-/* The logger gets the text itself as its format, every '%' doubled, and no arguments: a logger that
- * formats prints the text, and one that cannot (FMPy-style ctypes loggers print the format) shows it whole. */
+ * ctypes callback, which cannot receive variadic arguments; FMPy-style loggers print the format) still
+ * gets all of it, with "%%" for '%'. */
 static void send_text(fmi2CallbackLogger logger, fmi2ComponentEnvironment env, const char *name,
                       fmi2Status status, const char *text) {
     char escaped[4 * MESSAGE_SIZE];
@@ -62,12 +75,14 @@ static void send_text(fmi2CallbackLogger logger, fmi2ComponentEnvironment env, c
         escaped[n++] = *c;
     }
     escaped[n] = '\0';
-    logger(env, name, status, category_of(status), escaped);
+    logger(env, name, status, LOG_CATEGORY[category_index(status)], escaped);
 }
 
+/* A message goes out when its category is on; an fmi2Error's or fmi2Fatal's always (the host must be
+ * able to learn why a call failed, whatever it asked for). */
 static void log_text(Instance *inst, fmi2Status status, const char *text) {
     if (status == fmi2Warning) inst->warned = 1;
-    if (status == fmi2OK && !inst->debug_logging) return;
+    if (status < fmi2Error && !(inst->log_categories & (1u << category_index(status)))) return;
     send_text(inst->logger, inst->environment, inst->name, status, text);
 }
 
@@ -96,6 +111,16 @@ Status model_fail(Instance *inst, const char *fmt, ...) {
     return STATUS_ERROR;
 }
 
+void model_event(Instance *inst, const char *fmt, ...) {
+    if (inst->provisional) return;
+    char text[MESSAGE_SIZE];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    log_labelled(inst, fmi2OK, "%s", text);
+}
+
 void model_warn(Instance *inst, const char *fmt, ...) {
     if (inst->provisional) return;
     char text[MESSAGE_SIZE];
@@ -112,45 +137,77 @@ int variable_reference(const char *name) {
     return -1;
 }
 
+int all_finite(const double *x, size_t n) {
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(x[i])) return 0;
+    return 1;
+}
+
 void *model_alloc(Instance *inst, size_t count, size_t size) {
     void *p = calloc(count ? count : 1, size ? size : 1);
     if (!p) model_fail(inst, "out of memory (%zu x %zu bytes)", count, size);
     return p;
 }
 
-/* -- the call sequence ---------------------------------------------------------------------------- */
+/* -- the call sequence: FMI 2.0 §4.2.4, the table of which function each state allows ------------------- */
 
+#define IN(p) (1u << (p))
+
+/* the table's columns, one mask per row (functions with the same row share it) */
 enum {
-    IN_INSTANTIATED = 1 << PHASE_INSTANTIATED,
-    IN_INITIALIZATION = 1 << PHASE_INITIALIZATION,
-    IN_STEPPING = 1 << PHASE_STEPPING,
-    IN_TERMINATED = 1 << PHASE_TERMINATED,
-    IN_ERROR = 1 << PHASE_ERROR,
-    IN_ANY = 0x1f,
+    /* fmi2FreeInstance, fmi2Reset and the FMU state functions: every state but stepInProgress and fatal */
+    CALLS_ANY_SETTLED = IN(PHASE_INSTANTIATED) | IN(PHASE_INITIALIZATION) | IN(PHASE_STEP_COMPLETE) |
+                        IN(PHASE_STEP_FAILED) | IN(PHASE_STEP_CANCELED) | IN(PHASE_TERMINATED) | IN(PHASE_ERROR),
+    CALLS_DEBUG_LOGGING = CALLS_ANY_SETTLED | IN(PHASE_STEP_IN_PROGRESS),
+    CALLS_SETUP = IN(PHASE_INSTANTIATED),                   /* fmi2SetupExperiment, fmi2EnterInitializationMode */
+    CALLS_EXIT_INIT = IN(PHASE_INITIALIZATION),
+    CALLS_TERMINATE = IN(PHASE_STEP_COMPLETE) | IN(PHASE_STEP_FAILED),
+    /* fmi2GetReal/Integer/Boolean/String, fmi2GetDirectionalDerivative */
+    CALLS_GET = CALLS_ANY_SETTLED & ~IN(PHASE_INSTANTIATED),
+    /* fmi2SetReal/Integer/Boolean/String, fmi2SetRealInputDerivatives */
+    CALLS_SET = IN(PHASE_INSTANTIATED) | IN(PHASE_INITIALIZATION) | IN(PHASE_STEP_COMPLETE),
+    CALLS_OUTPUT_DERIVATIVES = CALLS_GET & ~IN(PHASE_INITIALIZATION),
+    CALLS_DO_STEP = IN(PHASE_STEP_COMPLETE),
+    CALLS_CANCEL_STEP = IN(PHASE_STEP_IN_PROGRESS),
+    CALLS_STATUS = IN(PHASE_STEP_COMPLETE) | IN(PHASE_STEP_IN_PROGRESS) | IN(PHASE_STEP_FAILED) | IN(PHASE_TERMINATED),
 };
 
 static const char *phase_name(Phase p) {
     switch (p) {
     case PHASE_INSTANTIATED: return "instantiated (before fmi2EnterInitializationMode)";
-    case PHASE_INITIALIZATION: return "initialization mode";
-    case PHASE_STEPPING: return "step mode (initialized)";
+    case PHASE_INITIALIZATION: return "initializationMode";
+    case PHASE_STEP_COMPLETE: return "stepComplete";
+    case PHASE_STEP_FAILED: return "stepFailed (the last fmi2DoStep returned fmi2Discard)";
+    case PHASE_STEP_IN_PROGRESS: return "stepInProgress";
+    case PHASE_STEP_CANCELED: return "stepCanceled";
     case PHASE_TERMINATED: return "terminated";
-    default: return "error (after a failed fmi2ExitInitializationMode)";
+    case PHASE_FATAL: return "fatal";
+    default: return "error (after a failed initialization)";
     }
 }
 
-/* 1 if `call` is allowed now, else an fmi2Error message and 0 */
+/* 1 if `call` is allowed now, else an fmi2Error message and 0: the instance is left as it was, so a host
+ * that made a wrong call can still go on (FMI 2.0 puts the master, not the FMU, in charge of the sequence) */
 static int allowed(Instance *inst, const char *call, unsigned phases) {
-    if (phases & (1u << inst->phase)) return 1;
-    log_labelled(inst, fmi2Error, "%s called in state %s: FMI 2.0 does not allow it there; nothing was changed",
-                 call, phase_name(inst->phase));
+    if (phases & IN(inst->phase)) return 1;
+    const char *next = inst->phase == PHASE_STEP_FAILED ? ": fmi2SetFMUstate (to retry), fmi2Terminate or fmi2Reset "
+                       "come next" : "";
+    log_labelled(inst, fmi2Error, "%s called in state %s: FMI 2.0 (section 4.2.4) does not allow it there%s; nothing "
+                 "was changed", call, phase_name(inst->phase), next);
     return 0;
 }
 
 #define INSTANCE(c, call, phases, fail_status)                                                          \
     Instance *inst = (Instance *)(c);                                                                   \
-    if (!inst) return fmi2Fatal;                                                                        \
+    if (!inst) return fmi2Error;                                                                        \
     if (!allowed(inst, call, phases)) return fail_status;
+
+/* the instance itself is broken (memory exhausted): fmi2Fatal, and only fmi2FreeInstance from now on */
+static fmi2Status fatal(Instance *inst, const char *call) {
+    log_labelled(inst, fmi2Fatal, "%s: out of memory; the instance cannot go on (free it)", call);
+    inst->phase = PHASE_FATAL;
+    return fmi2Fatal;
+}
 
 /* -- values ---------------------------------------------------------------------------------------- */
 
@@ -291,14 +348,13 @@ typedef struct {
     void *state;
 } Saved;
 
-static int save(Instance *inst, Saved *s) {
+static void save(Instance *inst, Saved *s) {
     s->real = inst->saved_real;
     s->integer = inst->saved_integer;
     s->state = inst->saved_state;
     memcpy(s->real, inst->real, sizeof(double) * (size_t)N_VARS);
     memcpy(s->integer, inst->integer, sizeof(int) * (size_t)N_VARS);
     memcpy(s->state, inst->state, model_state_size);
-    return 1;
 }
 
 /* restore the outputs and the state (parameters and inputs are never written by a model) */
@@ -311,13 +367,13 @@ static void restore(Instance *inst, Saved *s) {
     memcpy(inst->state, s->state, model_state_size);
 }
 
-static void discard_saved(Saved *s) { (void)s; }
-
-/* Recompute direct-feedthrough outputs; on failure log at `status` and keep the last valid outputs. */
-static int refresh_outputs(Instance *inst, fmi2Status status, const char *when) {
+/* Recompute direct-feedthrough outputs; on failure log an fmi2Error from `call` and leave the outputs invalid:
+ * inputs_changed stays set, so every get of an output fails the same way until an input makes them
+ * computable again (the caller returns fmi2Error, never the previous outputs with fmi2OK). */
+static int refresh_outputs(Instance *inst, const char *call) {
     char bad[MESSAGE_SIZE];
     Saved s;
-    if (!save(inst, &s)) { log_labelled(inst, fmi2Fatal, "out of memory"); return 0; }
+    save(inst, &s);
     int ok;
     if (non_finite(inst, CAUSALITY_INPUT, bad, sizeof bad)) {
         text_set(inst->message, sizeof inst->message, "non-finite input: %s (valid range: finite)", bad);
@@ -331,34 +387,46 @@ static int refresh_outputs(Instance *inst, fmi2Status status, const char *when) 
     }
     if (!ok) {
         restore(inst, &s);
-        log_labelled(inst, status, "outputs not updated%s%s: %s; the last valid outputs are kept",
-                     when[0] ? " " : "", when, inst->message);
+        log_labelled(inst, fmi2Error, "%s: the outputs cannot be computed from the present inputs: %s; they stay "
+                     "invalid until an input makes them computable", call, inst->message);
     } else {
         inst->inputs_changed = 0;
     }
-    discard_saved(&s);
     return ok;
 }
 
+void release_setup(Instance *inst) {
+    model_release(inst);
+    inst->provisional_setup = 0;
+}
+
 /* Initialization mode: outputs from the parameters and inputs set so far, silently (libcosim reads
- * them to propagate initial values); a failure leaves the outputs as they were. */
+ * them to propagate initial values, setting inputs and getting outputs many times); a failure leaves the
+ * outputs as they were. The setup built for them is kept while only inputs change: a direct-feedthrough
+ * model then only evaluates, and its data files are read again only when a parameter changed. */
 static void provisional_outputs(Instance *inst) {
     if (!inst->init_dirty) return;
     inst->init_dirty = 0;
     char problems[MESSAGE_SIZE];
     if (parameter_problems(inst, problems, sizeof problems)) return;
     Saved s;
-    if (!save(inst, &s)) return;
+    save(inst, &s);
     inst->provisional = 1;
-    model_release(inst);
-    int ok = model_initialize(inst) == STATUS_OK;
-    if (ok && model_info.direct_feedthrough) ok = model_evaluate(inst) == STATUS_OK;
+    int ok;
+    if (inst->provisional_setup && !inst->parameters_changed && model_info.direct_feedthrough) {
+        ok = model_evaluate(inst) == STATUS_OK;
+    } else {
+        release_setup(inst);
+        ok = model_initialize(inst) == STATUS_OK;
+        if (ok && model_info.direct_feedthrough) ok = model_evaluate(inst) == STATUS_OK;
+        inst->provisional_setup = ok;
+        inst->parameters_changed = 0;
+        if (!ok) release_setup(inst);
+    }
     if (ok) ok = !non_finite(inst, CAUSALITY_OUTPUT, problems, sizeof problems);
     if (!ok) restore(inst, &s);
-    model_release(inst);
     inst->initialized = 0;
     inst->provisional = 0;
-    discard_saved(&s);
 }
 
 /* -- FMI 2.0: common functions ----------------------------------------------------------------------- */
@@ -368,16 +436,39 @@ const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
 const char *fmi2GetVersion(void) { return fmi2Version; }
 
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories, const fmi2String categories[]) {
-    INSTANCE(c, "fmi2SetDebugLogging", IN_ANY, fmi2Error)
-    (void)nCategories;
-    (void)categories;
-    inst->debug_logging = loggingOn != fmi2False;
+    INSTANCE(c, "fmi2SetDebugLogging", CALLS_DEBUG_LOGGING, fmi2Error)
+    /* no categories: all of them (FMI 2.0 §2.1.5); else the named ones, all known or none changed */
+    unsigned chosen = nCategories == 0 ? LOG_ALL : 0u;
+    if (nCategories > 0 && !categories) {
+        log_labelled(inst, fmi2Error, "fmi2SetDebugLogging: the categories array is NULL (%zu asked for)", nCategories);
+        return fmi2Error;
+    }
+    for (size_t i = 0; i < nCategories; i++) {
+        const char *name = categories[i] ? categories[i] : "";
+        int found = strcmp(name, "logAll") == 0;
+        if (found) chosen = LOG_ALL;
+        for (int k = 0; k < N_LOG_CATEGORIES && !found; k++)
+            if (strcmp(name, LOG_CATEGORY[k]) == 0) {
+                chosen |= 1u << k;
+                found = 1;
+            }
+        if (!found) {
+            char quoted[512];
+            py_repr_string(name, quoted, sizeof quoted);
+            log_labelled(inst, fmi2Error, "fmi2SetDebugLogging: %s is not a log category of this FMU (those of "
+                         "modelDescription.xml: logEvents, logStatusWarning, logStatusDiscard, logStatusError, "
+                         "logStatusFatal, logAll); nothing was changed", quoted);
+            return fmi2Error;
+        }
+    }
+    if (loggingOn != fmi2False) inst->log_categories |= chosen;
+    else inst->log_categories &= ~chosen;
     return fmi2OK;
 }
 
 static void free_instance(Instance *inst) {
     if (!inst) return;
-    model_release(inst);
+    release_setup(inst);
     if (inst->string)
         for (int vr = 0; vr < N_VARS; vr++) free(inst->string[vr]);
     free(inst->string);
@@ -423,7 +514,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     }
     inst->logger = logger;
     inst->environment = env;
-    inst->debug_logging = loggingOn != fmi2False;
+    inst->log_categories = loggingOn != fmi2False ? LOG_ALL : LOG_STATUS;
     inst->name = text_copy(name);
     inst->real = calloc((size_t)N_VARS, sizeof(double));
     inst->integer = calloc((size_t)N_VARS, sizeof(int));
@@ -459,7 +550,7 @@ void fmi2FreeInstance(fmi2Component c) { free_instance((Instance *)c); }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
                                fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
-    INSTANCE(c, "fmi2SetupExperiment", IN_INSTANTIATED, fmi2Error)
+    INSTANCE(c, "fmi2SetupExperiment", CALLS_SETUP, fmi2Error)
     (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
     if (!isfinite(startTime)) {
         char g[FMT_G_SIZE];
@@ -472,14 +563,24 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
 }
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
-    INSTANCE(c, "fmi2EnterInitializationMode", IN_INSTANTIATED, fmi2Error)
+    INSTANCE(c, "fmi2EnterInitializationMode", CALLS_SETUP, fmi2Error)
     inst->phase = PHASE_INITIALIZATION;
     inst->init_dirty = 1;
     return fmi2OK;
 }
 
+/* logEvents: the initialization summary */
+static void initialized_event(Instance *inst) {
+    char g[FMT_G_SIZE];
+    int n_parameters = 0;
+    for (int vr = 0; vr < N_VARS; vr++) n_parameters += VAR(vr).causality == CAUSALITY_PARAMETER;
+    log_labelled(inst, fmi2OK, "initialized at t = %s s: %d parameters in range, %d Real inputs, %d Real outputs%s",
+                 fmt_g(g, inst->start_time, 9), n_parameters, inst->n_real_inputs, inst->n_real_outputs,
+                 inst->warned ? " (with the warnings above)" : "");
+}
+
 fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
-    INSTANCE(c, "fmi2ExitInitializationMode", IN_INITIALIZATION, fmi2Error)
+    INSTANCE(c, "fmi2ExitInitializationMode", CALLS_EXIT_INIT, fmi2Error)
     /* a warning logged here is fmi2Warning returned: a normalized q0, a non-finite input start value,
      * initial outputs that the inputs do not allow yet (not fmi2Error: masters differ in what the inputs
      * hold now -- libcosim copies not-yet-initialized outputs into them -- so only parameters fail) */
@@ -493,14 +594,14 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     /* a non-finite input start value is set aside for the initial outputs and reported; every step
      * is discarded until the input is finite */
     double *held = malloc(sizeof(double) * (size_t)N_VARS);
-    if (!held) { log_labelled(inst, fmi2Fatal, "out of memory"); return fmi2Fatal; }
+    if (!held) return fatal(inst, "fmi2ExitInitializationMode");
     char bad[MESSAGE_SIZE];
     int n_bad = non_finite(inst, CAUSALITY_INPUT, bad, sizeof bad);
     memcpy(held, inst->real, sizeof(double) * (size_t)N_VARS);
     for (int vr = 0; vr < N_VARS; vr++)
         if (VAR(vr).type == TYPE_REAL && VAR(vr).causality == CAUSALITY_INPUT && !isfinite(inst->real[vr]))
             inst->real[vr] = VAR(vr).start;
-    model_release(inst);
+    release_setup(inst);
     inst->message[0] = '\0';
     Status st = model_initialize(inst);
     for (int vr = 0; vr < N_VARS; vr++)
@@ -508,7 +609,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     free(held);
     if (st != STATUS_OK) {
         log_labelled(inst, fmi2Error, "%s", inst->message[0] ? inst->message : "initialization failed");
-        model_release(inst);
+        release_setup(inst);
         inst->phase = PHASE_ERROR;
         return fmi2Error;
     }
@@ -516,32 +617,34 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
         log_labelled(inst, fmi2Warning, "non-finite input start value %s (valid range: finite): the initial outputs "
                      "use the declared start, and every step is discarded until the input is finite", bad);
     inst->initialized = 1;
-    inst->phase = PHASE_STEPPING;
+    inst->phase = PHASE_STEP_COMPLETE;
     inst->time = inst->start_time;
     if (model_info.direct_feedthrough) {
-        refresh_outputs(inst, fmi2Warning, "at initialization");
+        if (!refresh_outputs(inst, "fmi2ExitInitializationMode")) return fmi2Error;
+        initialized_event(inst);
         return inst->warned ? fmi2Warning : fmi2OK;
     }
     if (non_finite(inst, CAUSALITY_OUTPUT, bad, sizeof bad)) {
         log_labelled(inst, fmi2Error, "initialization produced non-finite outputs: %s", bad);
-        model_release(inst);
+        release_setup(inst);
         inst->initialized = 0;
         inst->phase = PHASE_ERROR;
         return fmi2Error;
     }
     inst->inputs_changed = 0;
+    initialized_event(inst);
     return inst->warned ? fmi2Warning : fmi2OK;
 }
 
 fmi2Status fmi2Terminate(fmi2Component c) {
-    INSTANCE(c, "fmi2Terminate", IN_STEPPING | IN_TERMINATED | IN_ERROR, fmi2Error)
+    INSTANCE(c, "fmi2Terminate", CALLS_TERMINATE, fmi2Error)
     inst->phase = PHASE_TERMINATED;
     return fmi2OK;
 }
 
 fmi2Status fmi2Reset(fmi2Component c) {
-    INSTANCE(c, "fmi2Reset", IN_ANY, fmi2Error)
-    model_release(inst);
+    INSTANCE(c, "fmi2Reset", CALLS_ANY_SETTLED, fmi2Error)
+    release_setup(inst);
     memset(inst->state, 0, model_state_size);
     set_start_values(inst);
     inst->phase = PHASE_INSTANTIATED;
@@ -552,34 +655,47 @@ fmi2Status fmi2Reset(fmi2Component c) {
 
 /* -- get and set --------------------------------------------------------------------------------------- */
 
-static void before_get(Instance *inst) {
+/* Before a get: provisional outputs in initialization mode; after a set, the direct-feedthrough outputs
+ * recomputed, when the get asks for an output. 0 (an fmi2Error logged) if they cannot be computed. */
+static int outputs_ready(Instance *inst, const fmi2ValueReference vr[], size_t nvr, const char *call) {
+    int wants_output = 0;
+    for (size_t i = 0; i < nvr; i++)
+        wants_output |= VAR(vr[i]).causality == CAUSALITY_OUTPUT || VAR(vr[i]).causality == CAUSALITY_LOCAL;
+    if (!wants_output) return 1;
     if (inst->phase == PHASE_INITIALIZATION && !inst->initialized) provisional_outputs(inst);
-    else if (model_info.direct_feedthrough && inst->initialized && inst->inputs_changed)
-        refresh_outputs(inst, fmi2Error, "");
+    /* in stepFailed the outputs are those of the last successful step (fmi2LastSuccessfulTime), whatever
+     * inputs the failed step was given */
+    else if (model_info.direct_feedthrough && inst->inputs_changed &&
+             (inst->phase == PHASE_STEP_COMPLETE || inst->phase == PHASE_TERMINATED))
+        return refresh_outputs(inst, call);
+    return 1;
 }
 
-#define GET_PHASES (IN_INSTANTIATED | IN_INITIALIZATION | IN_STEPPING | IN_TERMINATED | IN_ERROR)
+#define GET_PHASES CALLS_GET
 
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
     INSTANCE(c, "fmi2GetReal", GET_PHASES, fmi2Error)
-    if (!check_references(inst, vr, nvr, value, TYPE_REAL, "getReal")) return fmi2Error;
-    before_get(inst);
+    if (!check_references(inst, vr, nvr, value, TYPE_REAL, "getReal") ||
+        !outputs_ready(inst, vr, nvr, "fmi2GetReal"))
+        return fmi2Error;
     for (size_t i = 0; i < nvr; i++) value[i] = inst->real[vr[i]];
     return fmi2OK;
 }
 
 fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[]) {
     INSTANCE(c, "fmi2GetInteger", GET_PHASES, fmi2Error)
-    if (!check_references(inst, vr, nvr, value, TYPE_INTEGER, "getInteger")) return fmi2Error;
-    before_get(inst);
+    if (!check_references(inst, vr, nvr, value, TYPE_INTEGER, "getInteger") ||
+        !outputs_ready(inst, vr, nvr, "fmi2GetInteger"))
+        return fmi2Error;
     for (size_t i = 0; i < nvr; i++) value[i] = inst->integer[vr[i]];
     return fmi2OK;
 }
 
 fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[]) {
     INSTANCE(c, "fmi2GetBoolean", GET_PHASES, fmi2Error)
-    if (!check_references(inst, vr, nvr, value, TYPE_BOOLEAN, "getBoolean")) return fmi2Error;
-    before_get(inst);
+    if (!check_references(inst, vr, nvr, value, TYPE_BOOLEAN, "getBoolean") ||
+        !outputs_ready(inst, vr, nvr, "fmi2GetBoolean"))
+        return fmi2Error;
     for (size_t i = 0; i < nvr; i++) value[i] = inst->integer[vr[i]] ? fmi2True : fmi2False;
     return fmi2OK;
 }
@@ -592,18 +708,15 @@ fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 }
 
 /* may the variable be set now? (FMI 2.0 §4.2.4: parameters and inputs before initialization ends,
- * inputs after it; never outputs, calculated parameters, or anything once terminated) */
+ * inputs after it; never outputs or calculated parameters; the states that allow no set at all are
+ * refused by the table first) */
 static int settable(Instance *inst, fmi2ValueReference vr, const char *call) {
     const VarInfo *v = &VAR(vr);
     const char *why = NULL;
     if (v->causality == CAUSALITY_OUTPUT || v->causality == CAUSALITY_CALCULATED_PARAMETER ||
         v->causality == CAUSALITY_LOCAL)
         why = "is computed by the FMU and cannot be set";
-    else if (inst->phase == PHASE_TERMINATED)
-        why = "cannot be set after fmi2Terminate";
-    else if (inst->phase == PHASE_ERROR)
-        why = "cannot be set after a failed initialization (fmi2Reset the instance first)";
-    else if (v->fixed && inst->phase == PHASE_STEPPING)
+    else if (v->fixed && inst->phase == PHASE_STEP_COMPLETE)
         why = "is a fixed parameter: it is set before fmi2ExitInitializationMode, not after";
     if (!why) return 1;
     log_labelled(inst, fmi2Error, "%s: %s %s; no value was changed", call, v->name, why);
@@ -616,19 +729,21 @@ static int check_settable(Instance *inst, const fmi2ValueReference vr[], size_t 
     return 1;
 }
 
-static void after_set(Instance *inst) {
+static void after_set(Instance *inst, const fmi2ValueReference vr[], size_t nvr) {
     inst->inputs_changed = 1;
     if (inst->phase == PHASE_INITIALIZATION) inst->init_dirty = 1;
+    for (size_t i = 0; i < nvr; i++)
+        if (VAR(vr[i]).causality == CAUSALITY_PARAMETER) inst->parameters_changed = 1;
 }
 
-#define SET_PHASES (IN_INSTANTIATED | IN_INITIALIZATION | IN_STEPPING | IN_TERMINATED | IN_ERROR)
+#define SET_PHASES CALLS_SET
 
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
     INSTANCE(c, "fmi2SetReal", SET_PHASES, fmi2Error)
     if (!check_references(inst, vr, nvr, value, TYPE_REAL, "setReal") || !check_settable(inst, vr, nvr, "setReal"))
         return fmi2Error;
     for (size_t i = 0; i < nvr; i++) inst->real[vr[i]] = value[i];
-    after_set(inst);
+    after_set(inst, vr, nvr);
     return fmi2OK;
 }
 
@@ -637,7 +752,7 @@ fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
     if (!check_references(inst, vr, nvr, value, TYPE_INTEGER, "setInteger") || !check_settable(inst, vr, nvr, "setInteger"))
         return fmi2Error;
     for (size_t i = 0; i < nvr; i++) inst->integer[vr[i]] = value[i];
-    after_set(inst);
+    after_set(inst, vr, nvr);
     return fmi2OK;
 }
 
@@ -646,7 +761,7 @@ fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
     if (!check_references(inst, vr, nvr, value, TYPE_BOOLEAN, "setBoolean") || !check_settable(inst, vr, nvr, "setBoolean"))
         return fmi2Error;
     for (size_t i = 0; i < nvr; i++) inst->integer[vr[i]] = value[i] != fmi2False;
-    after_set(inst);
+    after_set(inst, vr, nvr);
     return fmi2OK;
 }
 
@@ -667,11 +782,11 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
     }
     for (size_t i = 0; i < nvr; i++) {
         char *copy = text_copy(value[i] ? value[i] : "");
-        if (!copy) { log_labelled(inst, fmi2Fatal, "out of memory"); return fmi2Fatal; }
+        if (!copy) return fatal(inst, "fmi2SetString");
         free(inst->string[vr[i]]);
         inst->string[vr[i]] = copy;
     }
-    after_set(inst);
+    after_set(inst, vr, nvr);
     return fmi2OK;
 }
 
@@ -680,7 +795,7 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
                                         const fmi2ValueReference vKnown_ref[], size_t nKnown,
                                         const fmi2Real dvKnown[], fmi2Real dvUnknown[]) {
-    INSTANCE(c, "fmi2GetDirectionalDerivative", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2GetDirectionalDerivative", CALLS_GET, fmi2Error)
     (void)vUnknown_ref; (void)nUnknown; (void)vKnown_ref; (void)nKnown; (void)dvKnown; (void)dvUnknown;
     log_labelled(inst, fmi2Error, "fmi2GetDirectionalDerivative is not provided (providesDirectionalDerivative "
                  "is false)");
@@ -689,7 +804,7 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
 
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                        const fmi2Integer order[], const fmi2Real value[]) {
-    INSTANCE(c, "fmi2SetRealInputDerivatives", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2SetRealInputDerivatives", CALLS_SET, fmi2Error)
     (void)vr; (void)nvr; (void)order; (void)value;
     log_labelled(inst, fmi2Error, "fmi2SetRealInputDerivatives is not provided (canInterpolateInputs is false)");
     return fmi2Error;
@@ -697,14 +812,14 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
 
 fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                         const fmi2Integer order[], fmi2Real value[]) {
-    INSTANCE(c, "fmi2GetRealOutputDerivatives", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2GetRealOutputDerivatives", CALLS_OUTPUT_DERIVATIVES, fmi2Error)
     (void)vr; (void)nvr; (void)order; (void)value;
     log_labelled(inst, fmi2Error, "fmi2GetRealOutputDerivatives is not provided (maxOutputDerivativeOrder is 0)");
     return fmi2Error;
 }
 
 fmi2Status fmi2CancelStep(fmi2Component c) {
-    INSTANCE(c, "fmi2CancelStep", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2CancelStep", CALLS_CANCEL_STEP, fmi2Error)
     log_labelled(inst, fmi2Error, "fmi2CancelStep: fmi2DoStep never runs asynchronously here");
     return fmi2Error;
 }
@@ -713,13 +828,7 @@ fmi2Status fmi2CancelStep(fmi2Component c) {
 
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
     (void)noSetFMUStatePriorToCurrentPoint;
-    Instance *inst = (Instance *)c;
-    if (!inst) return fmi2Fatal;
-    if (inst->phase != PHASE_STEPPING) {
-        log_labelled(inst, fmi2Error, "fmi2DoStep called %s", inst->phase == PHASE_TERMINATED ? "after fmi2Terminate"
-                     : "before a successful initialization");
-        return fmi2Error;
-    }
+    INSTANCE(c, "fmi2DoStep", CALLS_DO_STEP, fmi2Error)
     if (!(isfinite(t) && fabs(t - inst->time) <= 1e-9 * fmax(1.0, fabs(inst->time)))) {
         char g1[FMT_G_SIZE], g2[FMT_G_SIZE];
         log_labelled(inst, fmi2Error, "communication point %s s is not where the last step ended (%s s): a step "
@@ -734,12 +843,13 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSet
     }
     char bad[MESSAGE_SIZE], gt[FMT_G_SIZE], gh[FMT_G_SIZE];     /* formatted only for a message */
     if (non_finite(inst, CAUSALITY_INPUT, bad, sizeof bad)) {
-        log_labelled(inst, fmi2Error, "at t = %s s, non-finite input: %s (valid range: finite); the step was "
+        log_labelled(inst, fmi2Discard, "at t = %s s, non-finite input: %s (valid range: finite); the step was "
                      "rejected and the state kept", fmt_g(gt, t, 9), bad);
+        inst->phase = PHASE_STEP_FAILED;
         return fmi2Discard;
     }
     Saved s;
-    if (!save(inst, &s)) { log_labelled(inst, fmi2Fatal, "out of memory"); return fmi2Fatal; }
+    save(inst, &s);
     inst->message[0] = '\0';
     int ok = model_step(inst, t - inst->start_time, h) == STATUS_OK;
     if (ok && non_finite(inst, CAUSALITY_OUTPUT, bad, sizeof bad)) {
@@ -749,21 +859,20 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSet
     }
     if (!ok) {
         restore(inst, &s);
-        discard_saved(&s);
-        log_labelled(inst, fmi2Error, "step from t = %s s by %s s failed: %s; the state was kept at its last valid "
+            log_labelled(inst, fmi2Discard, "step from t = %s s by %s s failed: %s; the state was kept at its last valid "
                      "value", fmt_g(gt, t, 9), fmt_g(gh, h, 9), inst->message);
+        inst->phase = PHASE_STEP_FAILED;
         return fmi2Discard;
     }
-    discard_saved(&s);
     inst->time = t + h;
     inst->inputs_changed = 0;
     return fmi2OK;
 }
 
 fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
-    INSTANCE(c, "fmi2GetStatus", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2GetStatus", CALLS_STATUS, fmi2Error)
     if (s != fmi2DoStepStatus || !value) {
-        log_labelled(inst, fmi2Error, "fmi2GetStatus: only fmi2DoStepStatus is defined for fmi2Status");
+        log_labelled(inst, fmi2Discard, "fmi2GetStatus: only fmi2DoStepStatus is defined for fmi2Status");
         return fmi2Discard;
     }
     *value = fmi2OK;    /* fmi2DoStep is synchronous: never pending */
@@ -771,9 +880,9 @@ fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *va
 }
 
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
-    INSTANCE(c, "fmi2GetRealStatus", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2GetRealStatus", CALLS_STATUS, fmi2Error)
     if (s != fmi2LastSuccessfulTime || !value) {
-        log_labelled(inst, fmi2Error, "fmi2GetRealStatus: only fmi2LastSuccessfulTime is defined for fmi2Real");
+        log_labelled(inst, fmi2Discard, "fmi2GetRealStatus: only fmi2LastSuccessfulTime is defined for fmi2Real");
         return fmi2Discard;
     }
     *value = inst->time;
@@ -781,16 +890,16 @@ fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *
 }
 
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {
-    INSTANCE(c, "fmi2GetIntegerStatus", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2GetIntegerStatus", CALLS_STATUS, fmi2Error)
     (void)s; (void)value;
-    log_labelled(inst, fmi2Error, "fmi2GetIntegerStatus: no status of type fmi2Integer is defined");
+    log_labelled(inst, fmi2Discard, "fmi2GetIntegerStatus: no status of type fmi2Integer is defined");
     return fmi2Discard;
 }
 
 fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
-    INSTANCE(c, "fmi2GetBooleanStatus", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2GetBooleanStatus", CALLS_STATUS, fmi2Error)
     if (s != fmi2Terminated || !value) {
-        log_labelled(inst, fmi2Error, "fmi2GetBooleanStatus: only fmi2Terminated is defined for fmi2Boolean");
+        log_labelled(inst, fmi2Discard, "fmi2GetBooleanStatus: only fmi2Terminated is defined for fmi2Boolean");
         return fmi2Discard;
     }
     *value = fmi2False;   /* these FMUs never end a simulation themselves: a discard is a failed step */
@@ -798,9 +907,9 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boo
 }
 
 fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
-    INSTANCE(c, "fmi2GetStringStatus", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2GetStringStatus", CALLS_STATUS, fmi2Error)
     if (s != fmi2PendingStatus || !value) {
-        log_labelled(inst, fmi2Error, "fmi2GetStringStatus: only fmi2PendingStatus is defined for fmi2String");
+        log_labelled(inst, fmi2Discard, "fmi2GetStringStatus: only fmi2PendingStatus is defined for fmi2String");
         return fmi2Discard;
     }
     *value = "";
@@ -810,28 +919,31 @@ fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2Stri
 /* -- FMU state ------------------------------------------------------------------------------------------ */
 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
-    INSTANCE(c, "fmi2GetFMUstate", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2GetFMUstate", CALLS_ANY_SETTLED, fmi2Error)
     if (!FMUstate) { log_labelled(inst, fmi2Error, "fmi2GetFMUstate: FMUstate is NULL"); return fmi2Error; }
-    before_get(inst);
+    /* captured as it is: outputs not yet recomputed after a set are recomputed after a restore */
     FmuState *s = fmu_state_capture(inst, (FmuState *)*FMUstate);
-    if (!s) { log_labelled(inst, fmi2Fatal, "fmi2GetFMUstate: out of memory"); return fmi2Fatal; }
+    if (!s) return fatal(inst, "fmi2GetFMUstate");
     *FMUstate = s;
     return fmi2OK;
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
-    INSTANCE(c, "fmi2SetFMUstate", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2SetFMUstate", CALLS_ANY_SETTLED, fmi2Error)
     if (!FMUstate) { log_labelled(inst, fmi2Error, "fmi2SetFMUstate: FMUstate is NULL"); return fmi2Error; }
     inst->message[0] = '\0';
     if (fmu_state_restore(inst, (const FmuState *)FMUstate) != STATUS_OK) {
         log_labelled(inst, fmi2Error, "fmi2SetFMUstate failed: %s", inst->message);
         return fmi2Error;
     }
+    char g[FMT_G_SIZE];
+    log_labelled(inst, fmi2OK, "fmi2SetFMUstate: back to t = %s s, state %s", fmt_g(g, inst->time, 9),
+                 phase_name(inst->phase));
     return fmi2OK;
 }
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
-    INSTANCE(c, "fmi2FreeFMUstate", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2FreeFMUstate", CALLS_ANY_SETTLED, fmi2Error)
     if (FMUstate) {
         fmu_state_free((FmuState *)*FMUstate);
         *FMUstate = NULL;
@@ -840,14 +952,14 @@ fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
 }
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {
-    INSTANCE(c, "fmi2SerializedFMUstateSize", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2SerializedFMUstateSize", CALLS_ANY_SETTLED, fmi2Error)
     if (!FMUstate || !size) { log_labelled(inst, fmi2Error, "fmi2SerializedFMUstateSize: NULL argument"); return fmi2Error; }
     *size = fmu_state_serialized_size((const FmuState *)FMUstate);
     return fmi2OK;
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[], size_t size) {
-    INSTANCE(c, "fmi2SerializeFMUstate", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2SerializeFMUstate", CALLS_ANY_SETTLED, fmi2Error)
     if (!FMUstate || !serializedState) { log_labelled(inst, fmi2Error, "fmi2SerializeFMUstate: NULL argument"); return fmi2Error; }
     size_t need = fmu_state_serialized_size((const FmuState *)FMUstate);
     if (size < need) {
@@ -859,7 +971,7 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byt
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size, fmi2FMUstate *FMUstate) {
-    INSTANCE(c, "fmi2DeSerializeFMUstate", IN_ANY, fmi2Error)
+    INSTANCE(c, "fmi2DeSerializeFMUstate", CALLS_ANY_SETTLED, fmi2Error)
     if (!serializedState || !FMUstate) { log_labelled(inst, fmi2Error, "fmi2DeSerializeFMUstate: NULL argument"); return fmi2Error; }
     inst->message[0] = '\0';
     FmuState *s = fmu_state_deserialize(inst, (const unsigned char *)serializedState, size);

@@ -130,7 +130,7 @@ Status fmu_state_restore(Instance *inst, const FmuState *s) {
     if (!copy_values(inst, s)) return model_fail(inst, "out of memory");
     if (rebuild) {
         /* the setup of the state's parameters: initialize from them, then take the state's own values */
-        model_release(inst);
+        release_setup(inst);
         inst->provisional = 1;
         Status st = model_initialize(inst);
         inst->provisional = 0;
@@ -141,7 +141,7 @@ Status fmu_state_restore(Instance *inst, const FmuState *s) {
         }
         if (!copy_values(inst, s)) return model_fail(inst, "out of memory");
     } else if (!s->initialized) {
-        model_release(inst);
+        release_setup(inst);
     }
     memcpy(inst->state, s->model_state, model_state_size);
     inst->phase = s->phase;
@@ -237,9 +237,11 @@ FmuState *fmu_state_deserialize(Instance *inst, const unsigned char *bytes, size
     FmuState *s = allocate((int)n);
     if (!s) { model_fail(inst, "out of memory"); return NULL; }
     int ok = take(&r, flags, sizeof flags) && take(&r, &s->start_time, sizeof(double)) && take(&r, &s->time, sizeof(double));
-    if (ok && !(flags[0] >= PHASE_INSTANTIATED && flags[0] <= PHASE_ERROR)) ok = 0;
-    /* stepping or terminated means a model set up from the parameters; the glue steps it without asking */
-    if (ok && (flags[0] == PHASE_STEPPING || flags[0] == PHASE_TERMINATED) && !flags[1]) ok = 0;
+    /* a state can be captured in every phase but stepInProgress, stepCanceled (never entered) and fatal */
+    if (ok && !((flags[0] >= PHASE_INSTANTIATED && flags[0] <= PHASE_ERROR) || flags[0] == PHASE_STEP_FAILED)) ok = 0;
+    /* after initialization means a model set up from the parameters; the glue steps it without asking */
+    if (ok && (flags[0] == PHASE_STEP_COMPLETE || flags[0] == PHASE_STEP_FAILED || flags[0] == PHASE_TERMINATED) &&
+        !flags[1]) ok = 0;
     s->phase = (Phase)flags[0];
     s->initialized = flags[1] != 0;
     s->inputs_changed = flags[2] != 0;
@@ -275,6 +277,12 @@ FmuState *fmu_state_deserialize(Instance *inst, const unsigned char *bytes, size
     if (s->initialized && parameter_problems_in(&values, problems, sizeof problems)) {
         fmu_state_free(s);
         model_fail(inst, "the serialized state's parameters are invalid: %s", problems);
+        return NULL;
+    }
+    const char *why = s->initialized ? model_state_problem(&values, s->model_state, problems, sizeof problems) : NULL;
+    if (why) {
+        model_fail(inst, "the serialized state's %s model state is invalid: %s", model_info.model_name, why);
+        fmu_state_free(s);
         return NULL;
     }
     return s;

@@ -156,20 +156,24 @@ class Fmi2Slave(_PythonFmuSlave):
             for j, x in enumerate(row, start=1):
                 self.values[f"{name}[{i},{j}]"] = float(x)
 
-    def integrate(self, rhs, t: float, h: float, y0, args: tuple, rtol: float, atol):
+    def integrate(self, rhs, t: float, h: float, y0, args: tuple, rtol: float, atol, max_steps: int = 0,
+                  outside=None):
         """Integrate ``y' = rhs(t, y, *args)`` over [t, t + h] with DOP853 and error control.
 
         The one embedded Runge-Kutta used inside the FMUs (exact discretization where it exists,
         otherwise an error-controlled method inside each doStep, so that results do not depend on
         the communication step): :class:`~coulombfmu.physics.integrators.Dop853`, whose step size
         is carried from one communication step to the next (one integrator per instance); ``rhs``
-        takes and returns lists of floats.
+        takes and returns lists of floats. ``max_steps``: the parameter max_internal_steps (more steps
+        within one doStep fail it); ``outside``: the region check of ``Dop853.integrate``, whose
+        :class:`~coulombfmu.physics.integrators.RegionLeft` the caller turns into its message.
         """
         key = (rtol, tuple(np.atleast_1d(atol).tolist()))
         if getattr(self, "_integrator_key", None) != key:
             self._integrator, self._integrator_key = Dop853(rtol, list(key[1])), key
+        self._integrator.max_steps = int(max_steps)
         try:
-            return self._integrator.integrate(rhs, t, y0, t + h, args)
+            return self._integrator.integrate(rhs, t, y0, t + h, args, outside=outside)
         except IntegrationError as exc:
             self.fail(f"integrator failed: {exc}")
 

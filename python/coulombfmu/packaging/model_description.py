@@ -24,7 +24,9 @@ from ..fmi.variables import Variable, xml_literal
 
 GUID_NAMESPACE = uuid.UUID("7c1d4f0e-5b36-4f6a-9a55-2d0c6f1b9e21")
 
+#: the native glue (fmus/native/runtime/fmi2_glue.c LOG_CATEGORY) knows the same names, in this order
 LOG_CATEGORIES = {
+    "logEvents": "Log what happened at fmi2OK: data files read, the initialization summary, FMU states restored.",
     "logStatusWarning": "Log messages with fmi2Warning status.",
     "logStatusDiscard": "Log messages with fmi2Discard status.",
     "logStatusError": "Log messages with fmi2Error status.",

@@ -32,7 +32,24 @@ SAFETY, MIN_FACTOR, MAX_FACTOR, EXPONENT = 0.9, 0.2, 10.0, -1.0 / 8.0
 
 
 class IntegrationError(RuntimeError):
-    """The step size fell below what double precision resolves, or the solution is not finite."""
+    """The step size fell below what double precision resolves, the solution is not finite, or more than
+    ``max_steps`` steps were needed."""
+
+
+class RegionLeft(Exception):
+    """The solution left the region the equations hold in (``outside(y)`` became true): ``t`` is the first
+    time outside, bisected to 2^-40 of the step that left it, and ``y`` the state there."""
+
+    def __init__(self, t: float, y: list):
+        super().__init__(f"left the region at t = {t:.9g} s")
+        self.t, self.y = t, y
+
+
+#: the region is checked at EVENT_SAMPLES points of each accepted step (the cubic Hermite interpolant of its
+#: ends, the end itself last), so that a solution cannot cross it between two steps' ends; a crossing is then
+#: bisected EVENT_BISECTIONS times (the time to 2^-40 of the step), every trial an RK step from the step's start
+EVENT_SAMPLES = 16
+EVENT_BISECTIONS = 40
 
 
 #: the tableau without its zeros, as (index, coefficient) pairs of floats: a zero coefficient is skipped
@@ -55,17 +72,20 @@ def _scaled_norm(v, scale) -> float:
 
 class Dop853:
     """``integrate(fun, t0, y0, t1, args)``: y(t1) of ``y' = fun(t, y, *args)`` to ``rtol``/``atol``;
-    ``fun`` takes and returns lists of floats."""
+    ``fun`` takes and returns lists of floats. ``max_steps``: the accepted steps one ``integrate`` may take
+    (0: no limit)."""
 
-    def __init__(self, rtol: float, atol, max_step: float = math.inf):
+    def __init__(self, rtol: float, atol, max_step: float = math.inf, max_steps: int = 0):
         self.rtol = float(rtol)
         self.atol = [float(a) for a in atol] if isinstance(atol, (list, tuple)) or hasattr(atol, "__len__") else float(atol)
         self.max_step = max_step
+        self.max_steps = int(max_steps)
         self.h: float | None = None          # the step the controller proposes next
         self.steps = 0                        # accepted steps (for benchmarks)
         self.evaluations = 0
 
-    def integrate(self, fun, t0: float, y0, t1: float, args: tuple = ()):
+    def integrate(self, fun, t0: float, y0, t1: float, args: tuple = (), outside=None):
+        """y(t1); with ``outside``, checked after every accepted step: :class:`RegionLeft` when true."""
         y = [float(x) for x in y0]
         atol = self.atol if isinstance(self.atol, list) else [self.atol] * len(y)
         t = float(t0)
@@ -73,13 +93,22 @@ class Dop853:
         self.evaluations += 1
         if self.h is None:
             self.h = self._initial_step(fun, t, y, f, args, t1 - t, atol)
+        taken = 0
         while t < t1:
+            if self.max_steps > 0 and taken >= self.max_steps:
+                raise IntegrationError(f"{taken} internal steps from t = {float(t0):.9g} s did not reach t = "
+                                       f"{float(t1):.9g} s (max_internal_steps = {self.max_steps}): the motion "
+                                       "needs smaller steps than that at this tolerance")
             proposed = self.h
             h = min(proposed, self.max_step)
             last = h >= t1 - t
             if last:
                 h = t1 - t
+            y_start, f_start = y, f
             y, f, h_used, h_next = self._advance(fun, t, y, f, h, args, atol)
+            taken += 1
+            if outside is not None:
+                self._check_region(fun, t, y_start, f_start, y, f, h_used, args, atol, outside)
             rejected = h_used < h
             last = last and not rejected          # a rejected last step falls short of t1: go on
             t = t1 if last else t + h_used
@@ -87,6 +116,34 @@ class Dop853:
             # a step shortened to land on t1 leaves the controller's proposal for the next call
             self.h = max(h_next, proposed) if last and h < proposed and not rejected else h_next
         return y
+
+    def _check_region(self, fun, t, y0, f0, y1, f1, h, args, atol, outside) -> None:
+        """:class:`RegionLeft` if the step (t, y0, f0) -> (t + h, y1, f1) left the region (the native twin's
+        left_region, sample for sample): an interpolated point outside that no RK step confirms is not a
+        crossing."""
+        n = len(y0)
+        for k in range(1, EVENT_SAMPLES + 1):
+            s = k / EVENT_SAMPLES
+            if k == EVENT_SAMPLES:
+                ys = list(y1)
+            else:
+                h00, h10 = 2 * s * s * s - 3 * s * s + 1, s * s * s - 2 * s * s + s
+                h01, h11 = -2 * s * s * s + 3 * s * s, s * s * s - s * s
+                ys = [h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i] for i in range(n)]
+            if not outside(ys):
+                continue
+            lo, hi = (k - 1) / EVENT_SAMPLES * h, s * h
+            found, y_hit = k == EVENT_SAMPLES, ys
+            for _ in range(EVENT_BISECTIONS):
+                mid = 0.5 * (lo + hi)
+                y_mid = self._try(fun, t, y0, f0, mid, args, atol)[0]
+                self.evaluations += _N
+                if outside(y_mid):
+                    hi, y_hit, found = mid, y_mid, True
+                else:
+                    lo = mid
+            if found:
+                raise RegionLeft(t + hi, y_hit)
 
     def _initial_step(self, fun, t0, y0, f0, args, span, atol) -> float:
         """Hairer's starting step (Solving ODEs I, §II.4): from the sizes of y, y' and y''."""

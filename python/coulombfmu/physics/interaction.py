@@ -138,6 +138,7 @@ class PointChargeModel:
 class MsmModel:
     def __init__(self, models: list[BodyModel], exact: bool = True, shielding: bool = True,
                  law: str = "gradient"):
+        msm.check_size(len(m.radii) for m in models)
         self.models = models
         self.exact = exact
         self.shielding = shielding

@@ -25,6 +25,19 @@ from ..constants import K_COULOMB
 from .electrostatics import pair_force_weight, shielded_elastance
 
 
+#: the most spheres (all bodies together) the MSM takes: the native twin's full system of 5000 needs 200 MB
+#: and its pair arrays up to 300 MB more (msm.h MSM_MAX_SPHERES)
+MAX_SPHERES = 5000
+
+
+def check_size(counts) -> None:
+    """ValueError if the bodies' sphere counts together exceed :data:`MAX_SPHERES`."""
+    spheres = int(sum(counts))
+    if spheres > MAX_SPHERES:
+        raise ValueError(f"the bodies have {spheres} spheres together: the MSM solves at most {MAX_SPHERES} "
+                         "(MSM_MAX_SPHERES, about 0.5 GB); use body models with fewer spheres")
+
+
 def elastance_matrix(centres: np.ndarray, radii: np.ndarray, debye_length: float = np.inf) -> np.ndarray:
     """[S] of seed 000 Eq. 32 [V/C] for sphere centres (M x 3) [m] and radii (M,) [m]."""
     c = np.asarray(centres, dtype=float)
