@@ -164,3 +164,19 @@ def test_a_charge_command_is_the_potential_command_Q_over_C(load):
         runs[mode] = np.array(out)
     assert runs[3] == pytest.approx(runs[2], rel=1e-13, abs=1e-18)
     assert runs[3][-1, 1] == pytest.approx(-5000.0 * C, rel=1e-6)     # settled within 20 ms
+
+
+def test_inputs_that_make_the_charging_stiff_beyond_reason_end_the_step_at_the_step_limit(load):
+    """Found by the FMU-state fuzz target (tests/test_fuzz.py, state_PlasmaCharging, a 10 s timeout): finite,
+    in-range inputs -- an ion density of 2.7e285 1/m3 at 1e-76 eV, a Debye length of 7.7e-307 m with the
+    sheath capacitance on -- made the Radau integrator take ever smaller steps, and one 1 ms doStep did not
+    return (over 60 s here). max_internal_steps now ends it with fmi2Discard naming the limit."""
+    fmu = load("PlasmaCharging", "stiff")
+    fmu.initialize({"V_cmd": 0.0, "sheath_capacitance": True, "max_internal_steps": 2000})
+    fmu.set({"n_i[2]": 2.714578059209673e+285, "T_i[1]": 1.572449476138196e-76, "T_i[2]": 7.422635778851116e-91,
+             "lambda_D": 7.735983113123602e-307, "j_ph": 4.987590134929492e+65, "T_ph": 5328213.2074135095,
+             "sunlit": 1.1125369292536007e-308, "T_e[1]": 550.0000000000126})
+    with pytest.raises(FMICallException) as info:
+        fmu.step(0.0, 1e-3)
+    assert info.value.status == DISCARD
+    assert "2000 internal steps did not cover the 0.001 s step (max_internal_steps = 2000)" in fmu.messages(DISCARD)

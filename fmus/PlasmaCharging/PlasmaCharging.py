@@ -47,6 +47,9 @@ VARIABLES = [
     Variable("response_time", "parameter", unit="s", start=1e-3, min=0.0, exclusive=True,
              description="time constant of the potential-command loop"),
     Variable("V0", "parameter", unit="V", start=0.0, min=-1e6, max=1e6, description="initial potential"),
+    Variable("max_internal_steps", "parameter", "Integer", start=100000, min=1, max=1000000000,
+             description="limit on the Radau integrator's accepted steps within one doStep (more: the step is "
+                         "discarded, naming this limit; a synchronous host never waits unbounded)"),
     Variable("V_cmd", "input", unit="V", start=0.0, description="commanded potential (mode 2)"),
     Variable("Q_cmd", "input", unit="C", start=0.0,
              description="commanded charge (mode 3, e.g. EGliderController charge_cmd[1])"),
@@ -145,7 +148,7 @@ class PlasmaCharging(Fmi2Slave):
             V = self.state[0]
             _, Ib, sat = charging.charging_rhs(V, *args)
             return charging.ChargingStep(V, plasma.plasma_current(V, env, self.collector, args[6], args[7]), Ib, sat)
-        return charging.propagate_potential(self.state[0], h, *args)
+        return charging.propagate_potential(self.state[0], h, *args, max_steps=self.values["max_internal_steps"])
 
     def step(self, t, h):
         result = self._step_result(self._environment(), h)

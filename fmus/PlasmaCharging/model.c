@@ -113,7 +113,8 @@ static Status step_result(Instance *inst, double h, ChargingStep *r) {
         return STATUS_OK;
     }
     char why[512];
-    if (propagate_potential(s->V, h, &env, &col, C, &em, mode, cmd, sunlit, R(lambda_D), r, why, sizeof why))
+    if (propagate_potential(s->V, h, inst->integer[VR_max_internal_steps], &env, &col, C, &em, mode, cmd, sunlit,
+                            R(lambda_D), r, why, sizeof why))
         return model_fail(inst, "%s", why);
     return STATUS_OK;
 }

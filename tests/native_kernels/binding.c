@@ -227,7 +227,7 @@ API int k_propagate_potential(const char *environment, const double col[8], doub
     Collector c = collector_of(col);
     Emitter em = {emitter[0], emitter[1], emitter[2], emitter[3]};
     ChargingStep s;
-    if (propagate_potential(V0, h, &env, &c, C, &em, mode, command, sunlit, debye, &s, why, size) != 0) return -1;
+    if (propagate_potential(V0, h, 0, &env, &c, C, &em, mode, command, sunlit, debye, &s, why, size) != 0) return -1;
     out[0] = s.V;
     out[1] = s.I_plasma;
     out[2] = s.I_beam;

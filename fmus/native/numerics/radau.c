@@ -139,7 +139,15 @@ int radau_integrate(Radau5Scalar *R, ScalarRhs f, void *ctx, double *y_io, doubl
         R->h = initial_step(R, f, ctx, y, fy, t1);
         R->has_h = 1;
     }
+    long taken = 0;
     while (t < t1) {
+        if (R->max_steps > 0 && taken >= R->max_steps) {
+            char g[FMT_G_SIZE];
+            text_set(why, why_size, "%ld internal steps did not cover the %s s step (max_internal_steps = %ld): the "
+                     "potential needs smaller steps than that at this tolerance", taken, fmt_g(g, t1, 9), R->max_steps);
+            return -1;
+        }
+        taken++;
         double proposed = R->h, h = proposed, h_used, h_next;
         int last = h >= t1 - t;
         if (last) h = t1 - t;

@@ -12,11 +12,12 @@ typedef struct {
     int has_h;
     double h;
     long steps, evaluations;
+    long max_steps;            /* accepted steps one radau_integrate may take; 0: no limit */
 } Radau5Scalar;
 
 void radau_init(Radau5Scalar *R, double rtol, double atol);
 
-/* y(span) of y' = f(y) from y(0) = *y, in place; 0, or -1 with the reason in why */
+/* y(span) of y' = f(y) from y(0) = *y, in place; 0, or -1 with the reason in why (also more than max_steps) */
 int radau_integrate(Radau5Scalar *R, ScalarRhs f, void *ctx, double *y, double span, char *why, size_t why_size);
 
 #endif

@@ -66,7 +66,7 @@ static double charging_derivative(double V, void *ctx) {
     return charging_rhs(V, a->env, a->col, a->C, a->em, a->mode, a->command, a->sunlit, a->debye, NULL, NULL);
 }
 
-int propagate_potential(double V0, double h, const Environment *env, const Collector *col, double C,
+int propagate_potential(double V0, double h, long max_steps, const Environment *env, const Collector *col, double C,
                         const Emitter *em, int mode, double command, int sunlit, double debye, ChargingStep *out,
                         char *why, size_t why_size) {
     if (mode == CHARGING_POTENTIAL) {
@@ -81,6 +81,7 @@ int propagate_potential(double V0, double h, const Environment *env, const Colle
     ChargingArgs a = {env, col, em, C, command, debye, mode, sunlit};
     Radau5Scalar R;
     radau_init(&R, 1e-10, 1e-7);
+    R.max_steps = max_steps;
     double V = V0;
     char reason[256];
     if (radau_integrate(&R, charging_derivative, &a, &V, h, reason, sizeof reason) != 0) {

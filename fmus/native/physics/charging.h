@@ -31,7 +31,7 @@ double charging_rhs(double V, const Environment *env, const Collector *col, doub
 
 /* the potential after h from V0, environment and command constant: the exact exponential of the unsaturated
  * potential loop where it holds, Radau IIA (radau.c) otherwise; 0, or -1 with the reason in why */
-int propagate_potential(double V0, double h, const Environment *env, const Collector *col, double C,
+int propagate_potential(double V0, double h, long max_steps, const Environment *env, const Collector *col, double C,
                         const Emitter *em, int mode, double command, int sunlit, double debye, ChargingStep *out,
                         char *why, size_t why_size);
 

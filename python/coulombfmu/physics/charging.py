@@ -139,11 +139,12 @@ def _exponential_step(V0: float, h: float, env, col, C, em, V_cmd, sunlit, debye
 
 def propagate_potential(V0: float, h: float, env: Environment, col: Collector, C: float, em: Emitter,
                         mode: int, command: float, sunlit: bool, debye: float,
-                        rtol: float = 1e-10, atol: float = 1e-7) -> ChargingStep:
+                        rtol: float = 1e-10, atol: float = 1e-7, max_steps: int = 0) -> ChargingStep:
     """Potential after h [s] from V0 with constant environment and command.
 
     The potential-command loop within the emitter limits is integrated exactly
-    (exponential); everything else with the implicit, error-controlled Radau IIA method.
+    (exponential); everything else with the implicit, error-controlled Radau IIA method, in at most
+    ``max_steps`` steps (0: no limit).
     """
     if mode == 2:
         exact = _exponential_step(V0, h, env, col, C, em, command, sunlit, debye)
@@ -152,7 +153,7 @@ def propagate_potential(V0: float, h: float, env: Environment, col: Collector, C
             Ib, sat = potential_control_beam(command, V, Ip, C, em)      # charging_rhs's mode 2, Ip known
             return ChargingStep(V, Ip, Ib, sat)
     try:
-        V = Radau5Scalar(rtol, atol).integrate(
+        V = Radau5Scalar(rtol, atol, max_steps).integrate(
             lambda v: charging_rhs(v, env, col, C, em, mode, command, sunlit, debye)[0], float(V0), float(h))
     except IntegrationError as exc:
         raise RuntimeError(f"charging integration failed: {exc}") from None

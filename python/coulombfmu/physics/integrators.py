@@ -240,8 +240,9 @@ class Radau5Scalar:
 
     SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
 
-    def __init__(self, rtol: float, atol: float):
+    def __init__(self, rtol: float, atol: float, max_steps: int = 0):
         self.rtol, self.atol = float(rtol), float(atol)
+        self.max_steps = int(max_steps)               # accepted steps one integrate may take (0: no limit)
         self.newton_tol = max(10.0 * 2.220446049250313e-16 / self.rtol, min(0.03, self.rtol ** 0.5))
         self.h: float | None = None
         self.steps = 0
@@ -338,7 +339,13 @@ class Radau5Scalar:
         self.evaluations += 1
         if self.h is None:
             self.h = self._initial_step(f, y, fy, t1)
+        taken = 0
         while t < t1:
+            if self.max_steps > 0 and taken >= self.max_steps:
+                raise IntegrationError(f"{taken} internal steps did not cover the {t1:.9g} s step (max_internal_steps = "
+                                       f"{self.max_steps}): the potential needs smaller steps than that at this "
+                                       "tolerance")
+            taken += 1
             proposed = self.h
             h = proposed
             last = h >= t1 - t
