@@ -44,11 +44,11 @@ pytestmark = [pytest.mark.skipif(LIBASAN is None, reason="the C compiler has no 
               pytest.mark.skipif(os.environ.get("COULOMBFMU_SANITIZED") == "1", reason="already sanitized")]
 
 
-@pytest.fixture(scope="module")
-def sanitized_fmus(tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("sanitized")
+def build_native_fmus_with(out: Path, cflags: list[str]) -> Path:
+    """Every native FMU built again into `out` with extra C flags (-Werror and the sanitizer's); also
+    tests/test_threads.py's ThreadSanitizer builds."""
     saved = os.environ.get("COULOMBFMU_CFLAGS")
-    os.environ["COULOMBFMU_CFLAGS"] = " ".join(["-Werror", *SANITIZE])
+    os.environ["COULOMBFMU_CFLAGS"] = " ".join(["-Werror", *cflags])
     try:
         for src in discover(ROOT):
             if native.has_native_model(src.path.parent):
@@ -59,6 +59,11 @@ def sanitized_fmus(tmp_path_factory) -> Path:
         else:
             os.environ["COULOMBFMU_CFLAGS"] = saved
     return out
+
+
+@pytest.fixture(scope="module")
+def sanitized_fmus(tmp_path_factory) -> Path:
+    return build_native_fmus_with(tmp_path_factory.mktemp("sanitized"), SANITIZE)
 
 
 def assert_clean(res: subprocess.CompletedProcess) -> None:

@@ -18,8 +18,8 @@ from fmpy import read_model_description
 
 import c_host
 from coulombfmu.packaging import native
-from coulombfmu.packaging.fmus import discover, load_slave_class
 from test_native_host import CASES
+from test_sanitizers import build_native_fmus_with
 
 ROOT = Path(__file__).resolve().parents[1]
 HOST = ROOT / "tests" / "native_host" / "threads_host.c"
@@ -41,19 +41,7 @@ pytestmark = pytest.mark.skipif(not _has_tsan(), reason="the C compiler has no T
 
 @pytest.fixture(scope="module")
 def tsan_fmus(tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("tsan")
-    saved = os.environ.get("COULOMBFMU_CFLAGS")
-    os.environ["COULOMBFMU_CFLAGS"] = " ".join(["-Werror", *TSAN])
-    try:
-        for src in discover(ROOT):
-            if native.has_native_model(src.path.parent):
-                native.build_native_fmu(ROOT, src.path.parent, load_slave_class(src), out, log=lambda *_: None)
-    finally:
-        if saved is None:
-            os.environ.pop("COULOMBFMU_CFLAGS")
-        else:
-            os.environ["COULOMBFMU_CFLAGS"] = saved
-    return out
+    return build_native_fmus_with(tmp_path_factory.mktemp("tsan"), TSAN)
 
 
 @pytest.fixture(scope="module")

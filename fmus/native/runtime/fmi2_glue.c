@@ -111,24 +111,26 @@ Status model_fail(Instance *inst, const char *fmt, ...) {
     return STATUS_ERROR;
 }
 
-void model_event(Instance *inst, const char *fmt, ...) {
+/* a model's message at `status`, labelled; none while computing provisional outputs */
+static void model_message(Instance *inst, fmi2Status status, const char *fmt, va_list ap) {
     if (inst->provisional) return;
     char text[MESSAGE_SIZE];
+    vsnprintf(text, sizeof text, fmt, ap);
+    log_labelled(inst, status, "%s", text);
+}
+
+void model_event(Instance *inst, const char *fmt, ...) {
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(text, sizeof text, fmt, ap);
+    model_message(inst, fmi2OK, fmt, ap);
     va_end(ap);
-    log_labelled(inst, fmi2OK, "%s", text);
 }
 
 void model_warn(Instance *inst, const char *fmt, ...) {
-    if (inst->provisional) return;
-    char text[MESSAGE_SIZE];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(text, sizeof text, fmt, ap);
+    model_message(inst, fmi2Warning, fmt, ap);
     va_end(ap);
-    log_labelled(inst, fmi2Warning, "%s", text);
 }
 
 int variable_reference(const char *name) {
