@@ -37,12 +37,10 @@ const char *model_state_problem(const Values *v, const void *model_state, char *
     const ModelState *s = model_state;
     if (s->law != v->integer[VR_law]) return "the control law is not the parameter law";
     if (!isfinite(s->time)) return "the time is not finite";
-    if (s->law == 2) {
-        PeriodicOrbit o;
-        memset(&o, 0, sizeof o);
-        if (orbit_of(v, &o, buf, size) != 0 || memcmp(&o, &s->orbit, sizeof o) != 0)
-            return "the periodic orbit is not the one the parameters give";
-    }
+    PeriodicOrbit o;
+    memset(&o, 0, sizeof o);           /* law 2's orbit; zero for the other laws, as initialization leaves it */
+    if (s->law == 2 && orbit_of(v, &o, buf, size) != 0) return "the periodic orbit is not the one the parameters give";
+    if (memcmp(&o, &s->orbit, sizeof o) != 0) return "the periodic orbit is not the one the parameters give";
     return NULL;
 }
 

@@ -160,7 +160,12 @@ const char *model_state_problem(const Values *v, const void *model_state, char *
         return "the relative state, the anomaly or the SRP acceleration is not finite";
     for (int i = 0; i < 7; i++)
         if (!(isfinite(s->atol[i]) && s->atol[i] > 0.0)) return "an absolute tolerance is not positive and finite";
-    if (s->model == 1 && s->cw_h != 0.0) {
+    if (s->model != 1) {
+        /* the CW cache is model 1's: zero in every other model, as initialization leaves it */
+        static const double zeros[6][6];
+        if (s->cw_h != 0.0 || memcmp(s->Phi, zeros, sizeof s->Phi) != 0 || memcmp(s->Gamma, zeros, sizeof s->Gamma) != 0)
+            return "the CW transition matrices of a model that does not use them are not zero";
+    } else if (s->cw_h != 0.0) {
         /* the cached transition matrices must be those of the cached step */
         double Phi[6][6], Gamma[6][3];
         if (!(isfinite(s->cw_h) && s->cw_h > 0.0)) return "the cached step size is not positive and finite";

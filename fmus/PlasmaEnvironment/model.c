@@ -3,6 +3,7 @@
 #include "numerics/numerics.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "runtime/model.h"
@@ -10,11 +11,17 @@
 #include "io/pyformat.h"
 #include "variables.h"
 
+/* everything comes from the parameters (the environment file among them): the setup, rebuilt from them
+ * when an FMU state with other parameters is restored, never copied from a state's bytes */
 typedef struct {
     Environment env;
     double debye_const;
     LocalTimeDebye debye_model;
     int fixed;
+} Setup;
+
+typedef struct {
+    int unused;                /* no state: the outputs are functions of the parameters and of time */
 } ModelState;
 
 const size_t model_state_size = sizeof(ModelState);
@@ -22,7 +29,7 @@ const size_t model_state_size = sizeof(ModelState);
 #define R(name) (inst->real[VR_##name])
 
 static Status publish(Instance *inst, double t) {
-    ModelState *s = inst->state;
+    const Setup *s = inst->setup;
     double M = R(M0) + R(mean_motion) * t;
     if (s->fixed) {
         R(lambda_D) = s->debye_const;
@@ -45,34 +52,16 @@ static Status publish(Instance *inst, double t) {
 }
 
 const char *model_state_problem(const Values *v, const void *model_state, char *buf, size_t size) {
-    const ModelState *s = model_state;
-    const Environment *env = &s->env;
-    if (!memchr(env->name, '\0', sizeof env->name)) return "the environment's name is not terminated";
-    if (env->n_electrons < 1 || env->n_electrons > 2 || env->n_ions < 1 || env->n_ions > 2)
-        return "the environment's population counts are outside 1 to 2";
-    for (int k = 0; k < env->n_electrons + env->n_ions; k++) {
-        const Population *p = k < env->n_electrons ? &env->electrons[k] : &env->ions[k - env->n_electrons];
-        const char *why = population_problem(p, buf, size);
-        if (why) return why;
-        if (p->charge_number != (k < env->n_electrons ? -1 : +1)) return "a population's charge number is not its kind's";
-    }
-    if (!(isfinite(env->photo_current_density) && isfinite(env->photo_temperature)))
-        return "the photoelectron current or temperature is not finite";
-    if (!(s->debye_const > 0.0)) return "the Debye length is not positive";
-    LocalTimeDebye d = {v->real[VR_lambda_mean], {0}, {0}, v->real[VR_kp_sensitivity]};
-    for (int k = 0; k < 3; k++) {
-        d.cos_k[k] = v->real[VR_lambda_cos_1 + k];
-        d.sin_k[k] = v->real[VR_lambda_sin_1 + k];
-    }
-    if (memcmp(&d, &s->debye_model, sizeof d) != 0 || s->fixed != (v->integer[VR_debye_model] == 0))
-        return "the Debye-length model is not the parameters'";
-    return NULL;
+    (void)v; (void)buf; (void)size;
+    return ((const ModelState *)model_state)->unused == 0 ? NULL : "a state-less model's state is not empty";
 }
 
 Status model_initialize(Instance *inst) {
-    ModelState *s = inst->state;
+    memset(inst->state, 0, sizeof(ModelState));
+    Setup *s = model_alloc(inst, 1, sizeof(Setup));
+    if (!s) return STATUS_ERROR;
+    inst->setup = s;
     char why[4096], quoted[4200];
-    memset(s, 0, sizeof *s);
     if (load_environment(inst->resource_dir, inst->string[VR_environment], R(distance_au), &s->env, why, sizeof why)) {
         py_repr_string(inst->string[VR_environment], quoted, sizeof quoted);
         return model_fail(inst, "environment = %s is invalid: %s", quoted, why);
@@ -116,4 +105,7 @@ Status model_evaluate(Instance *inst) {
 
 Status model_step(Instance *inst, double t, double h) { return publish(inst, t + h); }
 
-void model_release(Instance *inst) { (void)inst; }
+void model_release(Instance *inst) {
+    free(inst->setup);
+    inst->setup = NULL;
+}
