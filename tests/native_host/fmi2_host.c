@@ -34,15 +34,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef void *fmi2Component;
-typedef void *fmi2FMUstate;
-typedef struct {
-    void (*logger)(void *, const char *, int, const char *, const char *, ...);
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void *stepFinished;
-    void *componentEnvironment;
-} fmi2CallbackFunctions;
+#include "fmi2_api.h"
+
 
 static int verbose = 1;
 
@@ -143,25 +136,7 @@ static int parse_real(const char *text, double *value)
     return end != text && *end == '\0';
 }
 
-static struct {
-    fmi2Component (*instantiate)(const char *, int, const char *, const char *, const fmi2CallbackFunctions *, int, int);
-    int (*setup)(fmi2Component, int, double, double, int, double);
-    int (*enter)(fmi2Component);
-    int (*leave)(fmi2Component);
-    int (*set_real)(fmi2Component, const unsigned *, size_t, const double *);
-    int (*set_integer)(fmi2Component, const unsigned *, size_t, const int *);
-    int (*set_boolean)(fmi2Component, const unsigned *, size_t, const int *);
-    int (*get_real)(fmi2Component, const unsigned *, size_t, double *);
-    int (*do_step)(fmi2Component, double, double, int);
-    int (*terminate)(fmi2Component);
-    void (*free_instance)(fmi2Component);
-    int (*get_state)(fmi2Component, fmi2FMUstate *);
-    int (*set_state)(fmi2Component, fmi2FMUstate);
-    int (*free_state)(fmi2Component, fmi2FMUstate *);
-    int (*state_size)(fmi2Component, fmi2FMUstate, size_t *);
-    int (*serialize)(fmi2Component, fmi2FMUstate, char *, size_t);
-    int (*deserialize)(fmi2Component, const char *, size_t, fmi2FMUstate *);
-} api;
+static Fmi2Api api;
 
 /* a call's status: printed; on fmi2Error the instance is freed, on fmi2Fatal abandoned */
 #define CHECK(call, expr) do { \
@@ -276,23 +251,7 @@ int main(int argc, char **argv)
     }
     void *lib = open_library(argv[1]);
     if (!lib) { printf("dlopen %s\n", library_error()); return 3; }
-    api.instantiate = symbol(lib, "fmi2Instantiate");
-    api.setup = symbol(lib, "fmi2SetupExperiment");
-    api.enter = symbol(lib, "fmi2EnterInitializationMode");
-    api.leave = symbol(lib, "fmi2ExitInitializationMode");
-    api.set_real = symbol(lib, "fmi2SetReal");
-    api.set_integer = symbol(lib, "fmi2SetInteger");
-    api.set_boolean = symbol(lib, "fmi2SetBoolean");
-    api.get_real = symbol(lib, "fmi2GetReal");
-    api.do_step = symbol(lib, "fmi2DoStep");
-    api.terminate = symbol(lib, "fmi2Terminate");
-    api.free_instance = symbol(lib, "fmi2FreeInstance");
-    api.get_state = symbol(lib, "fmi2GetFMUstate");
-    api.set_state = symbol(lib, "fmi2SetFMUstate");
-    api.free_state = symbol(lib, "fmi2FreeFMUstate");
-    api.state_size = symbol(lib, "fmi2SerializedFMUstateSize");
-    api.serialize = symbol(lib, "fmi2SerializeFMUstate");
-    api.deserialize = symbol(lib, "fmi2DeSerializeFMUstate");
+    fmi2_api_load(&api, lib, symbol);
 
     int steps = atoi(argv[4]);
     double h;

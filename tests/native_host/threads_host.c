@@ -17,32 +17,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef void *fmi2Component;
-typedef void *fmi2FMUstate;
-typedef struct {
-    void (*logger)(void *, const char *, int, const char *, const char *, ...);
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void *stepFinished;
-    void *componentEnvironment;
-} fmi2CallbackFunctions;
+#include "fmi2_api.h"
 
-static struct {
-    fmi2Component (*instantiate)(const char *, int, const char *, const char *, const fmi2CallbackFunctions *, int, int);
-    int (*setup)(fmi2Component, int, double, double, int, double);
-    int (*enter)(fmi2Component);
-    int (*leave)(fmi2Component);
-    int (*set_real)(fmi2Component, const unsigned *, size_t, const double *);
-    int (*set_integer)(fmi2Component, const unsigned *, size_t, const int *);
-    int (*set_boolean)(fmi2Component, const unsigned *, size_t, const int *);
-    int (*get_real)(fmi2Component, const unsigned *, size_t, double *);
-    int (*do_step)(fmi2Component, double, double, int);
-    int (*get_state)(fmi2Component, fmi2FMUstate *);
-    int (*set_state)(fmi2Component, fmi2FMUstate);
-    int (*free_state)(fmi2Component, fmi2FMUstate *);
-    int (*terminate)(fmi2Component);
-    void (*free_instance)(fmi2Component);
-} api;
+
+static Fmi2Api api;
 
 /* the case, parsed once in main and only read by the threads */
 enum { MAX_ITEMS = 512 };
@@ -143,20 +121,7 @@ int main(int argc, char **argv)
     }
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
     if (!lib) { printf("cannot load %s: %s\n", argv[1], dlerror()); return 3; }
-    api.instantiate = symbol(lib, "fmi2Instantiate");
-    api.setup = symbol(lib, "fmi2SetupExperiment");
-    api.enter = symbol(lib, "fmi2EnterInitializationMode");
-    api.leave = symbol(lib, "fmi2ExitInitializationMode");
-    api.set_real = symbol(lib, "fmi2SetReal");
-    api.set_integer = symbol(lib, "fmi2SetInteger");
-    api.set_boolean = symbol(lib, "fmi2SetBoolean");
-    api.get_real = symbol(lib, "fmi2GetReal");
-    api.do_step = symbol(lib, "fmi2DoStep");
-    api.get_state = symbol(lib, "fmi2GetFMUstate");
-    api.set_state = symbol(lib, "fmi2SetFMUstate");
-    api.free_state = symbol(lib, "fmi2FreeFMUstate");
-    api.terminate = symbol(lib, "fmi2Terminate");
-    api.free_instance = symbol(lib, "fmi2FreeInstance");
+    fmi2_api_load(&api, lib, symbol);
     uri = argv[2];
     guid = argv[3];
     steps = atoi(argv[4]);

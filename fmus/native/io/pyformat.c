@@ -85,32 +85,27 @@ double parse_double(const char *text, char **end) {
     return strtod(buf, NULL);
 }
 
-char *fmt_g(char *buf, double x, int precision) {
-    /* printf's %.{precision}g: exponent notation below 1e-4 or at 10^precision and above, trailing
-     * zeros dropped; "inf", "-inf", "nan" */
-    if (precision < 1) precision = 1;
-    if (precision > 17) precision = 17;
-    if (isnan(x)) { snprintf(buf, FMT_G_SIZE, "nan"); return buf; }
-    if (isinf(x)) { snprintf(buf, FMT_G_SIZE, x < 0 ? "-inf" : "inf"); return buf; }
-    char digits[48];
-    int exp10, k = 0;
-    decimal_digits(x, precision, digits, &exp10);
-    int nd = (int)strlen(digits);
-    while (nd > 1 && digits[nd - 1] == '0') nd--;
-    if (x == 0.0) exp10 = 0;
-    char out[FMT_G_SIZE];
-    if (signbit(x)) out[k++] = '-';
-    if (exp10 < -4 || exp10 >= precision) {
+/* nd significant digits, the first at 10^exp10, as text into buf: d.ddde+XX (exponent_form; at least two
+ * exponent digits, as printf and Python), or fixed; a whole number keeps ".0" when point_zero (Python's
+ * repr), not otherwise (printf's %g). What fmt_g and py_repr_double share. */
+static void place_digits(const char *digits, int nd, int exp10, int negative, int exponent_form, int point_zero,
+                         char *buf, size_t size) {
+    char out[96];
+    int k = 0;
+    if (negative) out[k++] = '-';
+    if (exponent_form) {
+        int e = exp10 < 0 ? -exp10 : exp10;
         out[k++] = digits[0];
         if (nd > 1) {
             out[k++] = '.';
             for (int i = 1; i < nd; i++) out[k++] = digits[i];
         }
-        out[k] = '\0';
-        snprintf(buf, FMT_G_SIZE, "%se%c%02d", out, exp10 < 0 ? '-' : '+', exp10 < 0 ? -exp10 : exp10);
-        return buf;
-    }
-    if (exp10 < 0) {
+        out[k++] = 'e';
+        out[k++] = exp10 < 0 ? '-' : '+';
+        if (e >= 100) out[k++] = (char)('0' + e / 100);
+        out[k++] = (char)('0' + e / 10 % 10);
+        out[k++] = (char)('0' + e % 10);
+    } else if (exp10 < 0) {
         out[k++] = '0';
         out[k++] = '.';
         for (int i = 0; i < -exp10 - 1; i++) out[k++] = '0';
@@ -120,10 +115,31 @@ char *fmt_g(char *buf, double x, int precision) {
         if (nd > exp10 + 1) {
             out[k++] = '.';
             for (int i = exp10 + 1; i < nd; i++) out[k++] = digits[i];
+        } else if (point_zero) {
+            out[k++] = '.';
+            out[k++] = '0';
         }
     }
-    out[k] = '\0';
-    snprintf(buf, FMT_G_SIZE, "%s", out);
+    if (size == 0) return;
+    size_t n = (size_t)k < size ? (size_t)k : size - 1;
+    memcpy(buf, out, n);
+    buf[n] = '\0';
+}
+
+char *fmt_g(char *buf, double x, int precision) {
+    /* printf's %.{precision}g: exponent notation below 1e-4 or at 10^precision and above, trailing
+     * zeros dropped; "inf", "-inf", "nan" */
+    if (precision < 1) precision = 1;
+    if (precision > 17) precision = 17;
+    if (isnan(x)) { snprintf(buf, FMT_G_SIZE, "nan"); return buf; }
+    if (isinf(x)) { snprintf(buf, FMT_G_SIZE, x < 0 ? "-inf" : "inf"); return buf; }
+    char digits[48];
+    int exp10;
+    decimal_digits(x, precision, digits, &exp10);
+    int nd = (int)strlen(digits);
+    while (nd > 1 && digits[nd - 1] == '0') nd--;
+    if (x == 0.0) exp10 = 0;
+    place_digits(digits, nd, exp10, signbit(x) != 0, exp10 < -4 || exp10 >= precision, 0, buf, FMT_G_SIZE);
     return buf;
 }
 
@@ -169,36 +185,11 @@ void py_repr_double(double x, char *buf, size_t size) {
     if (isnan(x)) { snprintf(buf, size, "nan"); return; }
     if (isinf(x)) { snprintf(buf, size, x < 0 ? "-inf" : "inf"); return; }
     if (x == 0.0) { snprintf(buf, size, signbit(x) ? "-0.0" : "0.0"); return; }
-    char digits[40], out[64];
-    int exp10, k = 0;
+    char digits[40];
+    int exp10;
     shortest_digits(x, digits, &exp10);
-    int nd = (int)strlen(digits);
-    if (x < 0) out[k++] = '-';
-    if (exp10 >= -4 && exp10 < 16) {       /* Python's 'r' format: fixed for -4 <= exp < 16 */
-        if (exp10 < 0) {
-            out[k++] = '0';
-            out[k++] = '.';
-            for (int i = 0; i < -exp10 - 1; i++) out[k++] = '0';
-            for (int i = 0; i < nd; i++) out[k++] = digits[i];
-        } else {
-            for (int i = 0; i <= exp10; i++) out[k++] = i < nd ? digits[i] : '0';
-            out[k++] = '.';
-            if (nd > exp10 + 1)
-                for (int i = exp10 + 1; i < nd; i++) out[k++] = digits[i];
-            else
-                out[k++] = '0';
-        }
-        out[k] = '\0';
-        snprintf(buf, size, "%s", out);
-        return;
-    }
-    out[k++] = digits[0];
-    if (nd > 1) {
-        out[k++] = '.';
-        for (int i = 1; i < nd; i++) out[k++] = digits[i];
-    }
-    out[k] = '\0';
-    snprintf(buf, size, "%se%c%02d", out, exp10 < 0 ? '-' : '+', exp10 < 0 ? -exp10 : exp10);
+    /* Python's 'r' format: fixed for -4 <= exp < 16, a whole number with ".0" */
+    place_digits(digits, (int)strlen(digits), exp10, x < 0, !(exp10 >= -4 && exp10 < 16), 1, buf, size);
 }
 
 void py_repr_vector(const double *x, int n, char *buf, size_t size) {
