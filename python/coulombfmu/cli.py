@@ -30,6 +30,33 @@ def cmd_build(args) -> int:
     if not args.only:
         print("Writing ssp/ from the system specs and packing SSP systems:")
         build_systems()
+        from .packaging import native
+        from .packaging.system_fmu import build_system_fmus
+        try:
+            native.compiler()
+        except native.CompilerMissing as exc:
+            print(f"  {exc}: no system FMUs (build/system-fmus/) without a C compiler")
+            return 0
+        print("Linking each system into one FMU (build/system-fmus/):")
+        build_system_fmus(platforms=wanted)
+    return 0
+
+
+def cmd_export_fmu(args) -> int:
+    from .cosim.ssd import SspError
+    from .packaging import platforms
+    from .packaging.system_fmu import export_system_fmu
+    ssp = Path(args.system)
+    if not ssp.is_file():
+        return fail(f"{ssp}: no such SSP system", USAGE)
+    out = Path(args.out) if args.out else Path(f"{ssp.stem}.fmu")
+    try:
+        export_system_fmu(ssp, out, args.algorithm, args.step, args.coupling,
+                          platforms.parse_platforms(args.platforms), force=True)
+    except (SspError, ValueError, platforms.ToolchainMissing) as exc:
+        return fail(str(exc), USAGE)
+    except (RuntimeError, OSError) as exc:
+        return fail(str(exc))
     return 0
 
 
@@ -302,6 +329,16 @@ def _add_build_and_run(sub) -> None:
                         "'platforms' extra, mingw-w64 for win64 where installed)")
     p.add_argument("only", nargs="*", help="FMU names to build (default: all, and the systems)")
     p.set_defaults(func=cmd_build)
+    p = sub.add_parser("export-fmu", help="link an SSP system of this project's native FMUs into one FMI 2.0 "
+                                          "Co-Simulation FMU (build/system-fmus/ holds the six systems')")
+    p.add_argument("system", help="an .ssp file (or an .ssd beside its FMUs)")
+    p.add_argument("--algorithm", default="gauss-seidel", choices=["gauss-seidel", "jacobi"])
+    p.add_argument("--coupling", default="zoh", choices=["zoh", "extrapolate"],
+                   help="zoh (the only coupling a system FMU has; extrapolate is refused)")
+    p.add_argument("--step", type=float, help="the components' communication step [s] (default: the system's)")
+    p.add_argument("--out", help="the FMU to write (default: <System>.fmu here)")
+    p.add_argument("--platforms", metavar="LIST", help="as for build: 'all' or a list (default: the host's)")
+    p.set_defaults(func=cmd_export_fmu)
     p = sub.add_parser("run", help="run an SSP system with the FMPy master and record it to MCAP")
     p.add_argument("system", help="an .ssp file (or an .ssd beside its FMUs)")
     p.add_argument("--stop", type=float, help="stop time [s] (default: the system's DefaultExperiment)")

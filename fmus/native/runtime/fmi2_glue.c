@@ -126,6 +126,11 @@ void model_event(Instance *inst, const char *fmt, ...) {
     va_end(ap);
 }
 
+void model_forward(Instance *inst, fmi2Status status, const char *text) {
+    if (inst->provisional && status < fmi2Error) return;
+    log_text(inst, status, text);
+}
+
 void model_warn(Instance *inst, const char *fmt, ...) {
     va_list ap;
     va_start(ap, fmt);
@@ -471,6 +476,7 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nC
 static void free_instance(Instance *inst) {
     if (!inst) return;
     release_setup(inst);
+    if (model_info.owned && inst->owned) model_info.owned->free_instance(inst);
     if (inst->string)
         for (int vr = 0; vr < N_VARS; vr++) free(inst->string[vr]);
     free(inst->string);
@@ -483,6 +489,7 @@ static void free_instance(Instance *inst) {
     free(inst->integer);
     free(inst->state);
     free(inst->resource_dir);
+    free(inst->resource_uri);
     free(inst->name);
     free(inst);
 }
@@ -539,6 +546,11 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         if (VAR(vr).causality == CAUSALITY_OUTPUT) inst->real_outputs[inst->n_real_outputs++] = vr;
     }
     inst->resource_dir = resource_path_from_uri(fmuResourceLocation);
+    if (fmuResourceLocation && fmuResourceLocation[0] && !(inst->resource_uri = text_copy(fmuResourceLocation))) {
+        free_instance(inst);
+        send_text(logger, env, name, fmi2Fatal, text);
+        return NULL;
+    }
     if (!inst->resource_dir && fmuResourceLocation && fmuResourceLocation[0])
         /* said now, not first when a data file is not found (FMI 2.0 §2.1.5: a file: URI, RFC 8089) */
         log_labelled(inst, fmi2Warning, "fmi2Instantiate: fmuResourceLocation '%s' is not a local file: URI "

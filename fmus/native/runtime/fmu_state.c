@@ -3,8 +3,9 @@
  * Serialized layout (native byte order; a state is read back by the same FMU build on the same kind
  * of machine, as FMI 2.0 allows): the magic "CFMUSTA2", the GUID, the number of variables and the
  * ModelState size (both checked), phase, initialized and dirty flags, start time and time, then per
- * variable its double and its int, then every string (length, bytes), the ModelState bytes and last a
- * checksum of everything before it (FNV-1a, 64 bits).
+ * variable its double and its int, then every string (length, bytes), the ModelState bytes, for a model
+ * that owns other instances (a system FMU) their states (length, bytes: model_info.owned->serialize) and
+ * last a checksum of everything before it (FNV-1a, 64 bits).
  *
  * The bytes come from outside (a host may keep them in a file or a database): before anything is built
  * from them the checksum must match (a damaged buffer), the GUID and sizes must be this build's, the
@@ -30,7 +31,11 @@ struct FmuState {
     int *integer;
     char **string;
     void *model_state;
+    Instance *owner;           /* the instance that made it (the owned states belong to its components) */
+    void *owned;               /* model_info.owned's capture, NULL for a component model */
 };
+
+#define OWNED model_info.owned
 
 static const char MAGIC[8] = {'C', 'F', 'M', 'U', 'S', 'T', 'A', '2'};
 
@@ -57,6 +62,7 @@ void fmu_state_free(FmuState *s) {
     free(s->real);
     free(s->integer);
     free(s->model_state);
+    if (OWNED && s->owned) OWNED->free_state(s->owner, s->owned);
     free(s);
 }
 
@@ -96,6 +102,16 @@ FmuState *fmu_state_capture(Instance *inst, FmuState *reuse) {
     memcpy(s->real, inst->real, sizeof(double) * (size_t)n);
     memcpy(s->integer, inst->integer, sizeof(int) * (size_t)n);
     memcpy(s->model_state, inst->state, model_state_size);
+    if (OWNED) {
+        void *owned = OWNED->capture(inst, reuse ? reuse->owned : NULL);
+        if (!owned) {                          /* capture freed what it could not reuse */
+            if (reuse) reuse->owned = NULL;
+            else fmu_state_free(s);
+            return NULL;
+        }
+        s->owner = inst;
+        s->owned = owned;
+    }
     return s;
 }
 
@@ -143,6 +159,14 @@ Status fmu_state_restore(Instance *inst, const FmuState *s) {
     } else if (!s->initialized) {
         release_setup(inst);
     }
+    if (OWNED) {
+        Status st = OWNED->restore(inst, s->owned);
+        if (st != STATUS_OK) {
+            inst->initialized = 0;
+            inst->phase = PHASE_ERROR;
+            return st;
+        }
+    }
     memcpy(inst->state, s->model_state, model_state_size);
     inst->phase = s->phase;
     inst->initialized = s->initialized;
@@ -163,6 +187,7 @@ size_t fmu_state_serialized_size(const FmuState *s) {
     size_t size = header_size() + (size_t)s->n * (sizeof(double) + sizeof(int32_t)) + model_state_size +
                   sizeof(uint64_t);
     for (int i = 0; i < s->n; i++) size += sizeof(uint64_t) + (s->string[i] ? strlen(s->string[i]) : 0);
+    if (OWNED) size += sizeof(uint64_t) + OWNED->serialized_size(s->owner, s->owned);
     return size;
 }
 
@@ -192,6 +217,12 @@ void fmu_state_serialize(const FmuState *s, unsigned char *out) {
         if (len) p = put(p, s->string[i], (size_t)len);
     }
     p = put(p, s->model_state, model_state_size);
+    if (OWNED) {
+        uint64_t len = (uint64_t)OWNED->serialized_size(s->owner, s->owned);
+        p = put(p, &len, sizeof len);
+        OWNED->serialize(s->owner, s->owned, p);
+        p += len;
+    }
     uint64_t sum = checksum(out, (size_t)(p - out));
     put(p, &sum, sizeof sum);
 }
@@ -261,7 +292,10 @@ FmuState *fmu_state_deserialize(Instance *inst, const unsigned char *bytes, size
         s->string[i][len] = '\0';
         r.p += len;
     }
-    ok = ok && take(&r, s->model_state, model_state_size) && r.p == r.end;
+    ok = ok && take(&r, s->model_state, model_state_size);
+    uint64_t owned_len = 0;
+    if (ok && OWNED) ok = take(&r, &owned_len, sizeof owned_len) && owned_len == (uint64_t)(r.end - r.p);
+    else ok = ok && r.p == r.end;
     if (!ok) {
         fmu_state_free(s);
         model_fail(inst, "the serialized state is truncated or malformed (%zu bytes)", size);
@@ -284,6 +318,15 @@ FmuState *fmu_state_deserialize(Instance *inst, const unsigned char *bytes, size
         model_fail(inst, "the serialized state's %s model state is invalid: %s", model_info.model_name, why);
         fmu_state_free(s);
         return NULL;
+    }
+    if (OWNED) {
+        /* the components' own states, each checked by its component as it is read */
+        s->owner = inst;
+        s->owned = OWNED->deserialize(inst, r.p, (size_t)owned_len);
+        if (!s->owned) {
+            fmu_state_free(s);
+            return NULL;
+        }
     }
     return s;
 }

@@ -42,12 +42,17 @@ typedef struct {
     const char *range_text;    /* "(0, inf)", "[0, 0.99]", "{1, 2, 3}" as Variable.range_text() */
 } VarInfo;
 
+struct Instance;
+struct OwnedInstances;
+
 typedef struct {
     const char *model_name;    /* also the modelIdentifier */
     const char *guid;
     int n_variables;
     const VarInfo *variables;
     int direct_feedthrough;    /* outputs are functions of the inputs: recomputed when inputs changed */
+    /* NULL for a component; a system FMU's container model owns its components' instances (below) */
+    const struct OwnedInstances *owned;
 } ModelInfo;
 
 extern const ModelInfo model_info;            /* generated: variables.c */
@@ -69,6 +74,7 @@ typedef enum {
 typedef struct Instance {
     char *name;
     char *resource_dir;        /* file system path of the FMU's resources/ folder, NULL if none was given */
+    char *resource_uri;        /* fmuResourceLocation as the host gave it, NULL if none */
     fmi2CallbackLogger logger;
     fmi2ComponentEnvironment environment;
     unsigned log_categories;   /* one bit per LogCategory (fmi2_glue.c LOG_CATEGORY) that goes out */
@@ -93,6 +99,7 @@ typedef struct Instance {
     int *saved_integer;
     void *saved_state;
     int *real_inputs, n_real_inputs, *real_outputs, n_real_outputs;
+    void *owned;               /* the instances a model owns (ModelInfo.owned), made by the model, freed by owned->free */
 } Instance;
 
 /* the values of an instance or of a state, as the checks read them */
@@ -128,6 +135,19 @@ const char *model_state_problem(const Values *values, const void *model_state, c
 /* Free what model_initialize allocated (called before re-initialization, reset and free). */
 void model_release(Instance *inst);
 
+/* A model whose instance owns other FMU instances (a system FMU's container owns its components' instances,
+ * fmus/native/system/container.c): their lifetime, and their FMU states kept, restored and serialized
+ * beside the instance's own (fmu_state.c). A failing hook says why with model_fail. */
+typedef struct OwnedInstances {
+    void (*free_instance)(Instance *inst);                           /* at fmi2FreeInstance */
+    void *(*capture)(Instance *inst, void *reuse);                   /* NULL: failed */
+    Status (*restore)(Instance *inst, const void *captured);
+    void (*free_state)(Instance *inst, void *captured);
+    size_t (*serialized_size)(Instance *inst, const void *captured);
+    void (*serialize)(Instance *inst, const void *captured, unsigned char *out);
+    void *(*deserialize)(Instance *inst, const unsigned char *bytes, size_t size);   /* NULL: refused */
+} OwnedInstances;
+
 /* -- helpers for models (fmi2_glue.c) ---------------------------------------------------------------- */
 
 /* Record the reason of a failure (printf format) for the glue's message; returns STATUS_ERROR. */
@@ -151,6 +171,11 @@ void model_warn(Instance *inst, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
+
+/* Pass on a message another instance logged (a component's, already labelled with its model and instance
+ * name) at its status: in the categories fmi2SetDebugLogging chose, a warning makes the call return
+ * fmi2Warning; nothing while computing provisional outputs. */
+void model_forward(Instance *inst, fmi2Status status, const char *text);
 
 /* The value reference of a variable by name (for code shared by models with different tables, at setup);
  * -1 if there is none. */

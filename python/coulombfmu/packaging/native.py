@@ -198,7 +198,7 @@ def dop853_tableau_header() -> str:
 
 #: fmus/native/ in layers, bottom first: a file includes only its own layer's and lower layers' headers
 #: (fmi2/ are the standard's headers; tests/test_architecture.py checks the order)
-LAYERS = ("fmi2", "base", "io", "numerics", "physics", "control", "runtime")
+LAYERS = ("fmi2", "base", "io", "numerics", "physics", "control", "runtime", "system")
 #: the model interface is implemented by the glue of the standard the FMU is built for
 INTERFACE_IMPLEMENTATION = {"runtime/model.h": ("runtime/fmi2_glue.c",)}
 #: where the generated headers go in the tree
