@@ -43,5 +43,40 @@ def compare(ssp: Path, steps: int) -> dict:
     return {"worst": worst, "where": where, "compared": count}
 
 
+
+
+def compare_system_fmu(fmu: Path, ssp: Path, steps: int) -> dict:
+    """The system FMU (in an SSP of its own) stepped by libcosim against the master's Gauss-Seidel run of
+    the system it was made from: how many Real outputs differ in any bit, over every step."""
+    from coulombfmu.packaging.system_fmu import single_fmu_ssp
+    wrapped = single_fmu_ssp(fmu, Path(tempfile.mkdtemp()) / "wrapped.ssp")
+    ex = CosimExecution.from_ssp_file(ssp_path=str(wrapped))
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(observer=obs)
+    (idx,) = [s.index for s in ex.slave_infos()]
+    outputs = [v for v in ex.slave_variables(idx) if v.causality == 2 and v.type == 0]
+    system = open_system(ssp, Path(tempfile.mkdtemp()))
+    master = Master(system)
+    master.initialize()
+    differing, count = set(), 0
+    try:
+        for _ in range(steps):
+            ex.step(1)
+            master.step(system.step_size)
+            ours = master.snapshot()
+            vals = obs.last_real_values(idx, [v.reference for v in outputs])
+            for v, x in zip(outputs, vals):
+                comp, var = v.name.decode().split(".", 1)
+                count += 1
+                if x != float(ours[comp][var]):
+                    differing.add(v.name.decode())
+    finally:
+        master.close()
+    return {"differing": sorted(differing), "compared": count}
+
+
 if __name__ == "__main__":
-    print(json.dumps(compare(Path(sys.argv[1]), int(sys.argv[2]))))
+    if sys.argv[1] == "--system-fmu":
+        print(json.dumps(compare_system_fmu(Path(sys.argv[2]), Path(sys.argv[3]), int(sys.argv[4]))))
+    else:
+        print(json.dumps(compare(Path(sys.argv[1]), int(sys.argv[2]))))

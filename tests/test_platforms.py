@@ -230,22 +230,27 @@ def check_macho(data: bytes, name: str, cpus: set) -> list[str]:
 
 
 @needs_zig
-def test_every_binary_exports_the_fmi2_functions_and_imports_only_its_system(cross_fmus):
+def binary_problems(name: str, fmu: Path) -> list[str]:
+    """What the structural checks find wrong with every binary of one FMU."""
     cpu = lief.MachO.Header.CPU_TYPE
     problems = []
-    for name, fmu in sorted(cross_fmus.items()):
-        for entry, data in binaries(fmu).items():
-            plat = entry.split("/")[1]
-            if plat == "linux64":
-                found = check_elf(data, lief.ELF.ARCH.X86_64)
-            elif plat == "aarch64-linux":
-                found = check_elf(data, lief.ELF.ARCH.AARCH64)
-            elif plat == "win64":
-                found = check_pe(data)
-            else:
-                found = check_macho(data, name, {cpu.X86_64, cpu.ARM64} if plat == "darwin64" else {cpu.ARM64})
-            found += [f"contains the path {p.decode()!r}" for p in forbidden_paths() if p in data]
-            problems += [f"{entry}: {p}" for p in found]
+    for entry, data in binaries(fmu).items():
+        plat = entry.split("/")[1]
+        if plat == "linux64":
+            found = check_elf(data, lief.ELF.ARCH.X86_64)
+        elif plat == "aarch64-linux":
+            found = check_elf(data, lief.ELF.ARCH.AARCH64)
+        elif plat == "win64":
+            found = check_pe(data)
+        else:
+            found = check_macho(data, name, {cpu.X86_64, cpu.ARM64} if plat == "darwin64" else {cpu.ARM64})
+        found += [f"contains the path {p.decode()!r}" for p in forbidden_paths() if p in data]
+        problems += [f"{entry}: {p}" for p in found]
+    return problems
+
+
+def test_every_binary_exports_the_fmi2_functions_and_imports_only_its_system(cross_fmus):
+    problems = [p for name, fmu in sorted(cross_fmus.items()) for p in binary_problems(name, fmu)]
     assert not problems, "\n".join(problems)
 
 
@@ -595,3 +600,56 @@ def test_two_craft_tether_for_an_hour_with_a_win64_component_matches_linux64(cro
 
 def reals(values: dict) -> dict:
     return {k: float(v) for k, v in values.items() if isinstance(v, float)}
+
+
+# -- 5. a system as one FMU -------------------------------------------------------------------------------
+
+@pytest.fixture(scope="session")
+def cross_system_fmu(cross_fmus, tmp_path_factory) -> Path:
+    """TwoCraftTether's system FMU (python/coulombfmu/packaging/system_fmu.py) for every platform, linked
+    from the same sources as the cross-built components."""
+    from coulombfmu.packaging.system_fmu import export_system_fmu
+    base = tmp_path_factory.mktemp("system-fmu")
+    ssd = system_folder(base / "ssp", {n: cross_fmus[n] for n in TETHER_FMUS})
+    return export_system_fmu(ssd, base / "TwoCraftTether.fmu", platforms=list(platforms.ALL_PLATFORMS),
+                             runtime=native.RuntimeObjects(ROOT, base / "work"), log=lambda *_: None)
+
+
+@needs_zig
+def test_the_system_fmu_carries_every_platform_and_exports_only_the_fmi2_functions(cross_system_fmu):
+    """Nine component models' glues linked into one library on every platform, and still only the system's
+    34 fmi2 functions exported (the components' prefixed ones and their internals hidden)."""
+    found = {n.split("/")[1]: n.split("/")[2] for n in binaries(cross_system_fmu)}
+    assert found == {p: f"TwoCraftTether{platforms.SUFFIX[p]}" for p in platforms.ALL_PLATFORMS}
+    problems = binary_problems("TwoCraftTether", cross_system_fmu)
+    assert not problems, "\n".join(problems)
+
+
+#: the system FMU's hour in the C host: half-way an FMU state round trip of every component
+SYSTEM_CASE = ("TwoCraftTether", "TwoCraftTether", {}, 10.0, 360, {"state_at": 180})
+
+
+@needs_zig
+@needs_qemu
+def test_the_system_fmu_on_aarch64_linux_under_qemu_gives_linux64_s_bits(cross_system_fmu, native_host,
+                                                                         aarch64_host, tmp_path):
+    expected = run_case(native_host, cross_system_fmu, SYSTEM_CASE, tmp_path / "linux64", c_host.NATIVE)
+    qemu = HostPlatform("aarch64-linux", (QEMU, "-L", str(AARCH64_SYSROOT)))
+    got = run_case(aarch64_host, cross_system_fmu, SYSTEM_CASE, tmp_path / "aarch64", qemu)
+    assert got[:2] == expected[:2]
+    assert (bits(got[2]), bits(got[3])) == (bits(expected[2]), bits(expected[3]))
+    assert bits(expected[3]) == bits(expected[2]), "the state round trip reproduces the hour"
+
+
+@needs_zig
+@needs_mingw
+@needs_wine
+def test_the_system_fmu_on_win64_under_wine_gives_linux64_s_run_to_the_libm(cross_system_fmu, native_host,
+                                                                            windows_host, wine_prefix, tmp_path):
+    """The hour on win64: linux64's statuses and messages, every output to SYSTEM_VECTOR_TOLERANCE (the
+    C runtime's last-bit roundings carried through the coupled hour), the state round trip bit for bit."""
+    expected = run_case(native_host, cross_system_fmu, SYSTEM_CASE, tmp_path / "linux64", c_host.NATIVE)
+    got = run_case(windows_host, cross_system_fmu, SYSTEM_CASE, tmp_path / "win64", wine_platform(wine_prefix))
+    assert got[:2] == expected[:2]
+    assert not vector_mismatch(got[2], expected[2], SYSTEM_VECTOR_TOLERANCE)
+    assert bits(got[3]) == bits(got[2]), "the state round trip reproduces the hour on win64, bit for bit"

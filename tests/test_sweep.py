@@ -214,3 +214,38 @@ def test_a_worker_that_dies_is_a_failed_row(ssp, tmp_path, monkeypatch):
     rows = {r["run"]: r for r in table_rows(load(tmp_path / "out"))}
     assert res.failed == 1 and rows[1]["status"] == "failed" and "worker failed" in rows[1]["message"]
     assert all(rows[k]["status"] == "ok" for k in (0, 2))
+
+
+def test_a_sweep_on_the_system_fmu_gives_the_master_s_rows_bit_for_bit_and_isolates_failures(ssp, tmp_path):
+    """runner = "system-fmu": one worker instantiates the system FMU once and resets it between draws; every
+    row (finals, max_abs and mean over the steps) is the master runner's row of the same draw, bit for bit;
+    a draw with an invalid parameter is a failed row naming it, and the draws after it still run."""
+    spec_text = charging_spec(ssp, tmp_path / "m", '"chg.response_time" = {grid = [1e-3, 0.0]}', runs=3).read_text()
+    master = parse_spec(write_spec(tmp_path / "m", spec_text))
+    on_fmu = parse_spec(write_spec(tmp_path / "f", 'runner = "system-fmu"\n' + spec_text))
+    assert on_fmu.runner == "system-fmu"
+    rows = {}
+    for name, spec in (("master", master), ("fmu", on_fmu)):
+        res = run_sweep(spec, tmp_path / name, workers=1, log=lambda *_: None)
+        assert res.failed == 3
+        rows[name] = {r["run"]: r for r in table_rows(load(tmp_path / name))}
+    assert (tmp_path / "fmu" / "system.fmu").is_file()
+    for k, row in rows["master"].items():
+        got = rows["fmu"][k]
+        assert got["status"] == row["status"]
+        if row["status"] == "ok":
+            assert {n: v for n, v in got.items() if n != "message"} == {n: v for n, v in row.items() if n != "message"}
+        else:
+            assert "response_time = 0.0 s is invalid" in got["message"]
+    assert sum(r["status"] == "ok" for r in rows["fmu"].values()) == 3
+
+
+def test_the_system_fmu_runner_refuses_what_it_cannot_run(ssp, tmp_path):
+    text = charging_spec(ssp, tmp_path / "a").read_text()
+    with pytest.raises(SpecError, match="zero-order hold"):
+        parse_spec(write_spec(tmp_path / "b", 'runner = "system-fmu"\ncoupling = "extrapolate"\n' + text))
+    with pytest.raises(SpecError, match="runner = 'fast' is invalid"):
+        parse_spec(write_spec(tmp_path / "c", 'runner = "fast"\n' + text))
+    f = write_spec(tmp_path / "d", 'runner = "system-fmu"\n' + text.replace('"chg.radius"', '"chg.V"'))
+    with pytest.raises(SweepError, match="is not a parameter of the system FMU"):
+        run_sweep(parse_spec(f), tmp_path / "out", workers=1, log=lambda *_: None)

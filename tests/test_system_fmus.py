@@ -289,3 +289,17 @@ def test_coulombfmu_export_fmu(ssp_paths, tmp_path):
     assert next(v for v in md.modelVariables if v.name == "step").start == "0.002"
     assert main(["export-fmu", str(ssp_paths["ChargingTransient"]), "--coupling", "extrapolate",
                  "--out", str(out)]) == 2
+
+
+def test_libcosim_steps_the_system_fmu_to_the_master_s_bits(system_fmus, ssp_paths):
+    """libcosim (an independent FMI host: FMI Library, its own fixed-step loop) runs the system FMU as the one
+    component of an SSP system (system_fmu.single_fmu_ssp): every Real output at every step is the master's."""
+    pytest.importorskip("libcosimpy")
+    import json
+    import sys
+    res = subprocess.run([sys.executable, str(ROOT / "tests" / "libcosim_compare.py"), "--system-fmu",
+                          str(system_fmus["TwoCraftTether"]), str(ssp_paths["TwoCraftTether"]), "60"],
+                         capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr[-3000:]
+    found = json.loads(res.stdout.strip().splitlines()[-1])
+    assert found["compared"] == 60 * 182 and found["differing"] == []

@@ -416,3 +416,30 @@ def build_system_fmus(root: Path | None = None, platforms: list[str] | None = No
         out.append(export_system_fmu(ssp, root / "build" / "system-fmus" / f"{ssp.stem}.fmu", platforms=platforms,
                                      root=root, force=force, log=log, runtime=rt))
     return out
+
+
+def single_fmu_ssp(fmu: Path, out: Path, step: float | None = None) -> Path:
+    """An SSP system whose one component is the system FMU ``fmu`` (for SSP tools: OMSimulator, libcosim),
+    with its default experiment and step."""
+    from fmpy import read_model_description
+    from ..cosim.ssd import Component, System, pack_ssp, write_ssd
+    md = read_model_description(str(fmu))
+    de = md.defaultExperiment
+    name = md.coSimulation.modelIdentifier
+    h = float(step if step is not None else de.stepSize)
+    system = System(f"{name}System", {name: Component(name, f"resources/{Path(fmu).name}")}, [],
+                    float(de.startTime), float(de.stopTime), h,
+                    description=f"the system FMU {Path(fmu).name} as the one component of an SSP system")
+    with tempfile.TemporaryDirectory(prefix="coulombfmu_ssp_") as tmp:
+        write_ssd(system, Path(tmp))
+        return pack_ssp(Path(tmp), Path(fmu).parent, Path(out))
+
+
+def cached_system_fmu(ssp: Path, algorithm: str = "gauss-seidel", step: float | None = None, log=print) -> Path:
+    """The host's system FMU of ``ssp``, exported once per content (the system, the algorithm, the step, the
+    native sources and the compiler) into build/.system-fmus/ and reused after (a sweep's workers run it)."""
+    root = project_root()
+    rt = native.RuntimeObjects(root, root / "build" / ".native")
+    fp = _fingerprint(Path(ssp), algorithm, step, rt, native.build_plan(None), root)
+    out = root / "build" / ".system-fmus" / f"{Path(ssp).stem}-{fp[:16]}.fmu"
+    return export_system_fmu(Path(ssp), out, algorithm, step, root=root, log=log, runtime=rt)

@@ -86,6 +86,27 @@ def _client(workers: int | None, scheduler: str | None):
     return Client(cluster), cluster
 
 
+def _export_system_fmu(spec: SweepSpec, out: Path, log) -> Path:
+    """The system FMU the draws run on, copied into the sweep's folder (``system.fmu``) from its cached
+    export; every varied name must be one of its parameters."""
+    from fmpy import read_model_description
+    from ..cosim.ssd import SspError
+    from ..packaging.system_fmu import cached_system_fmu
+    from .runner import SYSTEM_FMU
+    try:
+        fmu = out / SYSTEM_FMU
+        shutil.copyfile(cached_system_fmu(Path(spec.system), spec.algorithm, spec.step, log=log), fmu)
+    except (SspError, RuntimeError) as exc:
+        raise SweepError(f"runner = 'system-fmu': {exc}") from None
+    parameters = {v.name for v in read_model_description(str(fmu)).modelVariables if v.causality == "parameter"}
+    unknown = [n for n in spec.vary if n not in parameters]
+    if unknown:
+        raise SweepError(f"runner = 'system-fmu': vary.{unknown[0]!r} is not a parameter of the system FMU (its "
+                         "parameters are the components' parameters and the inputs the .ssv files set; "
+                         "runner = 'master' sets any input)")
+    return fmu
+
+
 def _failed_row(spec: SweepSpec, k: int, message: str) -> dict:
     from .draws import parameters
     return {"run": k, "status": "failed", "message": message, **parameters(spec, k), "wall_s": math.nan}
@@ -98,6 +119,8 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int | None = None, scheduler:
     out = Path(out)
     rows = _prepare(spec, out)
     missing = [k for k in range(spec.total) if k not in rows]
+    if spec.runner == "system-fmu" and missing:
+        _export_system_fmu(spec, out, log)
     t0 = time.perf_counter()
     log(f"sweep: {spec.total} runs, {len(rows)} already done, {len(missing)} to run")
     if missing:

@@ -169,9 +169,126 @@ def _reused_run(spec: SweepSpec, params: dict) -> dict | None:
     return out
 
 
+#: the system FMU of a sweep with runner = "system-fmu", in the sweep's folder (engine._export_system_fmu)
+SYSTEM_FMU = "system.fmu"
+
+
+class _OpenSystemFmu:
+    """A sweep's system FMU kept instantiated in a worker process between draws: each draw an fmi2Reset,
+    the draw's parameters set in initialization mode and the steps of the run, the steps and the reads of
+    the sampled outputs through the FMU's own functions (as the master's Exchange calls them)."""
+
+    def __init__(self, spec: SweepSpec, out_dir: Path):
+        import ctypes
+        from fmpy.fmi2 import fmi2Real, fmi2ValueReference
+        from ..cosim.fmu import LoadedFmu
+        from ..cosim.master import experiment_steps
+        from ..cosim.ssd import open_system
+        with tempfile.TemporaryDirectory(prefix="coulombfmu_sweep_ssd_") as tmp:
+            system = open_system(Path(spec.system), Path(tmp))
+        self.t0 = system.start_time
+        self.h, self.n = experiment_steps(system, spec.stop, spec.step)
+        self.fmu = LoadedFmu(out_dir / SYSTEM_FMU, "system")
+        self.fresh = True
+        names = [v.name for v in self.fmu.md.modelVariables if v.causality == "output" and v.type != "String"]
+        self.finals, self.maxes, self.means = (_matching(p, names) for p in (spec.final, spec.max_abs, spec.mean))
+        self.sampled = list(dict.fromkeys(self.maxes + self.means))
+        lib = ctypes.CDLL(None, handle=self.fmu.slave.dll._handle)
+        self.do_step, self.get_real = lib.fmi2DoStep, lib.fmi2GetReal
+        self.do_step.restype = self.get_real.restype = ctypes.c_int
+        self.do_step.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
+        self.get_real.argtypes = [ctypes.c_void_p, ctypes.POINTER(fmi2ValueReference), ctypes.c_size_t,
+                                  ctypes.POINTER(fmi2Real)]
+        real = [n for n in self.sampled if self.fmu.vars[n].type == "Real"]
+        self.fast = len(real) == len(self.sampled)          # every sampled output Real: one fmi2GetReal a step
+        self.vrs = (fmi2ValueReference * len(real))(*[self.fmu.vr[n] for n in real])
+        self.buf = (fmi2Real * len(real))()
+
+    def steps(self) -> list[list[float]]:
+        """The run's steps; the sampled outputs at the start and after every step."""
+        from fmpy.fmi1 import FMICallException
+        component, n_vrs = self.fmu.slave.component, len(self.vrs)
+        if not self.sampled:
+            if self.n:
+                self.fmu.step(self.t0, self.n * self.h)       # the steps inside one call
+            return []
+        if not self.fast:
+            rows = [_read(self.fmu, self.sampled)]
+            for k in range(self.n):
+                self.fmu.step(self.t0 + k * self.h, self.h)
+                rows.append(_read(self.fmu, self.sampled))
+            return rows
+        rows = [_read(self.fmu, self.sampled)]
+        for k in range(self.n):
+            status = self.do_step(component, self.t0 + k * self.h, self.h, 1)
+            if status > 1:
+                raise FMICallException(function="fmi2DoStep", status=status)
+            status = self.get_real(component, self.vrs, n_vrs, self.buf)
+            if status > 1:
+                raise FMICallException(function="fmi2GetReal", status=status)
+            rows.append(self.buf[:])
+        return rows
+
+    def close(self) -> None:
+        self.fmu.close()
+
+
+def _system_fmu_run(spec: SweepSpec, params: dict, out_dir: Path) -> dict:
+    """The row of one draw on the system FMU: the values the master's row has, from the same bits."""
+    from fmpy.fmi1 import FMICallException
+    from ..cosim.master import parse_override
+    from ..cosim.ssd import cast_value
+    key = f"system-fmu {spec.canonical()}"
+    if key not in _OPEN:
+        for old in list(_OPEN.values()):
+            old.close()
+        _OPEN.clear()
+        _OPEN[key] = _OpenSystemFmu(spec, out_dir)
+    opened = _OPEN[key]
+    fmu = opened.fmu
+    values = {}
+    for text in (override(n, v) for n, v in params.items()):       # as --set parses them
+        comp, var, value = parse_override(text)
+        name = f"{comp}.{var}"
+        values[name] = cast_value(fmu.vars[name].type, value, name)
+    try:
+        if not opened.fresh:
+            fmu.slave.reset()
+            fmu.log.clear()
+        opened.fresh = False
+        fmu.initialize(values, start_time=opened.t0)
+        rows = opened.steps()
+        final = dict(zip(opened.finals, _read(fmu, opened.finals))) if opened.finals else {}
+    except FMICallException as exc:
+        message = fmu.messages(min_status=2) or "(the FMU logged no message)"
+        opened.close()                                           # an instance that failed is not reused
+        _OPEN.pop(key, None)
+        raise RuntimeError(f"the system FMU failed with {exc}: {message}") from None
+    out = {n: float(final[n]) for n in opened.finals}
+    column = {n: np.array([r[i] for r in rows]) for i, n in enumerate(opened.sampled)}
+    for n in opened.maxes:
+        out[f"max_abs({n})"] = float(np.max(np.abs(column[n])))
+    for n in opened.means:
+        out[f"mean({n})"] = float(np.mean(column[n]))
+    return out
+
+
+def _read(fmu, names: list[str]) -> list[float]:
+    """Output values by name, as doubles (Integer and Boolean ones too, as the recorder stores them)."""
+    got = {}
+    for kind in ("Real", "Integer", "Boolean"):
+        these = [n for n in names if fmu.vars[n].type == kind]
+        if these:
+            vals = getattr(fmu.slave, f"get{kind}")([fmu.vr[n] for n in these])
+            got.update(zip(these, (float(x) for x in vals)))
+    return [got[n] for n in names]
+
+
 def _system_run(spec: SweepSpec, k: int, params: dict, out_dir: Path) -> dict:
     from ..cosim.master import run_system
     from ..cosim.results import load
+    if spec.runner == "system-fmu":
+        return _system_fmu_run(spec, params, out_dir)
     if not spec.record:
         row = _reused_run(spec, params)
         if row is not None:

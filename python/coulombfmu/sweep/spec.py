@@ -15,6 +15,11 @@
     mean = []
     record = false
 
+``runner = "system-fmu"`` runs each draw on the system's FMU (python/coulombfmu/packaging/system_fmu.py,
+exported once into the sweep's folder): a worker instantiates it once and resets it between draws; the
+rows are the master's bit for bit (zero-order hold only, no per-run recordings). The default runner is
+the master (``runner = "master"``).
+
 The analysis form (``analysis = "periodic"``, seed 004 §5.4) has only grids over ``Ax``, ``Az``,
 ``Bz``, ``case`` and ``period`` and no system.
 """
@@ -28,7 +33,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 DISTRIBUTIONS = ("uniform", "normal", "choice", "grid")
-TOP_KEYS = {"system", "analysis", "stop", "step", "runs", "seed", "vary", "outputs", "algorithm", "coupling"}
+TOP_KEYS = {"system", "analysis", "stop", "step", "runs", "seed", "vary", "outputs", "algorithm", "coupling", "runner"}
+RUNNERS = ("master", "system-fmu")
 OUTPUT_KEYS = {"final", "max_abs", "mean", "record"}
 ANALYSES = {"periodic": ("Ax", "Az", "Bz", "case", "period")}
 
@@ -60,6 +66,7 @@ class SweepSpec:
     algorithm: str = "gauss-seidel"
     coupling: str = "zoh"
     grid_names: tuple[str, ...] = field(default=())
+    runner: str = "master"
 
     @property
     def grid_points(self) -> int:
@@ -185,6 +192,12 @@ def _finish(data, where, source, system, analysis, vary, runs, seed) -> SweepSpe
         raise SpecError(f"{where}: algorithm = {algorithm!r} is invalid: valid values are gauss-seidel, jacobi")
     if coupling not in ("zoh", "extrapolate"):
         raise SpecError(f"{where}: coupling = {coupling!r} is invalid: valid values are zoh, extrapolate")
+    runner = data.get("runner", "master")
+    if runner not in RUNNERS:
+        raise SpecError(f"{where}: runner = {runner!r} is invalid: valid values are {', '.join(RUNNERS)}")
+    if runner == "system-fmu" and (analysis is not None or coupling != "zoh" or record):
+        raise SpecError(f"{where}: runner = 'system-fmu' runs a system (not an analysis) with the zero-order hold "
+                        "coupling and records no runs (outputs.record = false)")
     return SweepSpec(source, system, analysis, stop, step, runs, seed, vary, _names(outputs, "final", where),
                      _names(outputs, "max_abs", where), _names(outputs, "mean", where), record, algorithm,
-                     coupling, grid_names)
+                     coupling, grid_names, runner)
