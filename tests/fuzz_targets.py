@@ -6,7 +6,7 @@ Targets (each a ``tests/fuzz/fuzz_<name>.c``):
   ``body_model``, ``environment``, ``gravity`` (spherical-harmonics coefficients), ``field_grid`` (sheath
   grids), ``resource_uri`` (fmi2Instantiate's fmuResourceLocation);
 - ``state_<FMU>``: fmi2DeSerializeFMUstate of one FMU (linked against its sources/), then fmi2SetFMUstate
-  and a short fmi2DoStep from what it accepted.
+  and a short fmi2DoStep from what it accepted; also of a system FMU (its components' states inside).
 
 Seeds come from the shipped data (python/coulombfmu/data) and, for the states, from serialized states of
 the FMU flown through the CASES of test_native_fmus (the checksum stripped: the harness appends it).
@@ -113,7 +113,11 @@ def build_state(cc: str, fmu: Path, seeds: list[bytes], out: Path) -> Target:
     with zipfile.ZipFile(fmu) as z:
         z.extractall(unzipped)
     sources = unzipped / "sources"
-    objects = _compile_objects(cc, sorted(sources.rglob("*.c")), sources, out / f"objects_{name}")
+    # the files <SourceFiles> lists (a system FMU's components' model.c are compiled through their units)
+    from lxml import etree
+    listed = etree.parse(str(unzipped / "modelDescription.xml")).findall("CoSimulation/SourceFiles/File")
+    files = sorted(sources / f.get("name") for f in listed) or sorted(sources.rglob("*.c"))
+    objects = _compile_objects(cc, files, sources, out / f"objects_{name}")
     exe = _link(cc, HERE / "fuzz_fmu_state.c", objects, sources, out / f"fuzz_state_{name}")
     seed_dir = out / f"seeds_state_{name}"
     seed_dir.mkdir(exist_ok=True)

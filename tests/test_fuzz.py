@@ -58,3 +58,26 @@ def test_fmu_state_deserialization_survives_fuzzing(fmu_paths, tmp_path, name):
     seeds = serialized_states(fmu_paths[name], name)
     target = fuzz_targets.build_state(CC, fmu_paths[name], seeds, tmp_path / "build")
     check(fuzz_targets.run(target, SECONDS, tmp_path))
+
+
+def test_a_system_fmu_s_state_deserialization_survives_fuzzing(fmu_paths, tmp_path):
+    """TwoCraftTether's system FMU: the container's reader of its nine components' states (counts, lengths)
+    and each component's own checks behind it. Seeds: the state after initialization and after 3 steps."""
+    from coulombfmu.packaging.system_fmu import build_system_fmus
+    from coulombfmu.packaging.systems import build_systems
+    build_systems(fuzz_targets.ROOT, log=lambda *_: None)
+    fmu_path = {p.stem: p for p in build_system_fmus(fuzz_targets.ROOT, log=lambda *_: None)}["TwoCraftTether"]
+    fmu = LoadedFmu(fmu_path, "seed")
+    try:
+        fmu.initialize({})
+        seeds = []
+        for k in range(2):
+            state = fmu.slave.getFMUstate()
+            seeds.append(bytes(fmu.slave.serializeFMUstate(state)))
+            fmu.slave.freeFMUstate(state)
+            for j in range(3):
+                fmu.step(10.0 * (3 * k + j), 10.0)
+    finally:
+        fmu.close()
+    target = fuzz_targets.build_state(CC, fmu_path, seeds, tmp_path / "build")
+    check(fuzz_targets.run(target, SECONDS, tmp_path))

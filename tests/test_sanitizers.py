@@ -113,3 +113,39 @@ def test_a_refused_parameter_leaks_nothing(sanitized_fmus, sanitized_host, tmp_p
                                     env=LEAK_CHECK)
         assert_clean(res)
         assert statuses[-1][1] == "3" and "freed" in res.stdout, (name, statuses)
+
+
+@pytest.fixture(scope="module")
+def sanitized_system_fmu(tmp_path_factory, fmu_paths) -> Path:
+    """TwoCraftTether's system FMU (fmus/native/system/container.c and nine glues in one library) with the
+    sanitizers."""
+    from coulombfmu.packaging.system_fmu import export_system_fmu
+    from coulombfmu.packaging.systems import build_systems
+    ssp = {p.stem: p for p in build_systems(ROOT, log=lambda *_: None)}["TwoCraftTether"]
+    saved = os.environ.get("COULOMBFMU_CFLAGS")
+    os.environ["COULOMBFMU_CFLAGS"] = " ".join(["-Werror", *SANITIZE])
+    try:
+        return export_system_fmu(ssp, tmp_path_factory.mktemp("system") / "TwoCraftTether.fmu", log=lambda *_: None)
+    finally:
+        if saved is None:
+            os.environ.pop("COULOMBFMU_CFLAGS")
+        else:
+            os.environ["COULOMBFMU_CFLAGS"] = saved
+
+
+def test_the_system_fmu_s_cycles_state_round_trips_and_refusals_are_clean(sanitized_system_fmu, sanitized_host,
+                                                                           tmp_path):
+    """Instantiate/free cycles with 30 steps and an FMU state round trip of every component each, and a
+    component's refused parameter: no sanitizer report, no leak."""
+    import c_host
+    from test_native_host import host_environment
+    run, _ = c_host.run_host(sanitized_host, sanitized_system_fmu, {}, 10.0, 30, ["craft1.r[1]"], tmp_path / "a",
+                             cycles=20, state_at=15, env=host_environment(False, LEAK_CHECK))
+    assert run.finished, run.explain()
+    assert not [r for r in REPORTS if r in run.stdout + run.stderr], run.explain()
+    assert all(code == "0" for _, code in run.statuses), run.statuses
+    assert run.again == run.reals, "the state round trip reproduces the run"
+    run, _ = c_host.run_host(sanitized_host, sanitized_system_fmu, {"craft1.mass": -1.0}, 10.0, 1, [], tmp_path / "b",
+                             env=host_environment(False, LEAK_CHECK))
+    assert run.returncode == 0 and not [r for r in REPORTS if r in run.stdout + run.stderr], run.explain()
+    assert run.statuses[-1][1] == "3" and "freed" in run.stdout, run.statuses

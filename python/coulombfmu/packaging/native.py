@@ -143,7 +143,7 @@ def variables_sources(model_name: str, guid: str, variables: list[Variable], dir
                  f"{int(v.exclusive)}, {lo}, {hi}, {n_choices}, {choices}, {c_string(unit)}, "
                  f"{c_string(v.range_text())}}},")
     c += ["};", "", "const ModelInfo model_info = {MODEL_NAME, MODEL_GUID, N_VARIABLES, variables, "
-          "MODEL_DIRECT_FEEDTHROUGH};", ""]
+          "MODEL_DIRECT_FEEDTHROUGH, 0};", ""]      # 0: owns no other instances (model.h, OwnedInstances)
     return "\n".join(h), "\n".join(c)
 
 

@@ -25,6 +25,7 @@ components from the project's sources, so an FMU of another tool cannot be linke
 from __future__ import annotations
 
 import hashlib
+import re
 import shutil
 import tempfile
 import zipfile
@@ -225,7 +226,9 @@ def stage_system_sources(root: Path, plans: list[ComponentPlan], variables: list
     files = native.runtime_files(root)
     h, c = native.variables_sources(system_name, guid, variables, False, f"the SSP system {system_name}")
     c = c.replace("const ModelInfo model_info = {", '#include "system/container.h"\n\nconst ModelInfo model_info = {')
-    c = c.replace("MODEL_DIRECT_FEEDTHROUGH};", "MODEL_DIRECT_FEEDTHROUGH, &container_owned};")
+    c = c.replace("MODEL_DIRECT_FEEDTHROUGH, 0};", "MODEL_DIRECT_FEEDTHROUGH, &container_owned};")
+    if "&container_owned" not in c:
+        raise ValueError("variables_sources no longer ends model_info as system_fmu expects")
     top = {"variables.h": h.encode(), "variables.c": c.encode(), "system_table.c": table.encode()}
     container = "system/container.c"
     # staged: every file a translation unit includes; compiled directly: the system's own runtime and model,
@@ -264,7 +267,9 @@ def stage_system_sources(root: Path, plans: list[ComponentPlan], variables: list
             (dest / f"components/{model}/names.h").write_bytes(_names_header(model, []))
             objs = native.compile_objects(host, dest, unit_files, Path(tmp) / model)
             symbols = set().union(*(defined_symbols(o) for o in objs.values()))
-            symbols = sorted(s for s in symbols if not s.startswith(f"{model}_fmi2"))
+            # the sources' own names (not what a compiler adds: sanitizers' __odr_asan.x, __asan_*)
+            symbols = sorted(s for s in symbols if re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", s)
+                             and not s.startswith(f"{model}_fmi2"))
             (dest / f"components/{model}/names.h").write_bytes(_names_header(model, symbols))
     sources = sorted([*compiled, "variables.c", "system_table.c", *(u for us in units.values() for u in us)])
     return sources, guids
