@@ -53,13 +53,14 @@ P = ctypes.POINTER(ctypes.c_double)
 def lib(tmp_path_factory):
     out = tmp_path_factory.mktemp("kernels")
     # the runtime as an FMU's sources/ hold it (layer folders, generated headers in numerics/), without
-    # the FMI glue: binding.c stands in for it
+    # the FMI glue (binding.c stands in for it) and the system FMU's container (a model)
     tree = out / "sources"
     for rel, data in native.runtime_files(ROOT).items():
         (tree / rel).parent.mkdir(parents=True, exist_ok=True)
         (tree / rel).write_bytes(data)
     sources = [tree / rel for rel in sorted(native.runtime_files(ROOT))
-               if rel.endswith(".c") and rel not in ("runtime/fmi2_glue.c", "runtime/fmu_state.c")]
+               if rel.endswith(".c") and rel not in ("runtime/fmi2_glue.c", "runtime/fmu_state.c")
+               and not rel.startswith("system/")]
     cc = native.compiler()
     extra = os.environ.get("COULOMBFMU_KERNEL_CFLAGS", "").split()
     so = out / "libkernels.so"
