@@ -417,6 +417,11 @@ def native_model_description(slave_cls, model_name: str, source_files: list[str]
     xml = model_description_xml(model_name, slave_cls.summary, slave_cls.variables, slave_cls.experiment,
                                 version=__version__, generation_tool=f"coulombfmu {__version__} (native C)",
                                 direct_feedthrough=slave_cls.direct_feedthrough, flavor="native")
+    return with_native_capabilities(xml, source_files)
+
+
+def with_native_capabilities(xml: bytes, source_files: list[str]) -> bytes:
+    """A modelDescription.xml with what the native glue adds: FMU state get/set/serialize and <SourceFiles>."""
     root = etree.fromstring(xml)
     cs = root.find("CoSimulation")
     cs.set("canGetAndSetFMUstate", "true")
@@ -425,6 +430,16 @@ def native_model_description(slave_cls, model_name: str, source_files: list[str]
     for name in source_files:
         etree.SubElement(files, "File", {"name": name})
     return etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="UTF-8")
+
+
+def write_native_archive(z: zipfile.ZipFile, xml: bytes, binaries: dict[str, Path], model_name: str,
+                         src_dir: Path) -> None:
+    """What every native FMU archive holds: modelDescription.xml, a binary per platform, sources/."""
+    z.writestr("modelDescription.xml", xml)
+    for plat, binary in sorted(binaries.items()):
+        z.write(binary, f"binaries/{plat}/{model_name}{binary.suffix}")
+    for f in sorted(p for p in src_dir.rglob("*") if p.is_file()):
+        z.write(f, f"sources/{f.relative_to(src_dir).as_posix()}")
 
 
 def model_guid(xml: bytes) -> str:
@@ -488,11 +503,7 @@ def build_native_fmu(root: Path, folder: Path, slave_cls, dest_dir: Path, force:
         binaries = compile_fmu_binaries(rt, plan, src_dir, sources, model_name, stage / "out")
         part = fmu_path.with_suffix(".fmu.part")
         with zipfile.ZipFile(part, "w", zipfile.ZIP_DEFLATED) as z:
-            z.writestr("modelDescription.xml", xml)
-            for plat, binary in sorted(binaries.items()):
-                z.write(binary, f"binaries/{plat}/{model_name}{binary.suffix}")
-            for f in sorted(p for p in src_dir.rglob("*") if p.is_file()):
-                z.write(f, f"sources/{f.relative_to(src_dir).as_posix()}")
+            write_native_archive(z, xml, binaries, model_name, src_dir)
             for kind in kinds:
                 z.writestr(f"resources/{kind}/index.txt", index_text(kind))
             for arcname, f in data_resources(kinds):

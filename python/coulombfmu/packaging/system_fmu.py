@@ -366,15 +366,11 @@ def export_system_fmu(ssp: Path, out: Path, algorithm: str = "gauss-seidel", ste
         xml = model_description_xml(name, _summary(name, algorithm, h, len(plans)), variables, experiment,
                                     __version__, f"coulombfmu {__version__} (system FMU, native C)",
                                     flavor=f"system {algorithm}")
-        xml = _with_capabilities(xml, sources)
+        xml = native.with_native_capabilities(xml, sources)
         out.parent.mkdir(parents=True, exist_ok=True)
         part = out.with_suffix(".fmu.part")
         with zipfile.ZipFile(part, "w", zipfile.ZIP_DEFLATED) as z:
-            z.writestr("modelDescription.xml", xml)
-            for plat, binary in sorted(binaries.items()):
-                z.write(binary, f"binaries/{plat}/{name}{binary.suffix}")
-            for f in sorted(p for p in src.rglob("*") if p.is_file()):
-                z.write(f, f"sources/{f.relative_to(src).as_posix()}")
+            native.write_native_archive(z, xml, binaries, name, src)
             for model in sorted({p.model for p in plans}):
                 _copy_resources(system, model, master, z)
             z.writestr("documentation/README.md", system_readme(system, plans, variables, algorithm, h,
@@ -387,17 +383,6 @@ def export_system_fmu(ssp: Path, out: Path, algorithm: str = "gauss-seidel", ste
         if master is not None:
             master.close()
         shutil.rmtree(work, ignore_errors=True)
-
-
-def _with_capabilities(xml: bytes, sources: list[str]) -> bytes:
-    root = etree.fromstring(xml)
-    cs = root.find("CoSimulation")
-    cs.set("canGetAndSetFMUstate", "true")
-    cs.set("canSerializeFMUstate", "true")
-    files = etree.SubElement(cs, "SourceFiles")
-    for name in sources:
-        etree.SubElement(files, "File", {"name": name})
-    return etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="UTF-8")
 
 
 def _copy_resources(system, model: str, master: Master, z: zipfile.ZipFile) -> None:
