@@ -7,7 +7,6 @@ bit for bit -- not to a tolerance: a difference in one bit means a different cal
 
 from __future__ import annotations
 
-import ctypes
 import shutil
 import subprocess
 import tempfile
@@ -25,7 +24,7 @@ from fmpy.validation import validate_fmu
 from coulombfmu.cosim.master import Master
 from coulombfmu.cosim.ssd import SspError, open_system
 from coulombfmu.packaging.system_fmu import build_system_fmus, export_system_fmu
-from conftest import DISCARD, ERROR, OK, ROOT
+from conftest import DISCARD, ERROR, ROOT
 from test_native_fmus import FMI2_CS, exported_functions
 
 SYSTEMS = ["ChargingTransient", "EGliderHover", "ElectrostaticDespin", "PeriodicInPlane", "ThreeCraftStatic",

@@ -72,7 +72,6 @@ class Stepped:
         return s
 
     def day(self, s, names) -> list[float]:
-        t = 0.0
         for k in range(int(DAY / H)):
             s.doStep(k * H, H)
         return s.getReal([self.vr[n] for n in names])
