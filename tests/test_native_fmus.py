@@ -42,6 +42,14 @@ FMI2_CS = {
     "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives",
     "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
     "fmi2GetBooleanStatus", "fmi2GetStringStatus"}
+#: the Model Exchange functions (FMI 2.0 §3.2): the glue defines them for every model (a Co-Simulation-only
+#: model refuses fmi2Instantiate for Model Exchange)
+FMI2_ME = {
+    "fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep",
+    "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates"}
+#: what every native binary exports: the 44 functions of FMI 2.0, nothing else
+FMI2_ALL = FMI2_CS | FMI2_ME
 
 #: Per FMU: parameters, inputs per step (a function of the step index), step size and number of steps; cases
 #: with state, so that a rolled-back step has something to restore.
@@ -104,7 +112,7 @@ def test_the_binary_needs_only_libc_and_libm_and_exports_only_fmi(fmu_paths, nam
                     if s["st_shndx"] != "SHN_UNDEF" and s["st_info"]["bind"] == "STB_GLOBAL"
                     and s["st_info"]["type"] == "STT_FUNC"}
     assert needed <= {"libc.so.6", "libm.so.6"}, needed
-    assert exported == FMI2_CS, exported ^ FMI2_CS
+    assert exported == FMI2_ALL, exported ^ FMI2_ALL
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -137,7 +145,7 @@ def test_fmpy_builds_a_working_binary_from_the_sources_alone(fmu_paths, name, tm
     shutil.rmtree(unzipped / "binaries")
     build_platform_binary(unzipped, build_dir=build_dir)
     rebuilt = pack(unzipped, tmp_path / f"{name}.fmu")
-    assert exported_functions(rebuilt) == FMI2_CS     # FMPy's CMake build passes no visibility flag
+    assert exported_functions(rebuilt) == FMI2_ALL     # FMPy's CMake build passes no visibility flag
     # the same C, compiled with -O2 and no fast-math: the same bits
     assert flown(fmu_paths[name], name, "rebuilt") == flown(rebuilt, name, "rebuilt")
 
@@ -191,10 +199,10 @@ def exported_functions(fmu: Path) -> set[str]:
 
 @pytest.mark.parametrize("name", ["OrbitalPropagator", "Attitude"])
 def test_the_by_hand_recipe_builds_a_working_binary_from_the_sources_alone(fmu_paths, name, tmp_path):
-    """The same results as the build's binary, and only the 34 fmi2 functions exported (before
+    """The same results as the build's binary, and only the 44 fmi2 functions exported (before
     fmus/native/base/visibility.h, Attitude built this way exported 141 more names)."""
     rebuilt = by_hand(fmu_paths[name], tmp_path)
-    assert exported_functions(rebuilt) == FMI2_CS
+    assert exported_functions(rebuilt) == FMI2_ALL
     assert flown(fmu_paths[name], name, "by-hand") == flown(rebuilt, name, "by-hand")
 
 

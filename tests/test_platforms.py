@@ -4,7 +4,7 @@
 win64, darwin64 (universal x86_64 + arm64, macOS 11), aarch64-darwin and aarch64-linux (glibc 2.17)
 (python/coulombfmu/packaging/platforms.py says which compiler makes which and why). Here, once per session:
 
-1. **Structure** of every binary, read with lief: exactly the 34 ``fmi2*`` functions exported (FMI 2.0.4
+1. **Structure** of every binary, read with lief: exactly the 44 ``fmi2*`` functions exported (FMI 2.0.4
    §2.1.1); only an allow-list imported (glibc's libc/libm at the baseline's symbol versions; KERNEL32 and
    a C runtime that ships with Windows 10; libSystem); the right architecture(s) and minimum OS; no path of
    the build machine inside; the dylib id ``@rpath/<Name>.dylib``.
@@ -42,7 +42,7 @@ import c_host
 from c_host import HOST_SOURCE, HostPlatform
 from coulombfmu.packaging import native, platforms
 from coulombfmu.packaging.fmus import discover, load_slave_class
-from test_native_fmus import FMI2_CS
+from test_native_fmus import FMI2_ALL
 from test_native_host import CASES, CC, CYCLE_CASES
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -168,8 +168,8 @@ def check_elf(data: bytes, arch) -> list[str]:
     if elf.header.machine_type != arch:
         problems.append(f"machine {elf.header.machine_type}, expected {arch}")
     exported = {f.name for f in elf.exported_functions}
-    if exported != FMI2_CS:
-        problems.append(f"exports {sorted(exported ^ FMI2_CS)} beyond or short of the 34 fmi2*")
+    if exported != FMI2_ALL:
+        problems.append(f"exports {sorted(exported ^ FMI2_ALL)} beyond or short of the 44 fmi2*")
     if not set(elf.libraries) <= ELF_LIBRARIES:
         problems.append(f"needs {sorted(set(elf.libraries) - ELF_LIBRARIES)}")
     for req in elf.symbols_version_requirement:
@@ -188,8 +188,8 @@ def check_pe(data: bytes) -> list[str]:
     if pe.header.machine != lief.PE.Header.MACHINE_TYPES.AMD64:
         problems.append(f"machine {pe.header.machine}")
     exported = {f.name for f in pe.exported_functions}
-    if exported != FMI2_CS:
-        problems.append(f"exports {sorted(exported ^ FMI2_CS)} beyond or short of the 34 fmi2*")
+    if exported != FMI2_ALL:
+        problems.append(f"exports {sorted(exported ^ FMI2_ALL)} beyond or short of the 44 fmi2*")
     dlls = {i.name.lower() for i in pe.imports}
     extra = {d for d in dlls - PE_LIBRARIES if not d.startswith("api-ms-win-crt-")}
     if extra:
@@ -212,8 +212,8 @@ def check_macho(data: bytes, name: str, cpus: set) -> list[str]:
     for b in slices:
         cpu = b.header.cpu_type
         exported = {s.name for s in b.exported_symbols} - MACHO_LINKER_SYMBOLS
-        if exported != {"_" + f for f in FMI2_CS}:
-            problems.append(f"{cpu}: exports {sorted(exported ^ {'_' + f for f in FMI2_CS})}")
+        if exported != {"_" + f for f in FMI2_ALL}:
+            problems.append(f"{cpu}: exports {sorted(exported ^ {'_' + f for f in FMI2_ALL})}")
         ids = [c.name for c in b.commands if c.command == lief.MachO.LoadCommand.TYPE.ID_DYLIB]
         if ids != [f"@rpath/{name}.dylib"]:
             problems.append(f"{cpu}: id {ids}")
@@ -618,7 +618,7 @@ def cross_system_fmu(cross_fmus, tmp_path_factory) -> Path:
 @needs_zig
 def test_the_system_fmu_carries_every_platform_and_exports_only_the_fmi2_functions(cross_system_fmu):
     """Nine component models' glues linked into one library on every platform, and still only the system's
-    34 fmi2 functions exported (the components' prefixed ones and their internals hidden)."""
+    44 fmi2 functions exported (the components' prefixed ones and their internals hidden)."""
     found = {n.split("/")[1]: n.split("/")[2] for n in binaries(cross_system_fmu)}
     assert found == {p: f"TwoCraftTether{platforms.SUFFIX[p]}" for p in platforms.ALL_PLATFORMS}
     problems = binary_problems("TwoCraftTether", cross_system_fmu)

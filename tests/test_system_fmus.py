@@ -26,7 +26,7 @@ from coulombfmu.cosim.master import Master
 from coulombfmu.cosim.ssd import SspError, open_system
 from coulombfmu.packaging.system_fmu import build_system_fmus, export_system_fmu
 from conftest import DISCARD, ERROR, OK, ROOT
-from test_native_fmus import FMI2_CS, exported_functions
+from test_native_fmus import FMI2_ALL, exported_functions
 
 SYSTEMS = ["ChargingTransient", "EGliderHover", "ElectrostaticDespin", "PeriodicInPlane", "ThreeCraftStatic",
            "TwoCraftTether"]
@@ -130,7 +130,7 @@ def test_the_interface_is_valid_unique_and_exports_only_the_fmi2_functions(syste
     assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
     with zipfile.ZipFile(fmu) as z:
         assert "documentation/README.md" in z.namelist()
-    assert exported_functions(fmu) == FMI2_CS, "the components' prefixed functions and internals stay hidden"
+    assert exported_functions(fmu) == FMI2_ALL, "the components' prefixed functions and internals stay hidden"
 
 
 def slave(fmu: Path, unpacked: Path, name: str = "system") -> FMU2Slave:
@@ -263,7 +263,7 @@ def test_the_sources_inside_build_the_same_fmu_by_hand(system_fmus, tmp_path):
     rebuilt = tmp_path / "rebuilt.fmu"
     shutil.make_archive(str(rebuilt.with_suffix("")), "zip", folder)
     rebuilt.with_suffix(".zip").rename(rebuilt)
-    assert exported_functions(rebuilt) == FMI2_CS
+    assert exported_functions(rebuilt) == FMI2_ALL
     assert not differing(fmu_run(rebuilt, 30, 0.001), fmu_run(fmu, 30, 0.001))
 
 

@@ -65,6 +65,8 @@ class ChargeController(Fmi2Slave):
                "Coulomb tether separation feedback.")
     experiment = (0.0, 86400.0, 10.0)
     direct_feedthrough = True
+    #: the native flavor is also a Model Exchange FMU: algebraic, no continuous states
+    model_exchange = True
 
     def initialize(self):
         p = self.values

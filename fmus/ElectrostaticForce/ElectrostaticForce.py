@@ -84,6 +84,8 @@ class ElectrostaticForce(Fmi2Slave):
                "charges, the Multi-Sphere Method or Appropriate Fidelity Measures.")
     experiment = (0.0, 3600.0, 10.0)
     direct_feedthrough = True
+    #: the native flavor is also a Model Exchange FMU: algebraic, no continuous states
+    model_exchange = True
     native_resources = ("bodies",)
 
     def initialize(self):

@@ -185,3 +185,6 @@ Status model_step(Instance *inst, double t, double h) {
     (void)h;
     return model_evaluate(inst);
 }
+
+/* Model Exchange: algebraic (no continuous states, outputs from the inputs alone) */
+const ContinuousModel model_continuous = {0, 0, NULL};

@@ -65,6 +65,8 @@ class FieldForce(Fmi2Slave):
     experiment = (0.0, 3600.0, 1.0)
     native_resources = ("bodies", "fields")
     direct_feedthrough = True
+    #: the native flavor is also a Model Exchange FMU: algebraic, no continuous states
+    model_exchange = True
 
     def initialize(self):
         p = self.values

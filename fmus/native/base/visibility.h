@@ -1,7 +1,7 @@
 /* visibility.h: included first, directly or through numerics/numerics.h, by every source file of the
  * native runtime and of every model.
  *
- * An FMU's binary exports the 34 fmi2* functions and nothing else, whoever compiles sources/ and with
+ * An FMU's binary exports the 44 fmi2* functions and nothing else, whoever compiles sources/ and with
  * whatever flags (`coulombfmu build` passes -fvisibility=hidden; the by-hand recipe of fmus/native/README.md
  * and fmpy.build.build_platform_binary do not). Otherwise a host that loads two FMUs with RTLD_GLOBAL
  * binds one FMU's model_info, json_parse, ... to the other's, and ChargeController's fmi2Instantiate then

@@ -21,6 +21,9 @@
  *   every message goes out in the category of its status (logStatusDiscard for an fmi2Discard);
  * - initialization mode: a get computes provisional outputs from the values set so far (libcosim
  *   iterates initial values that way); problems are reported at fmi2ExitInitializationMode;
+ * - Model Exchange (FMI 2.0 §3.2) for a model that gives its ContinuousModel (model.h): the ME functions and
+ *   the ME call sequence of §3.2.3, in the same masks as Co-Simulation's (an instance of one interface never
+ *   enters the other's own states, and the functions of the other interface are refused);
  * - FMU state: get/set/free and serialization (fmu_state.c);
  * - fmi2Fatal only when the instance itself is broken (memory exhausted).
  */
@@ -160,23 +163,39 @@ void *model_alloc(Instance *inst, size_t count, size_t size) {
 
 #define IN(p) (1u << (p))
 
-/* the table's columns, one mask per row (functions with the same row share it) */
+/* the table's columns, one mask per row (functions with the same row share it). One mask serves both
+ * interfaces: Co-Simulation's own states (stepComplete, stepFailed, ...) and Model Exchange's (eventMode,
+ * continuousTimeMode) are never entered by an instance of the other; the states they share (instantiated,
+ * initializationMode, terminated, error) allow the same calls in both tables, but where noted. */
+#define ME_MODES (IN(PHASE_EVENT_MODE) | IN(PHASE_CONTINUOUS_TIME))
 enum {
     /* fmi2FreeInstance, fmi2Reset and the FMU state functions: every state but stepInProgress and fatal */
     CALLS_ANY_SETTLED = IN(PHASE_INSTANTIATED) | IN(PHASE_INITIALIZATION) | IN(PHASE_STEP_COMPLETE) |
-                        IN(PHASE_STEP_FAILED) | IN(PHASE_STEP_CANCELED) | IN(PHASE_TERMINATED) | IN(PHASE_ERROR),
+                        IN(PHASE_STEP_FAILED) | IN(PHASE_STEP_CANCELED) | IN(PHASE_TERMINATED) | IN(PHASE_ERROR) |
+                        ME_MODES,
     CALLS_DEBUG_LOGGING = CALLS_ANY_SETTLED | IN(PHASE_STEP_IN_PROGRESS),
     CALLS_SETUP = IN(PHASE_INSTANTIATED),                   /* fmi2SetupExperiment, fmi2EnterInitializationMode */
     CALLS_EXIT_INIT = IN(PHASE_INITIALIZATION),
-    CALLS_TERMINATE = IN(PHASE_STEP_COMPLETE) | IN(PHASE_STEP_FAILED),
+    CALLS_TERMINATE = IN(PHASE_STEP_COMPLETE) | IN(PHASE_STEP_FAILED) | ME_MODES,
     /* fmi2GetReal/Integer/Boolean/String, fmi2GetDirectionalDerivative */
     CALLS_GET = CALLS_ANY_SETTLED & ~IN(PHASE_INSTANTIATED),
-    /* fmi2SetReal/Integer/Boolean/String, fmi2SetRealInputDerivatives */
-    CALLS_SET = IN(PHASE_INSTANTIATED) | IN(PHASE_INITIALIZATION) | IN(PHASE_STEP_COMPLETE),
+    /* fmi2SetInteger/Boolean/String, fmi2SetRealInputDerivatives */
+    CALLS_SET = IN(PHASE_INSTANTIATED) | IN(PHASE_INITIALIZATION) | IN(PHASE_STEP_COMPLETE) | IN(PHASE_EVENT_MODE),
+    /* fmi2SetReal: also in continuousTimeMode (continuous inputs only, settable() says) */
+    CALLS_SET_REAL = CALLS_SET | IN(PHASE_CONTINUOUS_TIME),
     CALLS_OUTPUT_DERIVATIVES = CALLS_GET & ~IN(PHASE_INITIALIZATION),
     CALLS_DO_STEP = IN(PHASE_STEP_COMPLETE),
     CALLS_CANCEL_STEP = IN(PHASE_STEP_IN_PROGRESS),
+    /* Co-Simulation only: an ME instance is refused in terminated too (cosimulation_only) */
     CALLS_STATUS = IN(PHASE_STEP_COMPLETE) | IN(PHASE_STEP_IN_PROGRESS) | IN(PHASE_STEP_FAILED) | IN(PHASE_TERMINATED),
+    /* Model Exchange only (FMI 2.0 §3.2.3); a Co-Simulation instance is refused in every state (model_exchange_only) */
+    CALLS_ENTER_EVENT_MODE = ME_MODES,
+    CALLS_NEW_DISCRETE_STATES = IN(PHASE_EVENT_MODE),
+    CALLS_ENTER_CONTINUOUS_TIME = IN(PHASE_EVENT_MODE),
+    CALLS_CONTINUOUS_TIME = IN(PHASE_CONTINUOUS_TIME),     /* fmi2CompletedIntegratorStep, fmi2SetTime, fmi2SetContinuousStates */
+    /* fmi2GetEventIndicators, fmi2GetContinuousStates, fmi2GetDerivatives */
+    CALLS_GET_STATES = IN(PHASE_INITIALIZATION) | ME_MODES | IN(PHASE_TERMINATED) | IN(PHASE_ERROR),
+    CALLS_NOMINALS = CALLS_GET_STATES | IN(PHASE_INSTANTIATED),
 };
 
 static const char *phase_name(Phase p) {
@@ -189,6 +208,8 @@ static const char *phase_name(Phase p) {
     case PHASE_STEP_CANCELED: return "stepCanceled";
     case PHASE_TERMINATED: return "terminated";
     case PHASE_FATAL: return "fatal";
+    case PHASE_EVENT_MODE: return "eventMode";
+    case PHASE_CONTINUOUS_TIME: return "continuousTimeMode";
     default: return "error (after a failed initialization)";
     }
 }
@@ -199,8 +220,17 @@ static int allowed(Instance *inst, const char *call, unsigned phases) {
     if (phases & IN(inst->phase)) return 1;
     const char *next = inst->phase == PHASE_STEP_FAILED ? ": fmi2SetFMUstate (to retry), fmi2Terminate or fmi2Reset "
                        "come next" : "";
-    log_labelled(inst, fmi2Error, "%s called in state %s: FMI 2.0 (section 4.2.4) does not allow it there%s; nothing "
-                 "was changed", call, phase_name(inst->phase), next);
+    log_labelled(inst, fmi2Error, "%s called in state %s: FMI 2.0 (section %s) does not allow it there%s; nothing "
+                 "was changed", call, phase_name(inst->phase), inst->model_exchange ? "3.2.3" : "4.2.4", next);
+    return 0;
+}
+
+/* a function of the other interface: refused whatever the state, the instance unchanged */
+static int interface_is(Instance *inst, const char *call, int model_exchange) {
+    if (inst->model_exchange == model_exchange) return 1;
+    log_labelled(inst, fmi2Error, "%s is a %s function, and this instance was instantiated for %s; nothing was changed",
+                 call, model_exchange ? "Model Exchange" : "Co-Simulation",
+                 inst->model_exchange ? "Model Exchange" : "Co-Simulation");
     return 0;
 }
 
@@ -502,7 +532,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     fmi2ComponentEnvironment env = functions ? functions->componentEnvironment : NULL;
     const char *name = instanceName ? instanceName : "";
     char text[1024];
-    if (fmuType != fmi2CoSimulation) {
+    if (fmuType != fmi2CoSimulation && !(fmuType == fmi2ModelExchange && model_info.continuous)) {
         text_set(text, sizeof text, "%s '%s': fmi2Instantiate: this FMU implements FMI 2.0 Co-Simulation only, "
                  "not Model Exchange", model_info.model_name, name);
         send_text(logger, env, name, fmi2Error, text);
@@ -523,6 +553,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     }
     inst->logger = logger;
     inst->environment = env;
+    inst->model_exchange = fmuType == fmi2ModelExchange;
     inst->log_categories = loggingOn != fmi2False ? LOG_ALL : LOG_STATUS;
     inst->name = text_copy(name);
     inst->real = calloc((size_t)N_VARS, sizeof(double));
@@ -631,7 +662,8 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
         log_labelled(inst, fmi2Warning, "non-finite input start value %s (valid range: finite): the initial outputs "
                      "use the declared start, and every step is discarded until the input is finite", bad);
     inst->initialized = 1;
-    inst->phase = PHASE_STEP_COMPLETE;
+    /* Model Exchange enters eventMode (FMI 2.0 §3.2.3), Co-Simulation stepComplete */
+    inst->phase = inst->model_exchange ? PHASE_EVENT_MODE : PHASE_STEP_COMPLETE;
     inst->time = inst->start_time;
     if (model_info.direct_feedthrough) {
         if (!refresh_outputs(inst, "fmi2ExitInitializationMode")) return fmi2Error;
@@ -680,7 +712,8 @@ static int outputs_ready(Instance *inst, const fmi2ValueReference vr[], size_t n
     /* in stepFailed the outputs are those of the last successful step (fmi2LastSuccessfulTime), whatever
      * inputs the failed step was given */
     else if (model_info.direct_feedthrough && inst->inputs_changed &&
-             (inst->phase == PHASE_STEP_COMPLETE || inst->phase == PHASE_TERMINATED))
+             (inst->phase == PHASE_STEP_COMPLETE || inst->phase == PHASE_TERMINATED ||
+              inst->phase == PHASE_EVENT_MODE || inst->phase == PHASE_CONTINUOUS_TIME))
         return refresh_outputs(inst, call);
     return 1;
 }
@@ -730,8 +763,11 @@ static int settable(Instance *inst, fmi2ValueReference vr, const char *call) {
     if (v->causality == CAUSALITY_OUTPUT || v->causality == CAUSALITY_CALCULATED_PARAMETER ||
         v->causality == CAUSALITY_LOCAL)
         why = "is computed by the FMU and cannot be set";
-    else if (v->fixed && inst->phase == PHASE_STEP_COMPLETE)
+    else if (v->fixed && (inst->phase == PHASE_STEP_COMPLETE || inst->phase == PHASE_EVENT_MODE ||
+                          inst->phase == PHASE_CONTINUOUS_TIME))
         why = "is a fixed parameter: it is set before fmi2ExitInitializationMode, not after";
+    else if (inst->phase == PHASE_CONTINUOUS_TIME && v->causality != CAUSALITY_INPUT)
+        why = "is not an input: in continuousTimeMode only continuous inputs are set (FMI 2.0 §3.2.3)";
     if (!why) return 1;
     log_labelled(inst, fmi2Error, "%s: %s %s; no value was changed", call, v->name, why);
     return 0;
@@ -753,7 +789,7 @@ static void after_set(Instance *inst, const fmi2ValueReference vr[], size_t nvr)
 #define SET_PHASES CALLS_SET
 
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
-    INSTANCE(c, "fmi2SetReal", SET_PHASES, fmi2Error)
+    INSTANCE(c, "fmi2SetReal", CALLS_SET_REAL, fmi2Error)
     if (!check_references(inst, vr, nvr, value, TYPE_REAL, "setReal") || !check_settable(inst, vr, nvr, "setReal"))
         return fmi2Error;
     for (size_t i = 0; i < nvr; i++) inst->real[vr[i]] = value[i];
@@ -819,6 +855,7 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                        const fmi2Integer order[], const fmi2Real value[]) {
     INSTANCE(c, "fmi2SetRealInputDerivatives", CALLS_SET, fmi2Error)
+    if (!interface_is(inst, "fmi2SetRealInputDerivatives", 0)) return fmi2Error;
     (void)vr; (void)nvr; (void)order; (void)value;
     log_labelled(inst, fmi2Error, "fmi2SetRealInputDerivatives is not provided (canInterpolateInputs is false)");
     return fmi2Error;
@@ -827,6 +864,7 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
 fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                         const fmi2Integer order[], fmi2Real value[]) {
     INSTANCE(c, "fmi2GetRealOutputDerivatives", CALLS_OUTPUT_DERIVATIVES, fmi2Error)
+    if (!interface_is(inst, "fmi2GetRealOutputDerivatives", 0)) return fmi2Error;
     (void)vr; (void)nvr; (void)order; (void)value;
     log_labelled(inst, fmi2Error, "fmi2GetRealOutputDerivatives is not provided (maxOutputDerivativeOrder is 0)");
     return fmi2Error;
@@ -834,6 +872,7 @@ fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReferenc
 
 fmi2Status fmi2CancelStep(fmi2Component c) {
     INSTANCE(c, "fmi2CancelStep", CALLS_CANCEL_STEP, fmi2Error)
+    if (!interface_is(inst, "fmi2CancelStep", 0)) return fmi2Error;
     log_labelled(inst, fmi2Error, "fmi2CancelStep: fmi2DoStep never runs asynchronously here");
     return fmi2Error;
 }
@@ -843,6 +882,7 @@ fmi2Status fmi2CancelStep(fmi2Component c) {
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
     (void)noSetFMUStatePriorToCurrentPoint;
     INSTANCE(c, "fmi2DoStep", CALLS_DO_STEP, fmi2Error)
+    if (!interface_is(inst, "fmi2DoStep", 0)) return fmi2Error;
     if (!(isfinite(t) && fabs(t - inst->time) <= 1e-9 * fmax(1.0, fabs(inst->time)))) {
         char g1[FMT_G_SIZE], g2[FMT_G_SIZE];
         log_labelled(inst, fmi2Error, "communication point %s s is not where the last step ended (%s s): a step "
@@ -885,6 +925,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSet
 
 fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
     INSTANCE(c, "fmi2GetStatus", CALLS_STATUS, fmi2Error)
+    if (!interface_is(inst, "fmi2GetStatus", 0)) return fmi2Error;
     if (s != fmi2DoStepStatus || !value) {
         log_labelled(inst, fmi2Discard, "fmi2GetStatus: only fmi2DoStepStatus is defined for fmi2Status");
         return fmi2Discard;
@@ -895,6 +936,7 @@ fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *va
 
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
     INSTANCE(c, "fmi2GetRealStatus", CALLS_STATUS, fmi2Error)
+    if (!interface_is(inst, "fmi2GetRealStatus", 0)) return fmi2Error;
     if (s != fmi2LastSuccessfulTime || !value) {
         log_labelled(inst, fmi2Discard, "fmi2GetRealStatus: only fmi2LastSuccessfulTime is defined for fmi2Real");
         return fmi2Discard;
@@ -905,6 +947,7 @@ fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *
 
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {
     INSTANCE(c, "fmi2GetIntegerStatus", CALLS_STATUS, fmi2Error)
+    if (!interface_is(inst, "fmi2GetIntegerStatus", 0)) return fmi2Error;
     (void)s; (void)value;
     log_labelled(inst, fmi2Discard, "fmi2GetIntegerStatus: no status of type fmi2Integer is defined");
     return fmi2Discard;
@@ -912,6 +955,7 @@ fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Int
 
 fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
     INSTANCE(c, "fmi2GetBooleanStatus", CALLS_STATUS, fmi2Error)
+    if (!interface_is(inst, "fmi2GetBooleanStatus", 0)) return fmi2Error;
     if (s != fmi2Terminated || !value) {
         log_labelled(inst, fmi2Discard, "fmi2GetBooleanStatus: only fmi2Terminated is defined for fmi2Boolean");
         return fmi2Discard;
@@ -922,11 +966,119 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boo
 
 fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
     INSTANCE(c, "fmi2GetStringStatus", CALLS_STATUS, fmi2Error)
+    if (!interface_is(inst, "fmi2GetStringStatus", 0)) return fmi2Error;
     if (s != fmi2PendingStatus || !value) {
         log_labelled(inst, fmi2Discard, "fmi2GetStringStatus: only fmi2PendingStatus is defined for fmi2String");
         return fmi2Discard;
     }
     *value = "";
+    return fmi2OK;
+}
+
+/* -- FMI 2.0: Model Exchange (§3.2) ------------------------------------------------------------------ */
+
+#define ME_INSTANCE(c, call, phases)                                                                    \
+    INSTANCE(c, call, phases, fmi2Error)                                                                \
+    if (!interface_is(inst, call, 1)) return fmi2Error;
+
+#define N_STATES (model_info.continuous ? model_info.continuous->n_states : 0)
+#define N_INDICATORS (model_info.continuous ? model_info.continuous->n_event_indicators : 0)
+
+/* an array argument of `n` values where the FMU has `expected` */
+static int sized(Instance *inst, const char *call, const void *array, size_t n, int expected, const char *what) {
+    if (n != (size_t)expected) {
+        log_labelled(inst, fmi2Error, "%s: %zu %s asked for; this FMU has %d (modelDescription.xml)", call, n, what,
+                     expected);
+        return 0;
+    }
+    if (n > 0 && !array) {
+        log_labelled(inst, fmi2Error, "%s: the array is NULL (%zu values)", call, n);
+        return 0;
+    }
+    return 1;
+}
+
+fmi2Status fmi2EnterEventMode(fmi2Component c) {
+    ME_INSTANCE(c, "fmi2EnterEventMode", CALLS_ENTER_EVENT_MODE)
+    inst->phase = PHASE_EVENT_MODE;
+    return fmi2OK;
+}
+
+fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
+    ME_INSTANCE(c, "fmi2NewDiscreteStates", CALLS_NEW_DISCRETE_STATES)
+    if (!info) { log_labelled(inst, fmi2Error, "fmi2NewDiscreteStates: fmi2EventInfo is NULL"); return fmi2Error; }
+    /* no discrete states, no time events: the event iteration ends at once */
+    info->newDiscreteStatesNeeded = fmi2False;
+    info->terminateSimulation = fmi2False;
+    info->nominalsOfContinuousStatesChanged = fmi2False;
+    info->valuesOfContinuousStatesChanged = fmi2False;
+    info->nextEventTimeDefined = fmi2False;
+    info->nextEventTime = 0.0;
+    return fmi2OK;
+}
+
+fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) {
+    ME_INSTANCE(c, "fmi2EnterContinuousTimeMode", CALLS_ENTER_CONTINUOUS_TIME)
+    inst->phase = PHASE_CONTINUOUS_TIME;
+    return fmi2OK;
+}
+
+fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
+                                       fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation) {
+    (void)noSetFMUStatePriorToCurrentPoint;
+    ME_INSTANCE(c, "fmi2CompletedIntegratorStep", CALLS_CONTINUOUS_TIME)
+    if (!enterEventMode || !terminateSimulation) {
+        log_labelled(inst, fmi2Error, "fmi2CompletedIntegratorStep: NULL argument");
+        return fmi2Error;
+    }
+    *enterEventMode = fmi2False;
+    *terminateSimulation = fmi2False;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time) {
+    ME_INSTANCE(c, "fmi2SetTime", CALLS_CONTINUOUS_TIME)
+    if (!isfinite(time)) {
+        char v[64];
+        py_repr_double(time, v, sizeof v);
+        log_labelled(inst, fmi2Error, "fmi2SetTime: time = %s s is invalid: valid range is finite", v);
+        return fmi2Error;
+    }
+    inst->time = time;
+    if (model_info.continuous->set_time) {
+        model_info.continuous->set_time(inst, time - inst->start_time);
+        inst->inputs_changed = 1;           /* outputs of the new time: recomputed at the next get */
+    }
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx) {
+    ME_INSTANCE(c, "fmi2SetContinuousStates", CALLS_CONTINUOUS_TIME)
+    if (!sized(inst, "fmi2SetContinuousStates", x, nx, N_STATES, "states")) return fmi2Error;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx) {
+    ME_INSTANCE(c, "fmi2GetDerivatives", CALLS_GET_STATES)
+    if (!sized(inst, "fmi2GetDerivatives", derivatives, nx, N_STATES, "derivatives")) return fmi2Error;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real eventIndicators[], size_t ni) {
+    ME_INSTANCE(c, "fmi2GetEventIndicators", CALLS_GET_STATES)
+    if (!sized(inst, "fmi2GetEventIndicators", eventIndicators, ni, N_INDICATORS, "event indicators")) return fmi2Error;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
+    ME_INSTANCE(c, "fmi2GetContinuousStates", CALLS_GET_STATES)
+    if (!sized(inst, "fmi2GetContinuousStates", x, nx, N_STATES, "states")) return fmi2Error;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal[], size_t nx) {
+    ME_INSTANCE(c, "fmi2GetNominalsOfContinuousStates", CALLS_NOMINALS)
+    if (!sized(inst, "fmi2GetNominalsOfContinuousStates", x_nominal, nx, N_STATES, "states")) return fmi2Error;
     return fmi2OK;
 }
 

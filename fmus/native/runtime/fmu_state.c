@@ -268,11 +268,20 @@ FmuState *fmu_state_deserialize(Instance *inst, const unsigned char *bytes, size
     FmuState *s = allocate((int)n);
     if (!s) { model_fail(inst, "out of memory"); return NULL; }
     int ok = take(&r, flags, sizeof flags) && take(&r, &s->start_time, sizeof(double)) && take(&r, &s->time, sizeof(double));
-    /* a state can be captured in every phase but stepInProgress, stepCanceled (never entered) and fatal */
-    if (ok && !((flags[0] >= PHASE_INSTANTIATED && flags[0] <= PHASE_ERROR) || flags[0] == PHASE_STEP_FAILED)) ok = 0;
+    /* a state can be captured in every phase but stepInProgress, stepCanceled (never entered) and fatal; an
+     * instance takes the states of its own interface only (Model Exchange's eventMode, continuousTimeMode;
+     * Co-Simulation's stepComplete, stepFailed) */
+    int me_phase = flags[0] == PHASE_EVENT_MODE || flags[0] == PHASE_CONTINUOUS_TIME;
+    int cs_phase = flags[0] == PHASE_STEP_COMPLETE || flags[0] == PHASE_STEP_FAILED;
+    if (ok && !((flags[0] >= PHASE_INSTANTIATED && flags[0] <= PHASE_ERROR) || cs_phase || me_phase)) ok = 0;
+    if (ok && ((me_phase && !inst->model_exchange) || (cs_phase && inst->model_exchange))) {
+        fmu_state_free(s);
+        model_fail(inst, "the serialized state is one of a %s instance; this instance was instantiated for %s",
+                   me_phase ? "Model Exchange" : "Co-Simulation", inst->model_exchange ? "Model Exchange" : "Co-Simulation");
+        return NULL;
+    }
     /* after initialization means a model set up from the parameters; the glue steps it without asking */
-    if (ok && (flags[0] == PHASE_STEP_COMPLETE || flags[0] == PHASE_STEP_FAILED || flags[0] == PHASE_TERMINATED) &&
-        !flags[1]) ok = 0;
+    if (ok && (cs_phase || me_phase || flags[0] == PHASE_TERMINATED) && !flags[1]) ok = 0;
     s->phase = (Phase)flags[0];
     s->initialized = flags[1] != 0;
     s->inputs_changed = flags[2] != 0;

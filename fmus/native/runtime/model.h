@@ -44,6 +44,7 @@ typedef struct {
 
 struct Instance;
 struct OwnedInstances;
+struct ContinuousModel;
 
 typedef struct {
     const char *model_name;    /* also the modelIdentifier */
@@ -53,6 +54,8 @@ typedef struct {
     int direct_feedthrough;    /* outputs are functions of the inputs: recomputed when inputs changed */
     /* NULL for a component; a system FMU's container model owns its components' instances (below) */
     const struct OwnedInstances *owned;
+    /* the model's Model Exchange interface (below); NULL: the FMU is Co-Simulation only */
+    const struct ContinuousModel *continuous;
 } ModelInfo;
 
 extern const ModelInfo model_info;            /* generated: variables.c */
@@ -66,7 +69,9 @@ typedef enum {
     PHASE_INSTANTIATED, PHASE_INITIALIZATION, PHASE_STEP_COMPLETE, PHASE_TERMINATED, PHASE_ERROR,
     PHASE_STEP_FAILED,         /* fmi2DoStep returned fmi2Discard: fmi2SetFMUstate, fmi2Terminate or fmi2Reset next */
     PHASE_STEP_IN_PROGRESS, PHASE_STEP_CANCELED,
-    PHASE_FATAL                /* fmi2Fatal was returned: only fmi2FreeInstance */
+    PHASE_FATAL,               /* fmi2Fatal was returned: only fmi2FreeInstance */
+    /* Model Exchange (FMI 2.0 §3.2.3); instantiated, initializationMode, terminated and error are shared */
+    PHASE_EVENT_MODE, PHASE_CONTINUOUS_TIME
 } Phase;
 
 #define MESSAGE_SIZE 4096
@@ -79,6 +84,7 @@ typedef struct Instance {
     fmi2ComponentEnvironment environment;
     unsigned log_categories;   /* one bit per LogCategory (fmi2_glue.c LOG_CATEGORY) that goes out */
     Phase phase;
+    int model_exchange;        /* instantiated as fmi2ModelExchange (else Co-Simulation) */
     double start_time;
     double time;               /* where the last step ended; physics time is time - start_time */
     double *real;
@@ -147,6 +153,18 @@ typedef struct OwnedInstances {
     void (*serialize)(Instance *inst, const void *captured, unsigned char *out);
     void *(*deserialize)(Instance *inst, const unsigned char *bytes, size_t size);   /* NULL: refused */
 } OwnedInstances;
+
+/* A model's Model Exchange interface (FMI 2.0 §3): its continuous states, their derivatives and its event
+ * indicators, for a host's integrator; the Co-Simulation interface of the same model integrates the same
+ * right-hand side itself. The glue does the ME state machine, checks sizes and finiteness, and recomputes
+ * the outputs (model_evaluate) when time, states or inputs changed. A model without states (algebraic)
+ * gives 0 and NULL hooks. */
+typedef struct ContinuousModel {
+    int n_states;              /* numberOfContinuousStates, fixed for the FMU */
+    int n_event_indicators;    /* numberOfEventIndicators */
+    /* the model's time for its equations (physics time t - start time); NULL: they do not depend on time */
+    void (*set_time)(Instance *inst, double t);
+} ContinuousModel;
 
 /* -- helpers for models (fmi2_glue.c) ---------------------------------------------------------------- */
 

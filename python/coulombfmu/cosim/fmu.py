@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+from fmpy.fmi2 import FMU2Model, FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import defaultCallbacks, fmi2Fatal
 
@@ -136,10 +136,16 @@ class LoadedFmu:
     path: Path
     instance_name: str = "instance"
     log: list[tuple[int, str]] = field(default_factory=list)
+    #: "CoSimulation" (fmpy.fmi2.FMU2Slave) or "ModelExchange" (fmpy.fmi2.FMU2Model, for an FMU that has it)
+    interface: str = "CoSimulation"
 
     def __post_init__(self):
         self.md = read_model_description(str(self.path))
-        check_supported(self.md, self.path)
+        if self.interface == "ModelExchange":
+            if self.md.modelExchange is None:
+                raise UnsupportedFmu(f"{self.path}: no <ModelExchange> in its modelDescription.xml")
+        else:
+            check_supported(self.md, self.path)
         self._dir = tempfile.mkdtemp(prefix="coulombfmu_fmu_", dir=unpack_root())
         try:
             extract(str(self.path), self._dir)
@@ -148,9 +154,11 @@ class LoadedFmu:
             raise
         self.vars = {v.name: v for v in self.md.modelVariables}
         self.vr = {n: v.valueReference for n, v in self.vars.items()}
-        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self._dir,
-                               modelIdentifier=self.md.coSimulation.modelIdentifier,
-                               instanceName=self.instance_name)
+        me = self.interface == "ModelExchange"
+        self.slave = (FMU2Model if me else FMU2Slave)(
+            guid=self.md.guid, unzipDirectory=self._dir,
+            modelIdentifier=(self.md.modelExchange if me else self.md.coSimulation).modelIdentifier,
+            instanceName=self.instance_name)
         # FMI 2.0's logger takes a printf format and arguments, which a ctypes callback cannot receive.
         # coulombfmu's native FMUs pass their text as the format with '%' doubled and no arguments, and
         # pythonfmu 0.7.0 passes its plain text: neither needs formatting, and each instance gets a logger of

@@ -106,8 +106,9 @@ _CAUSALITIES = {"parameter": "CAUSALITY_PARAMETER", "calculatedParameter": "CAUS
 
 
 def variables_sources(model_name: str, guid: str, variables: list[Variable], direct_feedthrough: bool,
-                      origin: str) -> tuple[str, str]:
-    """(variables.h, variables.c) of a variable table."""
+                      origin: str, model_exchange: bool = False) -> tuple[str, str]:
+    """(variables.h, variables.c) of a variable table; ``model_exchange``: the model defines its Model Exchange
+    interface, ``model_continuous`` (runtime/model.h, ContinuousModel)."""
     ids = [c_identifier(v.name) for v in variables]
     if len(set(ids)) != len(ids):
         dup = sorted({i for i in ids if ids.count(i) > 1})
@@ -142,8 +143,13 @@ def variables_sources(model_name: str, guid: str, variables: list[Variable], dir
                  f"{int(v.fmi_variability == 'fixed')}, {start_num}, {start_str}, {has_min}, {has_max}, "
                  f"{int(v.exclusive)}, {lo}, {hi}, {n_choices}, {choices}, {c_string(unit)}, "
                  f"{c_string(v.range_text())}}},")
-    c += ["};", "", "const ModelInfo model_info = {MODEL_NAME, MODEL_GUID, N_VARIABLES, variables, "
-          "MODEL_DIRECT_FEEDTHROUGH, 0};", ""]      # 0: owns no other instances (model.h, OwnedInstances)
+    # owned 0: no other instances (model.h, OwnedInstances); continuous: the ME interface, or 0 (CS only)
+    if model_exchange:
+        c += ["};", "", "extern const ContinuousModel model_continuous;"]
+    else:
+        c += ["};"]
+    c += ["", "const ModelInfo model_info = {MODEL_NAME, MODEL_GUID, N_VARIABLES, variables, "
+          f"MODEL_DIRECT_FEEDTHROUGH, 0, {'&model_continuous' if model_exchange else '0'}}};", ""]
     return "\n".join(h), "\n".join(c)
 
 
@@ -270,7 +276,7 @@ def model_entries(folder: Path, model_name: str, guid: str, slave_cls) -> dict[s
     """model.c (and any other file of the model's folder) and its generated variables.h / variables.c."""
     entries = {f.name: f.read_bytes() for f in sorted([*folder.glob("*.c"), *folder.glob("*.h")])}
     h, c = variables_sources(model_name, guid, slave_cls.variables, slave_cls.direct_feedthrough,
-                             f"fmus/{folder.name}/{folder.name}.py")
+                             f"fmus/{folder.name}/{folder.name}.py", model_exchange(slave_cls))
     entries["variables.h"], entries["variables.c"] = h.encode(), c.encode()
     return entries
 
@@ -412,23 +418,45 @@ def compile_fmu_binaries(rt: RuntimeObjects, plan: BuildPlan, src_dir: Path, sou
 
 # -- the archive -----------------------------------------------------------------------------------------
 
+def model_exchange(slave_cls) -> bool:
+    """Does the model give the Model Exchange interface (``model_exchange = True`` in its slave class,
+    ``model_continuous`` in its model.c)? The pythonfmu flavor is Co-Simulation only."""
+    return bool(getattr(slave_cls, "model_exchange", False))
+
+
 def native_model_description(slave_cls, model_name: str, source_files: list[str]) -> bytes:
-    """The pythonfmu flavor's modelDescription.xml with the native capabilities and <SourceFiles>."""
+    """The pythonfmu flavor's modelDescription.xml with the native capabilities and <SourceFiles>, and
+    <ModelExchange> where the model has it."""
     xml = model_description_xml(model_name, slave_cls.summary, slave_cls.variables, slave_cls.experiment,
                                 version=__version__, generation_tool=f"coulombfmu {__version__} (native C)",
                                 direct_feedthrough=slave_cls.direct_feedthrough, flavor="native")
-    return with_native_capabilities(xml, source_files)
+    return with_native_capabilities(xml, source_files, model_exchange(slave_cls))
 
 
-def with_native_capabilities(xml: bytes, source_files: list[str]) -> bytes:
-    """A modelDescription.xml with what the native glue adds: FMU state get/set/serialize and <SourceFiles>."""
+#: <ModelExchange>'s attributes (the glue's: FMU state, no directional derivatives, no step-completion work)
+MODEL_EXCHANGE_CAPABILITIES = {"needsExecutionTool": "false", "completedIntegratorStepNotNeeded": "true",
+                               "canBeInstantiatedOnlyOncePerProcess": "false",
+                               "canNotUseMemoryManagementFunctions": "true", "canGetAndSetFMUstate": "true",
+                               "canSerializeFMUstate": "true", "providesDirectionalDerivative": "false"}
+
+
+def with_native_capabilities(xml: bytes, source_files: list[str], me: bool = False) -> bytes:
+    """A modelDescription.xml with what the native glue adds: FMU state get/set/serialize and <SourceFiles>;
+    ``me``: a <ModelExchange> element (same modelIdentifier and sources) before <CoSimulation>."""
     root = etree.fromstring(xml)
     cs = root.find("CoSimulation")
     cs.set("canGetAndSetFMUstate", "true")
     cs.set("canSerializeFMUstate", "true")
-    files = etree.SubElement(cs, "SourceFiles")
-    for name in source_files:
-        etree.SubElement(files, "File", {"name": name})
+    elements = [cs]
+    if me:
+        me_el = etree.Element("ModelExchange", {"modelIdentifier": cs.get("modelIdentifier"),
+                                                **MODEL_EXCHANGE_CAPABILITIES})
+        cs.addprevious(me_el)
+        elements.append(me_el)
+    for el in elements:
+        files = etree.SubElement(el, "SourceFiles")
+        for name in source_files:
+            etree.SubElement(files, "File", {"name": name})
     return etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="UTF-8")
 
 

@@ -226,7 +226,7 @@ def stage_system_sources(root: Path, plans: list[ComponentPlan], variables: list
     files = native.runtime_files(root)
     h, c = native.variables_sources(system_name, guid, variables, False, f"the SSP system {system_name}")
     c = c.replace("const ModelInfo model_info = {", '#include "system/container.h"\n\nconst ModelInfo model_info = {')
-    c = c.replace("MODEL_DIRECT_FEEDTHROUGH, 0};", "MODEL_DIRECT_FEEDTHROUGH, &container_owned};")
+    c = c.replace("MODEL_DIRECT_FEEDTHROUGH, 0, 0};", "MODEL_DIRECT_FEEDTHROUGH, &container_owned, 0};")
     if "&container_owned" not in c:
         raise ValueError("variables_sources no longer ends model_info as system_fmu expects")
     top = {"variables.h": h.encode(), "variables.c": c.encode(), "system_table.c": table.encode()}

@@ -1,0 +1,264 @@
+"""The native FMUs' Model Exchange interface (FMI 2.0 §3): the glue's ME functions and state machine, and the
+models that offer it so far -- the algebraic ones (ElectrostaticForce, FieldForce, ChargeController: no
+continuous states, outputs from the inputs and, for ChargeController's law 2, the time).
+
+Sources: FMI 2.0.4 §3.2.3, the table "allowed function calls" of Model Exchange, written here once as data
+from the standard (not from the glue's masks); for the numbers, the same FMU's Co-Simulation interface
+(the same evaluation code: its outputs must be the ME outputs bit for bit at the same time and inputs).
+"""
+from __future__ import annotations
+
+import ctypes
+import math
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.fmi2 import fmi2EventInfo, fmi2FMUstate, fmi2Real, fmi2True, fmi2False, fmi2ValueReference
+from fmpy.fmi1 import FMICallException
+
+from conftest import ERROR
+from coulombfmu.cosim.fmu import LoadedFmu
+from test_fmi2_state_machine import NOT_PROVIDED, call as call_common
+from test_native_fmus import CASES, FMI2_CS, FMI2_ME
+
+#: the native FMUs with a Model Exchange interface
+ME_NAMES = ["ChargeController", "ElectrostaticForce", "FieldForce"]
+
+INSTANTIATED, INIT, EVENT, CONTINUOUS, TERMINATED, ERROR_STATE = (
+    "instantiated", "initializationMode", "eventMode", "continuousTimeMode", "terminated", "error")
+STATES = [INSTANTIATED, INIT, EVENT, CONTINUOUS, TERMINATED, ERROR_STATE]
+ALL = set(STATES)
+#: FMI 2.0.4 §3.2.3, the Model Exchange table (the fatal column left out: the FMUs never enter it but when
+#: memory is exhausted). The numbered cells are conditions on the variable; the calls below meet them
+#: (a Real input in continuousTimeMode is condition 5; SetTime in eventMode, 8, is for pure discrete-time
+#: FMUs only, which these are not).
+TABLE = {
+    "fmi2SetDebugLogging": ALL,
+    "fmi2SetupExperiment": {INSTANTIATED},
+    "fmi2EnterInitializationMode": {INSTANTIATED},
+    "fmi2ExitInitializationMode": {INIT},
+    "fmi2Terminate": {EVENT, CONTINUOUS},
+    "fmi2Reset": ALL,
+    **{f"fmi2Get{t}": {INIT, EVENT, CONTINUOUS, TERMINATED, ERROR_STATE} for t in ("Real", "Integer", "Boolean", "String")},
+    "fmi2SetReal": {INSTANTIATED, INIT, EVENT, CONTINUOUS},
+    **{f"fmi2Set{t}": {INSTANTIATED, INIT, EVENT} for t in ("Integer", "Boolean", "String")},
+    **{f: ALL for f in ("fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize",
+                        "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate")},
+    "fmi2GetDirectionalDerivative": {INIT, EVENT, CONTINUOUS, TERMINATED, ERROR_STATE},
+    "fmi2EnterEventMode": {EVENT, CONTINUOUS},
+    "fmi2NewDiscreteStates": {EVENT},
+    "fmi2EnterContinuousTimeMode": {EVENT},
+    "fmi2CompletedIntegratorStep": {CONTINUOUS},
+    "fmi2SetTime": {CONTINUOUS},
+    "fmi2SetContinuousStates": {CONTINUOUS},
+    **{f: {INIT, EVENT, CONTINUOUS, TERMINATED, ERROR_STATE}
+       for f in ("fmi2GetEventIndicators", "fmi2GetContinuousStates", "fmi2GetDerivatives")},
+    "fmi2GetNominalsOfContinuousStates": ALL,
+}
+#: Co-Simulation's own functions: refused by a Model Exchange instance in every state
+CO_SIMULATION_ONLY = {"fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep",
+                      "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus",
+                      "fmi2GetStringStatus"}
+OUTSIDE = {"fmi2Instantiate", "fmi2FreeInstance", "fmi2GetTypesPlatform", "fmi2GetVersion"}
+
+
+def test_the_table_covers_the_whole_api():
+    assert set(TABLE) | CO_SIMULATION_ONLY | OUTSIDE == FMI2_CS | FMI2_ME
+
+
+@pytest.fixture
+def load_me(fmu_paths):
+    opened = []
+
+    def _load(name: str, instance: str = "me") -> LoadedFmu:
+        fmu = LoadedFmu(fmu_paths[name], instance, interface="ModelExchange")
+        opened.append(fmu)
+        return fmu
+    yield _load
+    for fmu in opened:
+        fmu.close()
+
+
+def into(fmu, state: str) -> None:
+    """A reset ME instance driven into `state` with the high-level (raising) calls."""
+    fmu.slave.reset()
+    params = CASES[fmu.model][0]
+    if state == INSTANTIATED:
+        return
+    fmu.slave.setupExperiment(startTime=0.0)
+    fmu.slave.enterInitializationMode()
+    fmu.set(params)
+    if state == INIT:
+        return
+    if state == ERROR_STATE:
+        fmu.set(fmu.bad_parameter)
+        with pytest.raises(FMICallException):
+            fmu.slave.exitInitializationMode()
+        return
+    fmu.slave.exitInitializationMode()          # Model Exchange: now in eventMode
+    fmu.slave.newDiscreteStates()
+    if state == EVENT:
+        return
+    fmu.slave.enterContinuousTimeMode()
+    fmu.slave.setTime(1.0)
+    if state == TERMINATED:
+        fmu.slave.terminate()
+
+
+def call(fmu, name: str) -> int:
+    """`name` called through ctypes with valid arguments; its raw status."""
+    f, c = fmu.slave._functions[name], fmu.slave.component
+    empty = (fmi2Real * 1)()
+    if name == "fmi2EnterEventMode" or name == "fmi2EnterContinuousTimeMode":
+        return f(c)
+    if name == "fmi2NewDiscreteStates":
+        return f(c, ctypes.byref(fmi2EventInfo()))
+    if name == "fmi2CompletedIntegratorStep":
+        enter, terminate = ctypes.c_int(), ctypes.c_int()
+        return f(c, fmi2True, ctypes.byref(enter), ctypes.byref(terminate))
+    if name == "fmi2SetTime":
+        return f(c, ctypes.c_double(2.0))
+    if name in ("fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetContinuousStates",
+                "fmi2GetNominalsOfContinuousStates"):
+        return f(c, empty, 0)                   # no states, no event indicators
+    return call_common(fmu, name)
+
+
+def snapshot(fmu) -> bytes:
+    state = fmu.slave.getFMUstate()
+    try:
+        return bytes(fmu.slave.serializeFMUstate(state))
+    finally:
+        fmu.slave.freeFMUstate(state)
+
+
+def bind_co_simulation_functions(fmu) -> None:
+    """FMPy's FMU2Model binds no Co-Simulation function: the library's own, for calling them anyway."""
+    for name in CO_SIMULATION_ONLY:
+        raw = getattr(fmu.slave.dll, name)
+        raw.restype = ctypes.c_int
+        fmu.slave._functions[name] = lambda c, *args, raw=raw: raw(
+            ctypes.c_void_p(c), *(ctypes.c_double(a) if isinstance(a, float) else a for a in args))
+
+
+def prepared(load_me, name: str):
+    fmu = load_me(name, "table")
+    bind_co_simulation_functions(fmu)
+    fmu.model = name
+    reals = [v for v in fmu.md.modelVariables if v.type == "Real"]
+    inputs = [v for v in reals if v.causality == "input"]
+    fmu.real_input = inputs[0].name
+    fmu.real_input_ref = inputs[0].valueReference
+    fmu.real_input_value = float(inputs[0].start or 0.0)
+    fmu.real_output = next(v.valueReference for v in reals if v.causality == "output")
+    real = next((v for v in reals if v.causality == "parameter"), None)
+    integer = next((v for v in fmu.md.modelVariables if v.causality == "parameter" and v.type == "Integer" and v.max), None)
+    fmu.bad_parameter = {real.name: math.nan} if real else {integer.name: int(integer.max) + 1}
+    return fmu
+
+
+@pytest.mark.parametrize("name", ME_NAMES)
+def test_every_function_in_every_state_as_the_model_exchange_table_says(load_me, name):
+    """Allowed: not fmi2Error (but the functions modelDescription.xml says are not provided); not allowed:
+    fmi2Error, a message saying so, the instance unchanged (its serialized state byte for byte)."""
+    fmu = prepared(load_me, name)
+    wrong = []
+    for state in STATES:
+        for function in [*TABLE, *sorted(CO_SIMULATION_ONLY)]:
+            allowed_in = TABLE.get(function, set())
+            into(fmu, state)
+            fmu.log.clear()
+            before = snapshot(fmu)
+            status = call(fmu, function)
+            if state in allowed_in:
+                ok = status == ERROR if function in NOT_PROVIDED else status < ERROR
+            else:
+                said = fmu.messages(ERROR)
+                ok = (status == ERROR and ("does not allow it there" in said or "is a Co-Simulation function" in said)
+                      and snapshot(fmu) == before)
+            if not ok:
+                wrong.append(f"{function} in {state}: status {status} ({'allowed' if state in allowed_in else 'not allowed'}"
+                             f" by the table) {fmu.messages()[:300]}")
+    assert not wrong, "\n".join(wrong)
+
+
+@pytest.mark.parametrize("name", ME_NAMES)
+def test_model_exchange_outputs_are_the_co_simulation_outputs_bit_for_bit(load_me, load_native, name):
+    """The inputs of CASES[name] step by step: the ME instance at time t_k+1 with the inputs of step k gives the
+    outputs the CS instance gives after doStep(t_k, h) with the same inputs (one evaluation code)."""
+    params, inputs, h, steps = CASES[name]
+    me, cs = load_me(name), load_native(name, "cs")
+    outputs = [v.name for v in me.md.modelVariables if v.causality == "output" and v.type == "Real"]
+    for fmu in (me, cs):
+        fmu.initialize(params)
+    me.slave.newDiscreteStates()
+    me.slave.enterContinuousTimeMode()
+    moved = False
+    for k in range(steps):
+        u = inputs(k)
+        cs.set(u)
+        cs.step(k * h, h)
+        me.slave.setTime((k + 1) * h)
+        me.set(u)
+        got, expected = me.get(outputs), cs.get(outputs)
+        assert got == expected, (k, [n for n, a, b in zip(outputs, got, expected) if a != b])
+        moved |= any(x != 0.0 for x in got)
+    assert moved
+
+
+@pytest.mark.parametrize("name", ME_NAMES)
+def test_fmpy_s_model_exchange_simulation_runs_each_and_matches_co_simulation(fmu_paths, name):
+    params = CASES[name][0]
+    kw = dict(start_values=params, stop_time=100.0, output_interval=10.0)
+    me = simulate_fmu(str(fmu_paths[name]), fmi_type="ModelExchange", **kw)
+    cs = simulate_fmu(str(fmu_paths[name]), fmi_type="CoSimulation", step_size=10.0, **kw)
+    assert len(me) == len(cs) == 11
+    assert all(np.array_equal(me[n], cs[n]) for n in cs.dtype.names)
+
+
+def test_only_models_with_model_exchange_declare_it_and_the_others_refuse_it(fmu_paths):
+    from fmpy.fmi2 import FMU2Model
+    from fmpy import extract
+    for name, path in fmu_paths.items():
+        md = read_model_description(str(path))
+        assert (md.modelExchange is not None) == (name in ME_NAMES), name
+        if name in ME_NAMES:
+            assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier
+            assert md.numberOfEventIndicators == 0 and not md.derivatives
+    log = []
+    path = fmu_paths["OrbitalPropagator"]
+    model = FMU2Model(guid=read_model_description(str(path)).guid, unzipDirectory=extract(str(path)),
+                      modelIdentifier="OrbitalPropagator", instanceName="me")
+    with pytest.raises(Exception):
+        model.instantiate(loggingOn=True)
+
+
+def test_states_of_one_interface_are_refused_by_the_other(load_me, load_native):
+    """A serialized ME state (eventMode) into a CS instance, and a CS state (stepComplete) into an ME one."""
+    name = "ElectrostaticForce"
+    params = CASES[name][0]
+    me, cs = load_me(name), load_native(name, "cs")
+    me.initialize(params)
+    cs.initialize(params)
+    me_state, cs_state = snapshot(me), snapshot(cs)
+    for fmu, data, kind in ((cs, me_state, "Model Exchange"), (me, cs_state, "Co-Simulation")):
+        fmu.log.clear()
+        with pytest.raises(FMICallException) as exc:
+            fmu.slave.deSerializeFMUstate(data)
+        assert exc.value.status == ERROR
+        assert f"one of a {kind} instance" in fmu.messages(ERROR)
+    # its own state round trips
+    state = me.slave.deSerializeFMUstate(me_state)
+    me.slave.setFMUstate(state)
+    me.slave.freeFMUstate(state)
+    assert snapshot(me) == me_state
+
+
+def test_the_readme_names_the_model_exchange_fmus_the_build_makes(fmu_paths):
+    from conftest import ROOT
+    readme = (ROOT / "README.md").read_text()
+    line = readme[readme.index("**Interfaces:**"):].split("\n\n", 1)[0]
+    built = sorted(n for n, p in fmu_paths.items() if read_model_description(str(p)).modelExchange is not None)
+    assert built == ME_NAMES
+    assert all(n in line.split("are also")[0] for n in built)
