@@ -80,7 +80,7 @@ def test_the_fmi_and_kernel_tests_pass_on_sanitized_builds(sanitized_fmus):
     modules = ["test_native_fmus.py", "test_fmu_errors.py", "test_fmi_contract.py", "test_native_kernels.py",
                "test_electrostatic_force_fmu.py", "test_airless_body_fmu.py", "test_field_force_fmu.py",
                "test_orbital_propagator_fmu.py", "test_plasma_fmus.py", "test_attitude_fmu.py",
-               "test_charge_controller_fmu.py", "test_eglider_controller_fmu.py"]
+               "test_charge_controller_fmu.py", "test_eglider_controller_fmu.py", "test_model_exchange.py"]
     res = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-x",
                           *[str(ROOT / "tests" / m) for m in modules]],
                          capture_output=True, text=True, env=env, cwd=ROOT, timeout=3000)
