@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
-from fmpy.fmi2 import fmi2EventInfo, fmi2FMUstate, fmi2Real, fmi2True, fmi2False, fmi2ValueReference
+from fmpy.fmi2 import fmi2EventInfo, fmi2Real, fmi2True
 from fmpy.fmi1 import FMICallException
 
 from conftest import ERROR
@@ -226,7 +226,6 @@ def test_only_models_with_model_exchange_declare_it_and_the_others_refuse_it(fmu
         if name in ME_NAMES:
             assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier
             assert md.numberOfEventIndicators == 0 and not md.derivatives
-    log = []
     path = fmu_paths["OrbitalPropagator"]
     model = FMU2Model(guid=read_model_description(str(path)).guid, unzipDirectory=extract(str(path)),
                       modelIdentifier="OrbitalPropagator", instanceName="me")
