@@ -647,7 +647,9 @@ def test_the_system_fmu_on_aarch64_linux_under_qemu_gives_linux64_s_bits(cross_s
 def test_the_system_fmu_on_win64_under_wine_gives_linux64_s_run_to_the_libm(cross_system_fmu, native_host,
                                                                             windows_host, wine_prefix, tmp_path):
     """The hour on win64: linux64's statuses and messages, every output to SYSTEM_VECTOR_TOLERANCE (the
-    C runtime's last-bit roundings carried through the coupled hour), the state round trip bit for bit."""
+    C runtime's last-bit roundings carried through the coupled hour; measured 2026-12-24: 5 of 182 outputs
+    differ, the worst by 3.2 eps of its vector, craft1.v, as with one win64 component), the state round trip
+    bit for bit."""
     expected = run_case(native_host, cross_system_fmu, SYSTEM_CASE, tmp_path / "linux64", c_host.NATIVE)
     got = run_case(windows_host, cross_system_fmu, SYSTEM_CASE, tmp_path / "win64", wine_platform(wine_prefix))
     assert got[:2] == expected[:2]
