@@ -101,6 +101,8 @@ class FmuVariables:
     def read(cls, fmu: str) -> "FmuVariables":
         out = cls(fmu)
         for v in read_model_description(str(FMU_DIR / f"{fmu}.fmu")).modelVariables:
+            if v.derivative is not None:
+                continue    # a Model Exchange state derivative der(x) of the native flavor: the model's der(x)
             base, index = split_name(v.name)
             out.groups.setdefault(base, {})[index] = v
         return out

@@ -17,6 +17,7 @@ from coulombfmu.fmi import Variable
 from coulombfmu.packaging.fmus import PACKAGE_DIR, build_fmu, discover, fingerprint
 from coulombfmu.packaging.docs_update import update_docs
 from coulombfmu.packaging.model_description import interface_guid
+from coulombfmu.packaging.native import native_variables
 from coulombfmu.fmi.units import UNITS
 
 from conftest import FLAVORS, is_native
@@ -66,14 +67,20 @@ def test_model_description_is_enriched(fmu_paths, python_fmu_paths, name, flavor
         real = sv.find("Real")
         if real is not None:
             assert real.get("unit") in defined and real.get("unit") in UNITS
-        assert re.fullmatch(r"[A-Za-z_]\w*(\[\d+(,\d+)*\])?(\.[A-Za-z_]\w*(\[\d+(,\d+)*\])?)*", sv.get("name"))
+        # FMI 2.0.4 §2.2.9, variableNamingConvention="structured": a name, or der(name) for a state derivative
+        structured = r"[A-Za-z_]\w*(\[\d+(,\d+)*\])?(\.[A-Za-z_]\w*(\[\d+(,\d+)*\])?)*"
+        assert re.fullmatch(rf"{structured}|der\({structured}\)", sv.get("name"))
     for sv in root.iter("ScalarVariable"):
         if sv.get("causality") == "parameter" and sv.find("Real") is not None:
             r = sv.find("Real")
             assert r.get("start") is not None
     n_out = sum(1 for sv in root.iter("ScalarVariable") if sv.get("causality") == "output")
     assert len(root.find("ModelStructure/Outputs")) == n_out
-    assert len(root.find("ModelStructure/InitialUnknowns")) == n_out
+    # FMI 2.0.4 §2.2.8: the initial unknowns are the calculated outputs and the state derivatives
+    n_derivatives = sum(1 for sv in root.iter("ScalarVariable") if sv.find("Real") is not None
+                        and sv.find("Real").get("derivative"))
+    assert len(root.find("ModelStructure/InitialUnknowns")) == n_out + n_derivatives
+    assert len(root.find("ModelStructure/Derivatives") if n_derivatives else []) == n_derivatives
     # the base units are SI exponents: a newton is kg m s^-2
     newton = [u for u in root.iter("Unit") if u.get("name") == "N"]
     if newton:
@@ -115,7 +122,7 @@ def test_built_guid_is_reproducible(fmu_paths, python_fmu_paths, name):
     cls = load_slave_class(src)
     assert read_model_description(str(python_fmu_paths[name])).guid == interface_guid(name, cls.variables)
     if is_native(fmu_paths[name]):
-        assert read_model_description(str(fmu_paths[name])).guid == interface_guid(name, cls.variables, "native")
+        assert read_model_description(str(fmu_paths[name])).guid == interface_guid(name, native_variables(cls), "native")
 
 
 def test_readmes_are_generated_from_the_variable_tables():

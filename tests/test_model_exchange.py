@@ -1,6 +1,7 @@
 """The native FMUs' Model Exchange interface (FMI 2.0 §3): the glue's ME functions and state machine, and the
 models that offer it so far -- the algebraic ones (ElectrostaticForce, FieldForce, ChargeController: no
-continuous states, outputs from the inputs and, for ChargeController's law 2, the time).
+continuous states, outputs from the inputs and, for ChargeController's law 2, the time) and Attitude (the
+states q, omega; their derivatives the right-hand side its Co-Simulation interface integrates).
 
 Sources: FMI 2.0.4 §3.2.3, the table "allowed function calls" of Model Exchange, written here once as data
 from the standard (not from the glue's masks); for the numbers, the same FMU's Co-Simulation interface
@@ -23,7 +24,9 @@ from test_fmi2_state_machine import NOT_PROVIDED, call as call_common
 from test_native_fmus import CASES, FMI2_CS, FMI2_ME
 
 #: the native FMUs with a Model Exchange interface
-ME_NAMES = ["ChargeController", "ElectrostaticForce", "FieldForce"]
+ME_NAMES = ["Attitude", "ChargeController", "ElectrostaticForce", "FieldForce"]
+#: the algebraic ones (no continuous states)
+ALGEBRAIC = ["ChargeController", "ElectrostaticForce", "FieldForce"]
 
 INSTANTIATED, INIT, EVENT, CONTINUOUS, TERMINATED, ERROR_STATE = (
     "instantiated", "initializationMode", "eventMode", "continuousTimeMode", "terminated", "error")
@@ -119,9 +122,13 @@ def call(fmu, name: str) -> int:
         return f(c, fmi2True, ctypes.byref(enter), ctypes.byref(terminate))
     if name == "fmi2SetTime":
         return f(c, ctypes.c_double(2.0))
-    if name in ("fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetContinuousStates",
+    if name == "fmi2GetEventIndicators":
+        return f(c, empty, 0)                   # no event indicators
+    if name in ("fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetContinuousStates",
                 "fmi2GetNominalsOfContinuousStates"):
-        return f(c, empty, 0)                   # no states, no event indicators
+        n = len(fmu.md.derivatives)
+        x = getattr(fmu, "present_states", None) if name == "fmi2SetContinuousStates" else None
+        return f(c, x if x is not None else (fmi2Real * max(n, 1))(), n)
     return call_common(fmu, name)
 
 
@@ -168,6 +175,10 @@ def test_every_function_in_every_state_as_the_model_exchange_table_says(load_me,
         for function in [*TABLE, *sorted(CO_SIMULATION_ONLY)]:
             allowed_in = TABLE.get(function, set())
             into(fmu, state)
+            if function == "fmi2SetContinuousStates":         # the present states, to set back (read first:
+                n = len(fmu.md.derivatives)                     # in initializationMode a read computes them)
+                fmu.present_states = (fmi2Real * max(n, 1))()
+                fmu.slave._functions["fmi2GetContinuousStates"](fmu.slave.component, fmu.present_states, n)
             fmu.log.clear()
             before = snapshot(fmu)
             status = call(fmu, function)
@@ -183,7 +194,7 @@ def test_every_function_in_every_state_as_the_model_exchange_table_says(load_me,
     assert not wrong, "\n".join(wrong)
 
 
-@pytest.mark.parametrize("name", ME_NAMES)
+@pytest.mark.parametrize("name", ALGEBRAIC)
 def test_model_exchange_outputs_are_the_co_simulation_outputs_bit_for_bit(load_me, load_native, name):
     """The inputs of CASES[name] step by step: the ME instance at time t_k+1 with the inputs of step k gives the
     outputs the CS instance gives after doStep(t_k, h) with the same inputs (one evaluation code)."""
@@ -207,7 +218,7 @@ def test_model_exchange_outputs_are_the_co_simulation_outputs_bit_for_bit(load_m
     assert moved
 
 
-@pytest.mark.parametrize("name", ME_NAMES)
+@pytest.mark.parametrize("name", ALGEBRAIC)
 def test_fmpy_s_model_exchange_simulation_runs_each_and_matches_co_simulation(fmu_paths, name):
     params = CASES[name][0]
     kw = dict(start_values=params, stop_time=100.0, output_interval=10.0)
@@ -225,7 +236,7 @@ def test_only_models_with_model_exchange_declare_it_and_the_others_refuse_it(fmu
         assert (md.modelExchange is not None) == (name in ME_NAMES), name
         if name in ME_NAMES:
             assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier
-            assert md.numberOfEventIndicators == 0 and not md.derivatives
+            assert md.numberOfEventIndicators == 0 and bool(md.derivatives) == (name not in ALGEBRAIC)
     path = fmu_paths["OrbitalPropagator"]
     model = FMU2Model(guid=read_model_description(str(path)).guid, unzipDirectory=extract(str(path)),
                       modelIdentifier="OrbitalPropagator", instanceName="me")
@@ -261,3 +272,55 @@ def test_the_readme_names_the_model_exchange_fmus_the_build_makes(fmu_paths):
     built = sorted(n for n, p in fmu_paths.items() if read_model_description(str(p)).modelExchange is not None)
     assert built == ME_NAMES
     assert all(n in line.split("are also")[0] for n in built)
+
+
+# -- Attitude: states q[1..4], omega[1..3] ------------------------------------------------------------------
+
+def test_attitude_s_derivatives_are_its_python_twin_s_right_hand_side(load_me):
+    """fmi2GetDerivatives at random states and inputs, gravity gradient on: the Python twin's right-hand side
+    (fmus/Attitude/Attitude.py _rhs: seed 002 Eq. 4.22-4.23 with the Eq. 4.44 torque; physics/rigid_body.py),
+    bit for bit: the C kernels are the twins of those functions, the same operations in the same order."""
+    from coulombfmu.physics import rigid_body as rb
+    from coulombfmu.physics.rotations import dcm_from_quaternion_list
+    rng = np.random.default_rng(30)
+    fmu = load_me("Attitude")
+    J = [[12.0, 0.4, -0.2], [0.4, 9.0, 0.3], [-0.2, 0.3, 7.0]]
+    fmu.initialize({**{f"J[{i + 1},{j + 1}]": J[i][j] for i in range(3) for j in range(3)},
+                    "gravity_gradient": True})
+    fmu.slave.newDiscreteStates()
+    fmu.slave.enterContinuousTimeMode()
+    J_inv = rb.inverse_3x3_list(J)
+    for _ in range(50):
+        q = rng.normal(size=4)
+        q /= np.linalg.norm(q)
+        y = [*q.tolist(), *(rng.normal(size=3) * 0.05).tolist()]
+        L, R_N = (rng.normal(size=3) * 1e-3).tolist(), (rng.normal(size=3) * 4.2e7).tolist()
+        fmu.slave.setContinuousStates((fmi2Real * 7)(*y), 7)
+        fmu.set({**{f"L[{i + 1}]": L[i] for i in range(3)}, **{f"R_N[{i + 1}]": R_N[i] for i in range(3)}})
+        dx = (fmi2Real * 7)()
+        fmu.slave.getDerivatives(dx, 7)
+        got = list(dx)
+        C = dcm_from_quaternion_list(y[0:4])
+        R_B = [C[i][0] * R_N[0] + C[i][1] * R_N[1] + C[i][2] * R_N[2] for i in range(3)]
+        gg = rb.gravity_gradient_torque_list(rb.gravity_gradient_tensor_list(R_B, 3.986004418e14), J)
+        expected = rb.attitude_rhs_list(y, J, J_inv, [L[i] + gg[i] for i in range(3)])
+        assert got == expected
+        assert fmu.get([f"der(omega[{i + 1}])" for i in range(3)]) == got[4:7]
+
+
+def test_attitude_by_model_exchange_converges_to_its_co_simulation_run(fmu_paths):
+    """A tumbling craft for 1000 s through FMPy's CVode (Model Exchange) against the Co-Simulation interface's
+    DOP853 at tolerance 1e-13 (the reference; 1e-15 from itself at 1e-10): the difference shrinks with CVode's
+    tolerance (measured 2.6e-6 at 1e-8, 8.9e-8 at 1e-10, 1.4e-9 at 1e-12) -- one ODE, no other error."""
+    path = str(fmu_paths["Attitude"])
+    start = {"omega0[1]": 0.02, "omega0[2]": 0.01, "omega0[3]": -0.015}
+    q = [f"q[{i}]" for i in range(1, 5)]
+    ref = simulate_fmu(path, fmi_type="CoSimulation", start_values={**start, "tolerance": 1e-13}, stop_time=1000.0,
+                       output_interval=10.0, step_size=10.0, output=q)
+    err = {}
+    for rtol in (1e-8, 1e-12):
+        me = simulate_fmu(path, fmi_type="ModelExchange", start_values=start, stop_time=1000.0, output_interval=10.0,
+                          relative_tolerance=rtol, output=q)
+        err[rtol] = max(float(np.max(np.abs(me[n] - ref[n]))) for n in q)
+    assert err[1e-12] < 1.4e-8 and err[1e-8] < 2.6e-5       # 10x the measured
+    assert err[1e-12] < err[1e-8] / 100

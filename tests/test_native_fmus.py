@@ -125,7 +125,12 @@ def test_the_native_interface_is_the_pythonfmu_interface(fmu_paths, python_fmu_p
         return [(v.name, v.valueReference, v.type, v.causality, v.variability, v.initial, v.unit, v.start,
                  v.min, v.max, v.description) for v in md.modelVariables], md.defaultExperiment.stepSize
 
-    assert interface(fmu_paths[name]) == interface(python_fmu_paths[name])
+    (native, step), (python, python_step) = interface(fmu_paths[name]), interface(python_fmu_paths[name])
+    # the same table; beyond it the native flavor has only its Model Exchange state derivatives, der(x)
+    assert (native[:len(python)], step) == (python, python_step)
+    extra = native[len(python):]
+    states = {v[0] for v in python}
+    assert all(v[0].startswith("der(") and v[0][4:-1] in states and v[3] == "local" for v in extra), extra
 
 
 # -- the source-code FMU -----------------------------------------------------------------------------------

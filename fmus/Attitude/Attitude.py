@@ -47,6 +47,9 @@ class Attitude(Fmi2Slave):
     summary = ("Rigid-body attitude of one craft: quaternion N->B and body rate under an external "
                "torque and optional gravity gradient.")
     experiment = (0.0, 10000.0, 10.0)
+    #: the native flavor is also a Model Exchange FMU; its continuous states, in model.c's order
+    model_exchange = True
+    continuous_states = ("q[1]", "q[2]", "q[3]", "q[4]", "omega[1]", "omega[2]", "omega[3]")
 
     def initialize(self):
         p = self.values

@@ -161,3 +161,43 @@ Status model_step(Instance *inst, double t, double h) {
 }
 
 void model_release(Instance *inst) { (void)inst; }
+
+/* -- Model Exchange ----------------------------------------------------------------------------------------
+ * The states are q[1..4] and omega[1..3] (the outputs), their derivatives the right-hand side the Co-Simulation
+ * interface integrates (rhs above). Under a host's integrator |q| is not renormalized: the exact flow keeps it
+ * 1, so it drifts only by the host's integration error; C_BN, H_N and the energy are computed from q as given. */
+
+static void me_get_states(const Instance *inst, double *x) { memcpy(x, ((const ModelState *)inst->state)->y, 7 * sizeof(double)); }
+
+static void me_set_states(Instance *inst, const double *x) {
+    memcpy(((ModelState *)inst->state)->y, x, 7 * sizeof(double));
+    publish(inst);
+}
+
+static Status me_derivatives(Instance *inst, double *dx) {
+    ModelState *s = inst->state;
+    AttitudeArgs a = {s, {0}, {0}};
+    for (int i = 0; i < 3; i++) {
+        a.L[i] = inst->real[VR_L_1 + i];
+        a.R_N[i] = inst->real[VR_R_N_1 + i];
+    }
+    if (s->gravity_gradient && a.R_N[0] == 0.0 && a.R_N[1] == 0.0 && a.R_N[2] == 0.0)
+        return model_fail(inst, "R_N = [0, 0, 0] m is invalid with gravity_gradient: valid range is any non-zero vector");
+    rhs(0.0, s->y, dx, &a);
+    return STATUS_OK;
+}
+
+/* the unit quaternion's components are of order 1; the rates of the scale of the initial rate (the CS
+ * integrator's absolute tolerances use the same scales) */
+static void me_nominals(const Instance *inst, double *nominal) {
+    const double *w0 = &inst->real[VR_omega0_1];
+    double w_scale = fmax(sqrt(w0[0] * w0[0] + w0[1] * w0[1] + w0[2] * w0[2]), 1e-6);
+    for (int i = 0; i < 4; i++) nominal[i] = 1.0;
+    for (int i = 4; i < 7; i++) nominal[i] = w_scale;
+}
+
+static const int DERIVATIVE_VRS[7] = {VR_der_q_1, VR_der_q_2, VR_der_q_3, VR_der_q_4, VR_der_omega_1, VR_der_omega_2,
+                                      VR_der_omega_3};
+
+const ContinuousModel model_continuous = {7, 0, NULL, me_get_states, me_set_states, me_derivatives, me_nominals,
+                                          DERIVATIVE_VRS};

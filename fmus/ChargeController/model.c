@@ -102,4 +102,4 @@ void model_release(Instance *inst) { (void)inst; }
 /* Model Exchange: algebraic (no continuous states); law 2's time schedule reads the host's time */
 static void set_time(Instance *inst, double t) { ((ModelState *)inst->state)->time = t; }
 
-const ContinuousModel model_continuous = {0, 0, set_time};
+const ContinuousModel model_continuous = {0, 0, set_time, NULL, NULL, NULL, NULL, NULL};

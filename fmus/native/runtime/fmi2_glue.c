@@ -1055,30 +1055,59 @@ fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time) {
 fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx) {
     ME_INSTANCE(c, "fmi2SetContinuousStates", CALLS_CONTINUOUS_TIME)
     if (!sized(inst, "fmi2SetContinuousStates", x, nx, N_STATES, "states")) return fmi2Error;
+    if (nx == 0) return fmi2OK;
+    for (size_t i = 0; i < nx; i++)
+        if (!isfinite(x[i])) {
+            char v[64];
+            py_repr_double(x[i], v, sizeof v);
+            log_labelled(inst, fmi2Error, "fmi2SetContinuousStates: x[%zu] = %s is invalid: valid range is finite; "
+                         "the states were not changed", i + 1, v);
+            return fmi2Error;
+        }
+    model_info.continuous->set_states(inst, x);
+    inst->inputs_changed = 1;               /* direct-feedthrough outputs of the new states: at the next get */
     return fmi2OK;
 }
 
 fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx) {
     ME_INSTANCE(c, "fmi2GetDerivatives", CALLS_GET_STATES)
     if (!sized(inst, "fmi2GetDerivatives", derivatives, nx, N_STATES, "derivatives")) return fmi2Error;
+    if (inst->phase == PHASE_INITIALIZATION && !inst->initialized) provisional_outputs(inst);   /* the initial states */
+    if (nx == 0) return fmi2OK;
+    char bad[MESSAGE_SIZE];
+    if (non_finite(inst, CAUSALITY_INPUT, bad, sizeof bad)) {
+        log_labelled(inst, fmi2Error, "fmi2GetDerivatives: non-finite input: %s (valid range: finite)", bad);
+        return fmi2Error;
+    }
+    inst->message[0] = '\0';
+    if (model_info.continuous->derivatives(inst, derivatives) != STATUS_OK || !all_finite(derivatives, nx)) {
+        log_labelled(inst, fmi2Error, "fmi2GetDerivatives at t = %s s: %s", fmt_g(bad, inst->time, 9),
+                     inst->message[0] ? inst->message : "the derivatives are not finite");
+        return fmi2Error;
+    }
+    for (size_t i = 0; i < nx; i++) inst->real[model_info.continuous->derivative_vrs[i]] = derivatives[i];
     return fmi2OK;
 }
 
 fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real eventIndicators[], size_t ni) {
     ME_INSTANCE(c, "fmi2GetEventIndicators", CALLS_GET_STATES)
     if (!sized(inst, "fmi2GetEventIndicators", eventIndicators, ni, N_INDICATORS, "event indicators")) return fmi2Error;
+    if (inst->phase == PHASE_INITIALIZATION && !inst->initialized) provisional_outputs(inst);   /* the initial states */
     return fmi2OK;
 }
 
 fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
     ME_INSTANCE(c, "fmi2GetContinuousStates", CALLS_GET_STATES)
     if (!sized(inst, "fmi2GetContinuousStates", x, nx, N_STATES, "states")) return fmi2Error;
+    if (inst->phase == PHASE_INITIALIZATION && !inst->initialized) provisional_outputs(inst);   /* the initial states */
+    if (nx) model_info.continuous->get_states(inst, x);
     return fmi2OK;
 }
 
 fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal[], size_t nx) {
     ME_INSTANCE(c, "fmi2GetNominalsOfContinuousStates", CALLS_NOMINALS)
     if (!sized(inst, "fmi2GetNominalsOfContinuousStates", x_nominal, nx, N_STATES, "states")) return fmi2Error;
+    if (nx) model_info.continuous->nominals(inst, x_nominal);
     return fmi2OK;
 }
 

@@ -160,10 +160,17 @@ typedef struct OwnedInstances {
  * the outputs (model_evaluate) when time, states or inputs changed. A model without states (algebraic)
  * gives 0 and NULL hooks. */
 typedef struct ContinuousModel {
-    int n_states;              /* numberOfContinuousStates, fixed for the FMU */
+    int n_states;              /* the continuous states: their derivatives der(x) are the model's last variables */
     int n_event_indicators;    /* numberOfEventIndicators */
     /* the model's time for its equations (physics time t - start time); NULL: they do not depend on time */
     void (*set_time)(Instance *inst, double t);
+    /* with states (NULL when n_states is 0): */
+    void (*get_states)(const Instance *inst, double *x);
+    void (*set_states)(Instance *inst, const double *x);    /* the states (finite: the glue checks), and the
+                                                              * outputs that follow from them */
+    Status (*derivatives)(Instance *inst, double *dx);      /* at the present time, states and inputs; may model_fail */
+    void (*nominals)(const Instance *inst, double *nominal);
+    const int *derivative_vrs; /* value reference of der(x[i]) (the glue stores GetDerivatives' values there) */
 } ContinuousModel;
 
 /* -- helpers for models (fmi2_glue.c) ---------------------------------------------------------------- */

@@ -42,6 +42,8 @@ class Variable:
     choices: dict[int, str] = field(default_factory=dict)
     variability: str | None = None
     initial: str | None = None
+    #: Model Exchange: this variable is the time derivative of the named continuous state (FMI 2.0 derivative)
+    derivative: str | None = None
 
     def __post_init__(self):
         if self.causality not in CAUSALITIES:

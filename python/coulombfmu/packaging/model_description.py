@@ -81,8 +81,9 @@ def model_description_xml(model_name: str, summary: str, variables: list[Variabl
     etree.SubElement(root, "DefaultExperiment", {"startTime": repr(float(start)), "stopTime": repr(float(stop)),
                                                  "stepSize": repr(float(step))})
     mv = etree.SubElement(root, "ModelVariables")
+    index = {v.name: i + 1 for i, v in enumerate(variables)}
     for vr, v in enumerate(variables):
-        _scalar_variable(mv, vr, v)
+        _scalar_variable(mv, vr, v, index)
     _model_structure(root, variables, direct_feedthrough)
     return etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="UTF-8")
 
@@ -100,7 +101,7 @@ def _unit_definitions(root, variables: list[Variable]) -> None:
         etree.SubElement(unit_el, "BaseUnit", attrs)
 
 
-def _scalar_variable(parent, vr: int, v: Variable) -> None:
+def _scalar_variable(parent, vr: int, v: Variable, index: dict[str, int]) -> None:
     attrs = {"name": v.name, "valueReference": str(vr), "description": v.full_description,
              "causality": v.causality, "variability": v.fmi_variability}
     if v.fmi_initial is not None:
@@ -118,6 +119,8 @@ def _scalar_variable(parent, vr: int, v: Variable) -> None:
             tattrs["max"] = xml_literal(float(hi) if v.type == "Real" else int(hi))
     if v.start is not None and v.fmi_initial != "calculated":
         tattrs["start"] = xml_literal(float(v.start) if v.type == "Real" else v.start)
+    if v.derivative:
+        tattrs["derivative"] = str(index[v.derivative])
     etree.SubElement(sv, v.type, tattrs)
 
 
@@ -132,9 +135,16 @@ def _model_structure(root, variables: list[Variable], direct_feedthrough: bool) 
         out_el = etree.SubElement(ms, "Outputs")
         for idx in outputs:
             etree.SubElement(out_el, "Unknown", {"index": str(idx), "dependencies": deps})
+    # Model Exchange: every state derivative, depending on every state and Real input (no dependencies
+    # attribute: FMI 2.0 reads that as "depends on all")
+    derivatives = [i + 1 for i, v in enumerate(variables) if v.derivative]
+    if derivatives:
+        d_el = etree.SubElement(ms, "Derivatives")
+        for idx in derivatives:
+            etree.SubElement(d_el, "Unknown", {"index": str(idx)})
     initial = [i + 1 for i, v in enumerate(variables)
                if (v.causality == "output" and v.fmi_initial in ("approx", "calculated"))
-               or v.causality == "calculatedParameter"]
+               or v.causality == "calculatedParameter" or v.derivative]
     if initial:
         init_el = etree.SubElement(ms, "InitialUnknowns")
         for idx in initial:

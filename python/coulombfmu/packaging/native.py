@@ -275,7 +275,7 @@ def has_native_model(folder: Path) -> bool:
 def model_entries(folder: Path, model_name: str, guid: str, slave_cls) -> dict[str, bytes]:
     """model.c (and any other file of the model's folder) and its generated variables.h / variables.c."""
     entries = {f.name: f.read_bytes() for f in sorted([*folder.glob("*.c"), *folder.glob("*.h")])}
-    h, c = variables_sources(model_name, guid, slave_cls.variables, slave_cls.direct_feedthrough,
+    h, c = variables_sources(model_name, guid, native_variables(slave_cls), slave_cls.direct_feedthrough,
                              f"fmus/{folder.name}/{folder.name}.py", model_exchange(slave_cls))
     entries["variables.h"], entries["variables.c"] = h.encode(), c.encode()
     return entries
@@ -418,6 +418,24 @@ def compile_fmu_binaries(rt: RuntimeObjects, plan: BuildPlan, src_dir: Path, sou
 
 # -- the archive -----------------------------------------------------------------------------------------
 
+#: the unit of a state's time derivative
+DERIVATIVE_UNITS = {"1": "1/s", "rad/s": "rad/s2", "m": "m/s", "m/s": "m/s2", "V": "V/s", "C": "C/s"}
+
+
+def native_variables(slave_cls) -> list[Variable]:
+    """The native flavor's variable table: the slave's (the pythonfmu flavor's, value for value) and, for a
+    Model Exchange model with states, one local ``der(<state>)`` per continuous state (its slave class's
+    ``continuous_states``: names of its outputs that are the states, in the C model's order), after them."""
+    variables = list(slave_cls.variables)
+    by_name = {v.name: v for v in variables}
+    for name in getattr(slave_cls, "continuous_states", ()):
+        state = by_name[name]
+        variables.append(Variable(f"der({name})", "local", unit=DERIVATIVE_UNITS[state.unit],
+                                  description=f"time derivative of the state {name} (Model Exchange)",
+                                  variability="continuous", derivative=name))
+    return variables
+
+
 def model_exchange(slave_cls) -> bool:
     """Does the model give the Model Exchange interface (``model_exchange = True`` in its slave class,
     ``model_continuous`` in its model.c)? The pythonfmu flavor is Co-Simulation only."""
@@ -427,7 +445,7 @@ def model_exchange(slave_cls) -> bool:
 def native_model_description(slave_cls, model_name: str, source_files: list[str]) -> bytes:
     """The pythonfmu flavor's modelDescription.xml with the native capabilities and <SourceFiles>, and
     <ModelExchange> where the model has it."""
-    xml = model_description_xml(model_name, slave_cls.summary, slave_cls.variables, slave_cls.experiment,
+    xml = model_description_xml(model_name, slave_cls.summary, native_variables(slave_cls), slave_cls.experiment,
                                 version=__version__, generation_tool=f"coulombfmu {__version__} (native C)",
                                 direct_feedthrough=slave_cls.direct_feedthrough, flavor="native")
     return with_native_capabilities(xml, source_files, model_exchange(slave_cls))
@@ -499,7 +517,7 @@ def native_fingerprint(root: Path, folder: Path, slave_cls, rt: RuntimeObjects, 
             h.update(str(f.relative_to(root)).encode())
             h.update(f.read_bytes())
     h.update(repr([(v.name, v.type, v.causality, v.start, v.min, v.max, v.exclusive, v.unit, v.description,
-                    tuple(v.choices.items())) for v in slave_cls.variables]).encode())
+                    tuple(v.choices.items()), v.derivative) for v in native_variables(slave_cls)]).encode())
     for name, f in data_resources(getattr(slave_cls, "native_resources", ())):
         h.update(name.encode())
         h.update(f.read_bytes())

@@ -85,7 +85,7 @@ def _plan_system(master: Master, slaves: dict[str, type], step: float) -> tuple[
             raise SspError(f"system {system.name}: component {name!r} is a {model} FMU, which is not a native model "
                            f"of this project (fmus/<Name>/model.c): a system FMU links its components from the "
                            f"project's sources")
-        want = interface_guid(model, cls.variables, "native")
+        want = interface_guid(model, native.native_variables(cls), "native")
         if md.guid != want:
             raise SspError(f"system {system.name}: component {name!r}: {Path(system.fmu_path(system.components[name])).name} "
                            f"is not this build's native {model} (GUID {md.guid}, this build's {want}): rebuild the "
@@ -239,7 +239,7 @@ def stage_system_sources(root: Path, plans: list[ComponentPlan], variables: list
     guids = {}
     for model in sorted({p.model for p in plans}):
         cls = slaves[model]
-        guids[model] = interface_guid(model, cls.variables, "native")
+        guids[model] = interface_guid(model, native.native_variables(cls), "native")
         entries = native.model_entries(root / "fmus" / model, model, guids[model], cls)
         closure = native.include_closure(files, entries)
         staged.update(closure)
@@ -359,7 +359,7 @@ def export_system_fmu(ssp: Path, out: Path, algorithm: str = "gauss-seidel", ste
         xml0 = model_description_xml(name, "", variables, experiment, __version__, "", flavor=f"system {algorithm}")
         guid = etree.fromstring(xml0).get("guid")
         src = work / "stage" / "sources"
-        guids = {p.model: interface_guid(p.model, slaves[p.model].variables, "native") for p in plans}
+        guids = {p.model: interface_guid(p.model, native.native_variables(slaves[p.model]), "native") for p in plans}
         table = system_table_source(name, plans, order, algorithm, guids, 0)
         sources, _ = stage_system_sources(root, plans, variables, name, guid, table, src, slaves)
         binaries = native.compile_fmu_binaries(rt, plan, src, sources, name, work / "out")
