@@ -130,15 +130,21 @@ Status model_evaluate(Instance *inst) {
     return STATUS_OK;
 }
 
+/* the right-hand side's inputs: the torque and, for the gravity gradient, the position */
+static Status read_inputs(Instance *inst, AttitudeArgs *a) {
+    for (int i = 0; i < 3; i++) {
+        a->L[i] = inst->real[VR_L_1 + i];
+        a->R_N[i] = inst->real[VR_R_N_1 + i];
+    }
+    if (a->s->gravity_gradient && a->R_N[0] == 0.0 && a->R_N[1] == 0.0 && a->R_N[2] == 0.0)
+        return model_fail(inst, "R_N = [0, 0, 0] m is invalid with gravity_gradient: valid range is any non-zero vector");
+    return STATUS_OK;
+}
+
 Status model_step(Instance *inst, double t, double h) {
     ModelState *s = inst->state;
     AttitudeArgs a = {s, {0}, {0}};
-    for (int i = 0; i < 3; i++) {
-        a.L[i] = inst->real[VR_L_1 + i];
-        a.R_N[i] = inst->real[VR_R_N_1 + i];
-    }
-    if (s->gravity_gradient && a.R_N[0] == 0.0 && a.R_N[1] == 0.0 && a.R_N[2] == 0.0)
-        return model_fail(inst, "R_N = [0, 0, 0] m is invalid with gravity_gradient: valid range is any non-zero vector");
+    if (read_inputs(inst, &a) != STATUS_OK) return STATUS_ERROR;
     if (!s->gravity_gradient && a.L[0] == 0.0 && a.L[1] == 0.0 && a.L[2] == 0.0 && s->y[4] == 0.0 && s->y[5] == 0.0 &&
         s->y[6] == 0.0)
         return STATUS_OK;   /* at rest with no torque: q' = 0 and omega' = 0 exactly, the outputs stand */
@@ -177,12 +183,7 @@ static void me_set_states(Instance *inst, const double *x) {
 static Status me_derivatives(Instance *inst, double *dx) {
     ModelState *s = inst->state;
     AttitudeArgs a = {s, {0}, {0}};
-    for (int i = 0; i < 3; i++) {
-        a.L[i] = inst->real[VR_L_1 + i];
-        a.R_N[i] = inst->real[VR_R_N_1 + i];
-    }
-    if (s->gravity_gradient && a.R_N[0] == 0.0 && a.R_N[1] == 0.0 && a.R_N[2] == 0.0)
-        return model_fail(inst, "R_N = [0, 0, 0] m is invalid with gravity_gradient: valid range is any non-zero vector");
+    if (read_inputs(inst, &a) != STATUS_OK) return STATUS_ERROR;
     rhs(0.0, s->y, dx, &a);
     return STATUS_OK;
 }
