@@ -29,7 +29,7 @@ import re
 import shutil
 import tempfile
 import zipfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from lxml import etree
@@ -57,10 +57,10 @@ class ComponentPlan:
     name: str
     model: str                    # the model identifier (fmus/<model>)
     variables: list[Variable]     # the component's variable table (value reference = index)
-    parameters: list[tuple[int, int]] = None           # (component vr, system vr)
-    real_inputs: list[tuple[int, int]] = None          # (component vr, system vr of the source output)
-    discrete_inputs: list[tuple[str, int, int]] = None  # (type, component vr, source system vr)
-    outputs: dict[str, tuple[list[int], int]] = None   # type -> (component vrs, first system vr)
+    parameters: list[tuple[int, int]] = field(default_factory=list)   # (component vr, system vr)
+    real_inputs: list[tuple[int, int]] = field(default_factory=list)  # (component vr, system vr of the source)
+    discrete_inputs: list[tuple[str, int, int]] = field(default_factory=list)  # (type, component vr, source vr)
+    outputs: dict[str, tuple[list[int], int]] = field(default_factory=dict)   # type -> (component vrs, first vr)
 
 
 # -- the system's interface ------------------------------------------------------------------------------
@@ -90,7 +90,7 @@ def _plan_system(master: Master, slaves: dict[str, type], step: float) -> tuple[
             raise SspError(f"system {system.name}: component {name!r}: {Path(system.fmu_path(system.components[name])).name} "
                            f"is not this build's native {model} (GUID {md.guid}, this build's {want}): rebuild the "
                            f"system with `coulombfmu build`")
-        plan = ComponentPlan(name, model, list(cls.variables), [], [], [], {})
+        plan = ComponentPlan(name, model, list(cls.variables))
         for vr, v in enumerate(cls.variables):
             # every parameter; an input only where the system gives it a start value (as the master sets it)
             if not (v.causality == "parameter" or (v.causality == "input" and v.name in bound[name])):
@@ -221,8 +221,10 @@ def defined_symbols(obj: Path) -> set[str]:
 
 
 def stage_system_sources(root: Path, plans: list[ComponentPlan], variables: list[Variable], system_name: str,
-                         guid: str, table: str, dest: Path, slaves: dict[str, type]) -> tuple[list[str], dict[str, str]]:
-    """sources/ of a system FMU; returns (the .c files <SourceFiles> lists, {model: its FMU GUID})."""
+                         guid: str, table: str, dest: Path, slaves: dict[str, type],
+                         guids: dict[str, str]) -> list[str]:
+    """sources/ of a system FMU (``guids``: each component model's FMU GUID); returns the .c files
+    <SourceFiles> lists."""
     files = native.runtime_files(root)
     h, c = native.variables_sources(system_name, guid, variables, False, f"the SSP system {system_name}")
     c = c.replace("const ModelInfo model_info = {", '#include "system/container.h"\n\nconst ModelInfo model_info = {')
@@ -236,10 +238,8 @@ def stage_system_sources(root: Path, plans: list[ComponentPlan], variables: list
     staged = {container, *native.include_closure(files, {**top, container: files[container]})}
     compiled = {r for r in staged if r.endswith(".c")}
     units: dict[str, list[str]] = {}
-    guids = {}
     for model in sorted({p.model for p in plans}):
         cls = slaves[model]
-        guids[model] = interface_guid(model, native.native_variables(cls), "native")
         entries = native.model_entries(root / "fmus" / model, model, guids[model], cls)
         closure = native.include_closure(files, entries)
         staged.update(closure)
@@ -272,7 +272,7 @@ def stage_system_sources(root: Path, plans: list[ComponentPlan], variables: list
                              and not s.startswith(f"{model}_fmi2"))
             (dest / f"components/{model}/names.h").write_bytes(_names_header(model, symbols))
     sources = sorted([*compiled, "variables.c", "system_table.c", *(u for us in units.values() for u in us)])
-    return sources, guids
+    return sources
 
 
 # -- the documentation -------------------------------------------------------------------------------------
@@ -361,7 +361,7 @@ def export_system_fmu(ssp: Path, out: Path, algorithm: str = "gauss-seidel", ste
         src = work / "stage" / "sources"
         guids = {p.model: interface_guid(p.model, native.native_variables(slaves[p.model]), "native") for p in plans}
         table = system_table_source(name, plans, order, algorithm, guids, 0)
-        sources, _ = stage_system_sources(root, plans, variables, name, guid, table, src, slaves)
+        sources = stage_system_sources(root, plans, variables, name, guid, table, src, slaves, guids)
         binaries = native.compile_fmu_binaries(rt, plan, src, sources, name, work / "out")
         xml = model_description_xml(name, _summary(name, algorithm, h, len(plans)), variables, experiment,
                                     __version__, f"coulombfmu {__version__} (system FMU, native C)",
