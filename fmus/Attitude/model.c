@@ -200,5 +200,6 @@ static void me_nominals(const Instance *inst, double *nominal) {
 static const int DERIVATIVE_VRS[7] = {VR_der_q_1, VR_der_q_2, VR_der_q_3, VR_der_q_4, VR_der_omega_1, VR_der_omega_2,
                                       VR_der_omega_3};
 
-const ContinuousModel model_continuous = {7, 0, NULL, me_get_states, me_set_states, me_derivatives, me_nominals,
-                                          DERIVATIVE_VRS};
+const ContinuousModel model_continuous = {.n_states = 7, .get_states = me_get_states, .set_states = me_set_states,
+                                          .derivatives = me_derivatives, .nominals = me_nominals,
+                                          .derivative_vrs = DERIVATIVE_VRS};

@@ -100,6 +100,9 @@ Status model_step(Instance *inst, double t, double h) {
 void model_release(Instance *inst) { (void)inst; }
 
 /* Model Exchange: algebraic (no continuous states); law 2's time schedule reads the host's time */
-static void set_time(Instance *inst, double t) { ((ModelState *)inst->state)->time = t; }
+static Status set_time(Instance *inst, double t) {
+    ((ModelState *)inst->state)->time = t;
+    return STATUS_OK;
+}
 
-const ContinuousModel model_continuous = {0, 0, set_time, NULL, NULL, NULL, NULL, NULL};
+const ContinuousModel model_continuous = {.set_time = set_time};

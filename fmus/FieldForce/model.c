@@ -167,4 +167,4 @@ Status model_step(Instance *inst, double t, double h) {
 }
 
 /* Model Exchange: algebraic (no continuous states, outputs from the inputs alone) */
-const ContinuousModel model_continuous = {0, 0, NULL, NULL, NULL, NULL, NULL, NULL};
+const ContinuousModel model_continuous = {.n_states = 0};

@@ -432,6 +432,16 @@ static int refresh_outputs(Instance *inst, const char *call) {
     return ok;
 }
 
+/* the state variables that are locals of their own (ContinuousModel.state_vrs), from the model's states */
+static void sync_state_variables(Instance *inst) {
+    const ContinuousModel *m = model_info.continuous;
+    if (!m || !m->state_vrs || !m->n_states) return;
+    double x[64];
+    if (m->n_states > 64) return;
+    m->get_states(inst, x);
+    for (int i = 0; i < m->n_states; i++) inst->real[m->state_vrs[i]] = x[i];
+}
+
 void release_setup(Instance *inst) {
     model_release(inst);
     inst->provisional_setup = 0;
@@ -665,6 +675,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     /* Model Exchange enters eventMode (FMI 2.0 §3.2.3), Co-Simulation stepComplete */
     inst->phase = inst->model_exchange ? PHASE_EVENT_MODE : PHASE_STEP_COMPLETE;
     inst->time = inst->start_time;
+    sync_state_variables(inst);
     if (model_info.direct_feedthrough) {
         if (!refresh_outputs(inst, "fmi2ExitInitializationMode")) return fmi2Error;
         initialized_event(inst);
@@ -701,6 +712,11 @@ fmi2Status fmi2Reset(fmi2Component c) {
 
 /* -- get and set --------------------------------------------------------------------------------------- */
 
+/* Are the outputs functions of the present inputs (recomputed by model_evaluate after a set)? In Co-Simulation
+ * those of a direct-feedthrough model; in Model Exchange every model's: its outputs are those of the host's
+ * time, states and inputs, with no step between (a stateful model's evaluate computes them from its states). */
+static int outputs_follow_inputs(const Instance *inst) { return model_info.direct_feedthrough || inst->model_exchange; }
+
 /* Before a get: provisional outputs in initialization mode; after a set, the direct-feedthrough outputs
  * recomputed, when the get asks for an output. 0 (an fmi2Error logged) if they cannot be computed. */
 static int outputs_ready(Instance *inst, const fmi2ValueReference vr[], size_t nvr, const char *call) {
@@ -711,7 +727,7 @@ static int outputs_ready(Instance *inst, const fmi2ValueReference vr[], size_t n
     if (inst->phase == PHASE_INITIALIZATION && !inst->initialized) provisional_outputs(inst);
     /* in stepFailed the outputs are those of the last successful step (fmi2LastSuccessfulTime), whatever
      * inputs the failed step was given */
-    else if (model_info.direct_feedthrough && inst->inputs_changed &&
+    else if (outputs_follow_inputs(inst) && inst->inputs_changed &&
              (inst->phase == PHASE_STEP_COMPLETE || inst->phase == PHASE_TERMINATED ||
               inst->phase == PHASE_EVENT_MODE || inst->phase == PHASE_CONTINUOUS_TIME))
         return refresh_outputs(inst, call);
@@ -920,6 +936,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSet
     }
     inst->time = t + h;
     inst->inputs_changed = 0;
+    sync_state_variables(inst);
     return fmi2OK;
 }
 
@@ -1004,17 +1021,40 @@ fmi2Status fmi2EnterEventMode(fmi2Component c) {
     return fmi2OK;
 }
 
+/* the outputs of the present time, states and inputs, before the model's event functions read them */
+static int outputs_current(Instance *inst, const char *call) {
+    int settled = inst->phase == PHASE_EVENT_MODE || inst->phase == PHASE_CONTINUOUS_TIME || inst->phase == PHASE_TERMINATED;
+    if (!(settled && outputs_follow_inputs(inst) && inst->inputs_changed)) return 1;
+    return refresh_outputs(inst, call);
+}
+
 fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
     ME_INSTANCE(c, "fmi2NewDiscreteStates", CALLS_NEW_DISCRETE_STATES)
     if (!info) { log_labelled(inst, fmi2Error, "fmi2NewDiscreteStates: fmi2EventInfo is NULL"); return fmi2Error; }
-    /* no discrete states, no time events: the event iteration ends at once */
+    EventUpdate ev = {0, 0, 0, 0, 0.0};
+    inst->warned = 0;
+    if (model_info.continuous->event_update) {
+        if (!outputs_current(inst, "fmi2NewDiscreteStates")) return fmi2Error;
+        inst->message[0] = '\0';
+        if (model_info.continuous->event_update(inst, &ev) != STATUS_OK) {
+            char g[FMT_G_SIZE];
+            log_labelled(inst, fmi2Error, "fmi2NewDiscreteStates at t = %s s: %s", fmt_g(g, inst->time, 9),
+                         inst->message);
+            return fmi2Error;
+        }
+        if (ev.values_changed) {
+            inst->inputs_changed = 1;     /* outputs of the changed states at the next get */
+            sync_state_variables(inst);
+        }
+    }
+    /* the model's discrete changes are made in one call: the event iteration ends with it */
     info->newDiscreteStatesNeeded = fmi2False;
-    info->terminateSimulation = fmi2False;
-    info->nominalsOfContinuousStatesChanged = fmi2False;
-    info->valuesOfContinuousStatesChanged = fmi2False;
-    info->nextEventTimeDefined = fmi2False;
-    info->nextEventTime = 0.0;
-    return fmi2OK;
+    info->terminateSimulation = ev.terminate ? fmi2True : fmi2False;
+    info->nominalsOfContinuousStatesChanged = ev.nominals_changed ? fmi2True : fmi2False;
+    info->valuesOfContinuousStatesChanged = ev.values_changed ? fmi2True : fmi2False;
+    info->nextEventTimeDefined = ev.next_time_defined ? fmi2True : fmi2False;
+    info->nextEventTime = ev.next_time_defined ? ev.next_time + inst->start_time : 0.0;
+    return inst->warned ? fmi2Warning : fmi2OK;
 }
 
 fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) {
@@ -1046,7 +1086,12 @@ fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time) {
     }
     inst->time = time;
     if (model_info.continuous->set_time) {
-        model_info.continuous->set_time(inst, time - inst->start_time);
+        inst->message[0] = '\0';
+        if (model_info.continuous->set_time(inst, time - inst->start_time) != STATUS_OK) {
+            char g[FMT_G_SIZE];
+            log_labelled(inst, fmi2Error, "fmi2SetTime(%s): %s", fmt_g(g, time, 9), inst->message);
+            return fmi2Error;
+        }
         inst->inputs_changed = 1;           /* outputs of the new time: recomputed at the next get */
     }
     return fmi2OK;
@@ -1065,6 +1110,7 @@ fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t n
             return fmi2Error;
         }
     model_info.continuous->set_states(inst, x);
+    sync_state_variables(inst);
     inst->inputs_changed = 1;               /* direct-feedthrough outputs of the new states: at the next get */
     return fmi2OK;
 }
@@ -1074,6 +1120,12 @@ fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx
     if (!sized(inst, "fmi2GetDerivatives", derivatives, nx, N_STATES, "derivatives")) return fmi2Error;
     if (inst->phase == PHASE_INITIALIZATION && !inst->initialized) provisional_outputs(inst);   /* the initial states */
     if (nx == 0) return fmi2OK;
+    if (inst->phase == PHASE_ERROR) {
+        /* for a host's diagnosis (FMI 2.0 §3.2.3 allows the call there): the derivatives last computed, not new
+         * ones from states an error left undefined */
+        for (size_t i = 0; i < nx; i++) derivatives[i] = inst->real[model_info.continuous->derivative_vrs[i]];
+        return fmi2OK;
+    }
     char bad[MESSAGE_SIZE];
     if (non_finite(inst, CAUSALITY_INPUT, bad, sizeof bad)) {
         log_labelled(inst, fmi2Error, "fmi2GetDerivatives: non-finite input: %s (valid range: finite)", bad);
@@ -1093,6 +1145,15 @@ fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real eventIndicators[], s
     ME_INSTANCE(c, "fmi2GetEventIndicators", CALLS_GET_STATES)
     if (!sized(inst, "fmi2GetEventIndicators", eventIndicators, ni, N_INDICATORS, "event indicators")) return fmi2Error;
     if (inst->phase == PHASE_INITIALIZATION && !inst->initialized) provisional_outputs(inst);   /* the initial states */
+    else if (!outputs_current(inst, "fmi2GetEventIndicators")) return fmi2Error;
+    if (ni == 0) return fmi2OK;
+    inst->message[0] = '\0';
+    if (model_info.continuous->event_indicators(inst, eventIndicators) != STATUS_OK || !all_finite(eventIndicators, ni)) {
+        char g[FMT_G_SIZE];
+        log_labelled(inst, fmi2Error, "fmi2GetEventIndicators at t = %s s: %s", fmt_g(g, inst->time, 9),
+                     inst->message[0] ? inst->message : "the event indicators are not finite");
+        return fmi2Error;
+    }
     return fmi2OK;
 }
 

@@ -154,16 +154,27 @@ typedef struct OwnedInstances {
     void *(*deserialize)(Instance *inst, const unsigned char *bytes, size_t size);   /* NULL: refused */
 } OwnedInstances;
 
+/* What a model's discrete changes at an event did (ContinuousModel.event_update): the fields of fmi2EventInfo
+ * it sets, with the next time event in physics time (the glue adds the start time). */
+typedef struct {
+    int values_changed;        /* the event changed continuous states: the host reads them again */
+    int nominals_changed;
+    int terminate;             /* the model ends the simulation (it said why with model_warn) */
+    int next_time_defined;
+    double next_time;          /* physics time of the next time event */
+} EventUpdate;
+
 /* A model's Model Exchange interface (FMI 2.0 §3): its continuous states, their derivatives and its event
  * indicators, for a host's integrator; the Co-Simulation interface of the same model integrates the same
  * right-hand side itself. The glue does the ME state machine, checks sizes and finiteness, and recomputes
  * the outputs (model_evaluate) when time, states or inputs changed. A model without states (algebraic)
- * gives 0 and NULL hooks. */
+ * gives 0 and NULL hooks. Models define it with designated initializers: a hook not named is NULL. */
 typedef struct ContinuousModel {
     int n_states;              /* the continuous states: their derivatives der(x) are the model's last variables */
     int n_event_indicators;    /* numberOfEventIndicators */
-    /* the model's time for its equations (physics time t - start time); NULL: they do not depend on time */
-    void (*set_time)(Instance *inst, double t);
+    /* the model's time for its equations (physics time t - start time), and the outputs that follow from it;
+     * NULL: they do not depend on time. May model_fail. */
+    Status (*set_time)(Instance *inst, double t);
     /* with states (NULL when n_states is 0): */
     void (*get_states)(const Instance *inst, double *x);
     void (*set_states)(Instance *inst, const double *x);    /* the states (finite: the glue checks), and the
@@ -171,6 +182,17 @@ typedef struct ContinuousModel {
     Status (*derivatives)(Instance *inst, double *dx);      /* at the present time, states and inputs; may model_fail */
     void (*nominals)(const Instance *inst, double *nominal);
     const int *derivative_vrs; /* value reference of der(x[i]) (the glue stores GetDerivatives' values there) */
+    /* value reference of x[i] where a state is a local of its own (not an output the model publishes): the
+     * glue keeps those variables equal to the states (after initialization, each step, each set and event);
+     * NULL if every state is an output */
+    const int *state_vrs;
+    /* with event indicators (NULL when n_event_indicators is 0): their values at the present time, states and
+     * inputs (outputs already recomputed); an event is where one changes sign; may model_fail */
+    Status (*event_indicators)(Instance *inst, double *z);
+    /* fmi2NewDiscreteStates, in event mode after the host set time, states and inputs: the model's discrete
+     * changes and its next time event; NULL: no discrete states and no time events (the iteration ends at
+     * once). Called at the initial event too (after fmi2ExitInitializationMode). May model_fail. */
+    Status (*event_update)(Instance *inst, EventUpdate *ev);
 } ContinuousModel;
 
 /* -- helpers for models (fmi2_glue.c) ---------------------------------------------------------------- */
