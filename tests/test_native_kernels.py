@@ -119,6 +119,41 @@ def test_the_cw_transition_matrices_are_their_twins(lib):
         assert list(Gamma) == [x for row in cw.forced_response_list(n, t) for x in row]
 
 
+def test_the_cw_equations_are_their_twin_and_the_transition_matrices_derivative(lib):
+    """cw_rhs (the Model Exchange right-hand side of model 1) against cw.rhs_list bit for bit, and against the
+    matrices of the same equations, A X + B a (cw.system_matrices, the ones the tests check the transition
+    matrices with through expm), to round-off."""
+    g = rng(30)
+    for _ in range(N_RANDOM):
+        n = float(10 ** g.uniform(-6, -2))
+        X, a = g.normal(size=6) * [1e3, 1e3, 1e3, 1.0, 1.0, 1.0], g.normal(size=3) * 1e-5
+        dX = out(6)
+        lib.k_cw_rhs(D(n), arr(X), arr(a), dX)
+        assert list(dX) == cw.rhs_list(X.tolist(), n, a.tolist())
+        A, B = cw.system_matrices(n)
+        expected = A @ X + B @ a
+        assert np.allclose(list(dX), expected, rtol=1e-14, atol=1e-15 * np.abs(expected).max())
+
+
+def test_the_next_eclipse_boundary_is_its_twin_and_where_sunlit_changes(lib):
+    """next_eclipse_boundary (PlasmaEnvironment's time events) against its Python twin, and the definition:
+    is_sunlit is constant on (t, next) and changes at next."""
+    from coulombfmu.physics import environment_model as em
+    g = rng(31)
+    nxt = ctypes.c_double()
+    for _ in range(N_RANDOM):
+        start, duration = float(g.uniform(0, 1e4)), float(g.choice([0.0, g.uniform(1, 5e3)]))
+        period = float(g.choice([0.0, duration + g.uniform(1, 1e4)]))
+        t = float(g.uniform(0, 5e4))
+        defined = lib.k_next_eclipse(D(t), D(start), D(duration), D(period), ctypes.byref(nxt))
+        expected = em.next_eclipse_boundary(t, start, duration, period)
+        assert (nxt.value if defined else None) == expected
+        if expected is not None:
+            lit = em.is_sunlit(t, start, duration, period)
+            assert all(em.is_sunlit(t + f * (expected - t), start, duration, period) == lit for f in (0.25, 0.5, 0.99))
+            assert em.is_sunlit(expected, start, duration, period) != lit or em.is_sunlit(expected + 1e-6 * max(1.0, expected), start, duration, period) != lit
+
+
 def test_relative_motion_is_its_twin(lib):
     g = rng(3)
     for _ in range(N_RANDOM):
@@ -430,6 +465,11 @@ def test_the_analytic_sheath_gravity_shadow_and_orbit_are_their_twins(lib):
         gp, Gp = airless_body.point_mass_gravity(r, mu)
         assert list(o) == [*gp.tolist(), *Gp.ravel().tolist()]
         assert bool(lib.k_sunlit(arr(r), D(R))) == airless_body.sunlit(r, R)
+        lib.k_shadow_indicator.restype = ctypes.c_double
+        z = lib.k_shadow_indicator(arr(r), D(R))
+        assert z == airless_body.shadow_indicator(r, R)
+        if np.linalg.norm(r) > R:                      # outside the body: its sign is sunlit's
+            assert (z > 0) == airless_body.sunlit(r, R)
         a, e, M0, t = float(g.uniform(0.5, 5)) * 1.496e11, float(g.uniform(0, 0.99)), float(g.uniform(-3, 3)), float(g.uniform(0, 1e9))
         o = out(4)
         lib.k_heliocentric(D(a), D(e), D(M0), D(1.32712440018e20), D(t), o)

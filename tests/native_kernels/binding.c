@@ -297,6 +297,14 @@ API void k_point_mass(const double r[3], double mu, double out[12]) {
 
 API int k_sunlit(const double r[3], double radius) { return sunlit_ric(r, radius); }
 
+API double k_shadow_indicator(const double r[3], double radius) { return shadow_indicator(r, radius); }
+
+API int k_next_eclipse(double t, double start, double duration, double period, double *next) {
+    return next_eclipse_boundary(t, start, duration, period, next);
+}
+
+API void k_cw_rhs(double n, const double X[6], const double a[3], double dX[6]) { cw_rhs(n, X, a, dX); }
+
 API void k_heliocentric(double a, double e, double M0, double mu_sun, double t, double out[4]) {
     HeliocentricOrbit o = {a, e, M0, mu_sun};
     heliocentric_state(&o, t, &out[0], &out[1], &out[2], &out[3]);

@@ -28,6 +28,11 @@ void point_mass_gravity(const double r[3], double mu, double g[3], double G[3][3
 
 int sunlit_ric(const double r[3], double radius) { return !(r[0] > 0.0 && sqrt(r[1] * r[1] + r[2] * r[2]) < radius); }
 
+double shadow_indicator(const double r[3], double radius) {
+    double rho2 = r[1] * r[1] + r[2] * r[2];
+    return r[0] > 0.0 ? sqrt(rho2) - radius : sqrt(r[0] * r[0] + rho2) - radius;
+}
+
 void yukawa_sheath(const double r[3], double phi_s, double R, double lam, double *phi, double E[3], double G[3][3]) {
     double d = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
     double ph = phi_s * R / d * exp(-(d - R) / lam);

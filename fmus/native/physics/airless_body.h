@@ -22,6 +22,10 @@ double solar_flux_at(double d);
 void point_mass_gravity(const double r[3], double mu, double g[3], double G[3][3]);
 
 int sunlit_ric(const double r[3], double radius);
+/* a continuous function of r, positive where sunlit_ric is 1 and negative in the shadow, zero on its
+ * boundary (an event indicator): rho - radius on the night side (x > 0), |r| - radius elsewhere (the two
+ * agree at x = 0, and |r| > radius outside the body) */
+double shadow_indicator(const double r[3], double radius);
 
 /* phi, E, G_e of the Yukawa sheath at r (surface potential phi_s, radius R, shielding length lam) */
 void yukawa_sheath(const double r[3], double phi_s, double R, double lam, double *phi, double E[3], double G[3][3]);

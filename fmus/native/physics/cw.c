@@ -51,3 +51,12 @@ void cw_propagate(const double P[6][6], const double G[6][3], const double X0[6]
     }
     for (int i = 0; i < 6; i++) X[i] = out[i];
 }
+
+void cw_rhs(double n, const double X[6], const double a[3], double dX[6]) {
+    dX[0] = X[3];
+    dX[1] = X[4];
+    dX[2] = X[5];
+    dX[3] = 3.0 * n * n * X[0] + 2.0 * n * X[4] + a[0];
+    dX[4] = -2.0 * n * X[3] + a[1];
+    dX[5] = -(n * n) * X[2] + a[2];
+}

@@ -222,3 +222,20 @@ int is_sunlit(double t, double start, double duration, double period) {
     double phase = period > 0 ? fmod(t - start, period) : t - start;
     return !(phase < duration);
 }
+
+int next_eclipse_boundary(double t, double start, double duration, double period, double *next) {
+    if (duration <= 0.0) return 0;
+    if (t < start) {
+        *next = start;
+        return 1;
+    }
+    double k = period > 0 ? floor((t - start) / period) : 0.0;
+    double entry = start + k * period, exit = entry + duration;
+    if (exit > t) {
+        *next = exit;
+        return 1;
+    }
+    if (!(period > 0)) return 0;
+    *next = start + (k + 1.0) * period;
+    return 1;
+}

@@ -63,5 +63,8 @@ double local_time_debye(const LocalTimeDebye *m, double M, double Kp);
 
 /* false inside [start + k period, start + k period + duration) */
 int is_sunlit(double t, double start, double duration, double period);
+/* the first time after t at which is_sunlit changes (an eclipse entry or exit): 1 and *next, or 0 if there is
+ * none (no eclipse, or a single one already over) */
+int next_eclipse_boundary(double t, double start, double duration, double period, double *next);
 
 #endif

@@ -147,6 +147,14 @@ def sunlit(r: np.ndarray, radius: float) -> bool:
     return not (r[0] > 0.0 and math.sqrt(r[1] * r[1] + r[2] * r[2]) < radius)   # not hypot: the C twin's bits
 
 
+def shadow_indicator(r: np.ndarray, radius: float) -> float:
+    """Positive where :func:`sunlit`, negative in the shadow, zero on its boundary, and continuous in r (a Model
+    Exchange event indicator): ``rho - radius`` on the night side (X > 0), ``|r| - radius`` elsewhere; the two
+    agree at X = 0, and outside the body |r| > radius."""
+    rho2 = r[1] * r[1] + r[2] * r[2]
+    return math.sqrt(rho2) - radius if r[0] > 0.0 else math.sqrt(r[0] * r[0] + rho2) - radius
+
+
 def yukawa_potential(d: float, phi_s: float, R: float, lam: float) -> tuple[float, float]:
     """(phi [V], dphi/dd [V/m]) of the Yukawa sheath at distance d >= R [m] (module docstring)."""
     phi = phi_s * R / d * math.exp(-(d - R) / lam)

@@ -114,6 +114,14 @@ def propagate(X0: np.ndarray, n: float, t: float, accel_H: np.ndarray | None = N
     return np.array(propagate_list(X0, n, t, a))
 
 
+def rhs_list(X, n: float, accel_H) -> list[float]:
+    """The CW equations ``X' = A X + B a`` (seed 004 Eq. 5) on floats, for a host's integrator (Model Exchange);
+    the native twin is ``cw_rhs``, the same operations in the same order."""
+    n = float(n)
+    return [X[3], X[4], X[5], 3.0 * n * n * X[0] + 2.0 * n * X[4] + accel_H[0], -2.0 * n * X[3] + accel_H[1],
+            -(n * n) * X[2] + accel_H[2]]
+
+
 def system_matrices(n: float) -> tuple[np.ndarray, np.ndarray]:
     """(A, B) of the CW equations X' = A X + B a, for independent checks (e.g. expm)."""
     A = np.zeros((6, 6))

@@ -50,3 +50,20 @@ def is_sunlit(t: float, start: float, duration: float, period: float) -> bool:
         return True
     phase = (t - start) % period if period > 0 else t - start
     return not phase < duration
+
+
+def next_eclipse_boundary(t: float, start: float, duration: float, period: float) -> float | None:
+    """The first time after t at which :func:`is_sunlit` changes (an eclipse entry or exit; the time events of
+    a Model Exchange host), or None if there is none (no eclipse, or a single one already over)."""
+    if duration <= 0.0:
+        return None
+    if t < start:
+        return start
+    k = math.floor((t - start) / period) if period > 0 else 0.0
+    entry = start + k * period
+    exit_ = entry + duration
+    if exit_ > t:
+        return exit_
+    if not period > 0:
+        return None
+    return start + (k + 1.0) * period
