@@ -76,10 +76,15 @@ def test_model_description_is_enriched(fmu_paths, python_fmu_paths, name, flavor
             assert r.get("start") is not None
     n_out = sum(1 for sv in root.iter("ScalarVariable") if sv.get("causality") == "output")
     assert len(root.find("ModelStructure/Outputs")) == n_out
-    # FMI 2.0.4 §2.2.8: the initial unknowns are the calculated outputs and the state derivatives
-    n_derivatives = sum(1 for sv in root.iter("ScalarVariable") if sv.find("Real") is not None
-                        and sv.find("Real").get("derivative"))
-    assert len(root.find("ModelStructure/InitialUnknowns")) == n_out + n_derivatives
+    # FMI 2.0.4 §2.2.8: the initial unknowns are the calculated outputs, the states that are no output (the
+    # native locals a model integrates: OrbitalPropagator's X, EGliderController's integral) and the state
+    # derivatives
+    variables = list(root.iter("ScalarVariable"))
+    derivative_of = [int(sv.find("Real").get("derivative")) for sv in variables
+                     if sv.find("Real") is not None and sv.find("Real").get("derivative")]
+    n_derivatives = len(derivative_of)
+    local_states = sum(1 for i in derivative_of if variables[i - 1].get("causality") == "local")
+    assert len(root.find("ModelStructure/InitialUnknowns")) == n_out + local_states + n_derivatives
     assert len(root.find("ModelStructure/Derivatives") if n_derivatives else []) == n_derivatives
     # the base units are SI exponents: a newton is kg m s^-2
     newton = [u for u in root.iter("Unit") if u.get("name") == "N"]

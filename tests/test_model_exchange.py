@@ -24,7 +24,8 @@ from test_fmi2_state_machine import NOT_PROVIDED, call as call_common
 from test_native_fmus import CASES, FMI2_CS, FMI2_ME
 
 #: the native FMUs with a Model Exchange interface
-ME_NAMES = ["Attitude", "ChargeController", "ElectrostaticForce", "FieldForce"]
+ME_NAMES = ["AirlessBody", "Attitude", "ChargeController", "EGliderController", "ElectrostaticForce", "FieldForce",
+            "OrbitalPropagator", "PlasmaCharging", "PlasmaEnvironment"]
 #: the algebraic ones (no continuous states)
 ALGEBRAIC = ["ChargeController", "ElectrostaticForce", "FieldForce"]
 
@@ -123,7 +124,8 @@ def call(fmu, name: str) -> int:
     if name == "fmi2SetTime":
         return f(c, ctypes.c_double(2.0))
     if name == "fmi2GetEventIndicators":
-        return f(c, empty, 0)                   # no event indicators
+        n = fmu.md.numberOfEventIndicators
+        return f(c, (fmi2Real * max(n, 1))(), n)
     if name in ("fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetContinuousStates",
                 "fmi2GetNominalsOfContinuousStates"):
         n = len(fmu.md.derivatives)
@@ -155,9 +157,9 @@ def prepared(load_me, name: str):
     fmu.model = name
     reals = [v for v in fmu.md.modelVariables if v.type == "Real"]
     inputs = [v for v in reals if v.causality == "input"]
-    fmu.real_input = inputs[0].name
-    fmu.real_input_ref = inputs[0].valueReference
-    fmu.real_input_value = float(inputs[0].start or 0.0)
+    fmu.real_input = inputs[0].name if inputs else None
+    fmu.real_input_ref = inputs[0].valueReference if inputs else 0
+    fmu.real_input_value = float(inputs[0].start or 0.0) if inputs else 0.0
     fmu.real_output = next(v.valueReference for v in reals if v.causality == "output")
     real = next((v for v in reals if v.causality == "parameter"), None)
     integer = next((v for v in fmu.md.modelVariables if v.causality == "parameter" and v.type == "Integer" and v.max), None)
@@ -228,20 +230,67 @@ def test_fmpy_s_model_exchange_simulation_runs_each_and_matches_co_simulation(fm
     assert all(np.array_equal(me[n], cs[n]) for n in cs.dtype.names)
 
 
-def test_only_models_with_model_exchange_declare_it_and_the_others_refuse_it(fmu_paths):
-    from fmpy.fmi2 import FMU2Model
-    from fmpy import extract
+def test_every_native_fmu_declares_model_exchange_and_the_pythonfmu_flavor_none(fmu_paths):
+    """One binary, one variable table: <ModelExchange> beside <CoSimulation> with the same modelIdentifier, the
+    derivatives of the C model's states (the number of event indicators is checked against the C model by
+    the table test: fmi2GetEventIndicators refuses any other count). pythonfmu offers Co-Simulation only."""
     for name, path in fmu_paths.items():
-        md = read_model_description(str(path))
-        assert (md.modelExchange is not None) == (name in ME_NAMES), name
-        if name in ME_NAMES:
-            assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier
-            assert md.numberOfEventIndicators == 0 and bool(md.derivatives) == (name not in ALGEBRAIC)
-    path = fmu_paths["OrbitalPropagator"]
-    model = FMU2Model(guid=read_model_description(str(path)).guid, unzipDirectory=extract(str(path)),
-                      modelIdentifier="OrbitalPropagator", instanceName="me")
-    with pytest.raises(Exception):
-        model.instantiate(loggingOn=True)
+        md = read_model_description(str(path), validate=True)
+        assert md.modelExchange is not None, name
+        assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier
+        assert bool(md.derivatives) == (name not in ALGEBRAIC + ["PlasmaEnvironment", "AirlessBody"])
+        # ModelStructure: each derivative depends on its own state and the Real inputs (listed, FMI 2.0 §2.2.8)
+        inputs = {v for v in md.modelVariables if v.causality == "input" and v.type == "Real"}
+        for d in md.derivatives:
+            assert d.variable.derivative in d.dependencies and inputs <= set(d.dependencies), (name, d.variable.name)
+    python_flavor = fmu_paths["Attitude"].parents[1] / "fmus-python" / "Attitude.fmu"
+    if python_flavor.is_file():
+        assert read_model_description(str(python_flavor)).modelExchange is None
+
+
+#: FMPy's CVODE (Model Exchange, rtol 1e-10) against the Co-Simulation interface, sampled at the same points:
+#: (start values, stop, interval, outputs, bound). The bound is 10x the largest difference measured (the two
+#: integrators' errors; exact where the outputs are piecewise constant or the integral is linear in time).
+AGAINST_CO_SIMULATION = {
+    "OrbitalPropagator model 1": ("OrbitalPropagator", {"model": 1, "r0[1]": 100.0, "r0[2]": 50.0, "v0[2]": -0.002},
+                                  20000.0, 100.0, ["r[1]", "r[2]", "X[1]"], 2.1e-6),
+    "OrbitalPropagator model 2": ("OrbitalPropagator", {"model": 2, "r0[1]": 100.0, "r0[2]": 50.0, "v0[2]": -0.002},
+                                  20000.0, 100.0, ["r[1]", "r[2]"], 1.9e-6),
+    "OrbitalPropagator model 3": ("OrbitalPropagator", {"model": 3, "eccentricity": 0.1, "r0[1]": 100.0,
+                                                        "v0[2]": -0.002}, 20000.0, 100.0, ["r[1]", "theta"], 3.0e-6),
+    "OrbitalPropagator model 4": ("OrbitalPropagator", {"model": 4, "r0[1]": 100.0, "v0[2]": -0.002}, 20000.0,
+                                  100.0, ["r[1]", "X[1]"], 6.7e-6),
+    "PlasmaCharging current": ("PlasmaCharging", {"mode": 1, "I_cmd": 1e-5}, 0.05, 1e-3, ["V", "I_beam"], 4.3e-6),
+    "PlasmaCharging potential": ("PlasmaCharging", {"mode": 2, "V_cmd": 1e4}, 0.05, 1e-3, ["V"], 3.9e-5),
+    "PlasmaCharging floating": ("PlasmaCharging", {"mode": 0}, 0.05, 1e-3, ["V"], 2.7e-5),
+    "EGliderController clamp": ("EGliderController", {"target[1]": 100.0, "Q_max": 1.0, "q_max": 1.0, "s[1]": 103.0,
+                                                      "s[2]": 18.0, "E[1]": 2.0, "E[2]": 0.5, "G[1,1]": -0.02,
+                                                      "G[2,2]": 0.01}, 3600.0, 10.0, ["integral", "charge_cmd[1]"],
+                                1e-12),
+    "PlasmaEnvironment eclipses": ("PlasmaEnvironment", {"eclipse_start": 1000.0, "eclipse_duration": 2000.0,
+                                                         "eclipse_period": 5000.0}, 20000.0, 100.0,
+                                   ["sunlit", "j_ph", "lambda_D"], 0.0),
+}
+
+
+@pytest.mark.parametrize("case", sorted(AGAINST_CO_SIMULATION))
+def test_fmpy_s_model_exchange_run_agrees_with_the_co_simulation_interface(fmu_paths, case):
+    name, start, stop, h, outputs, bound = AGAINST_CO_SIMULATION[case]
+    path = str(fmu_paths[name])
+    cs = simulate_fmu(path, fmi_type="CoSimulation", start_values=start, stop_time=stop, output_interval=h,
+                      step_size=h, output=outputs)
+    me = simulate_fmu(path, fmi_type="ModelExchange", start_values=start, stop_time=stop, output_interval=h,
+                      relative_tolerance=1e-10, output=outputs)
+    t = me["time"]
+    grid = np.r_[np.diff(t) != 0, True] & (np.abs(t / h - np.round(t / h)) < 1e-9)   # after an event, on the grid
+    me = me[grid]
+    assert np.allclose(me["time"], cs["time"], rtol=1e-12, atol=0)
+    for n in outputs:
+        assert float(np.max(np.abs(me[n] - cs[n]))) <= bound, n
+    if name == "EGliderController":
+        assert cs["integral"][-1] == 100.0 == me["integral"][-1]      # held at integral_limit by the clamp
+    if name == "PlasmaEnvironment":
+        assert len(t) > len(me) and set(me["sunlit"]) == {0.0, 1.0}    # FMPy stopped at the eclipse events
 
 
 def test_states_of_one_interface_are_refused_by_the_other(load_me, load_native):
@@ -265,13 +314,13 @@ def test_states_of_one_interface_are_refused_by_the_other(load_me, load_native):
     assert snapshot(me) == me_state
 
 
-def test_the_readme_names_the_model_exchange_fmus_the_build_makes(fmu_paths):
+def test_the_readme_says_every_native_fmu_is_also_model_exchange(fmu_paths):
     from conftest import ROOT
     readme = (ROOT / "README.md").read_text()
     line = readme[readme.index("**Interfaces:**"):].split("\n\n", 1)[0]
     built = sorted(n for n, p in fmu_paths.items() if read_model_description(str(p)).modelExchange is not None)
-    assert built == ME_NAMES
-    assert all(n in line.split("are also")[0] for n in built)
+    assert built == ME_NAMES == sorted(fmu_paths)
+    assert "every native FMU" in line and "Model Exchange" in line
 
 
 # -- Attitude: states q[1..4], omega[1..3] ------------------------------------------------------------------

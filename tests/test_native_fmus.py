@@ -126,11 +126,16 @@ def test_the_native_interface_is_the_pythonfmu_interface(fmu_paths, python_fmu_p
                  v.min, v.max, v.description) for v in md.modelVariables], md.defaultExperiment.stepSize
 
     (native, step), (python, python_step) = interface(fmu_paths[name]), interface(python_fmu_paths[name])
-    # the same table; beyond it the native flavor has only its Model Exchange state derivatives, der(x)
+    # the same table; beyond it the native flavor has only its Model Exchange states that are no variable of
+    # the shared table (locals: OrbitalPropagator's X, EGliderController's integral) and the derivatives der(x)
     assert (native[:len(python)], step) == (python, python_step)
     extra = native[len(python):]
-    states = {v[0] for v in python}
-    assert all(v[0].startswith("der(") and v[0][4:-1] in states and v[3] == "local" for v in extra), extra
+    own_states = [v for v in extra if not v[0].startswith("der(")]
+    states = {v[0] for v in python} | {v[0] for v in own_states}
+    assert all(v[3] == "local" and v[4] == "continuous" for v in own_states), own_states
+    derivatives = extra[len(own_states):]
+    assert all(v[0].startswith("der(") and v[0][4:-1] in states and v[3] == "local" for v in derivatives), extra
+    assert {v[0] for v in own_states} <= {v[0][4:-1] for v in derivatives}
 
 
 # -- the source-code FMU -----------------------------------------------------------------------------------

@@ -66,6 +66,9 @@ class AirlessBody(Fmi2Slave):
     experiment = (0.0, 3600.0, 1.0)
     native_resources = ("gravity", "fields")
     direct_feedthrough = True
+    # the native flavor is also a Model Exchange FMU: no state, the shadow boundary as its event indicator
+    model_exchange = True
+    event_indicators = 1
 
     def initialize(self):
         p = self.values

@@ -20,6 +20,7 @@ typedef struct {
 typedef struct {
     HeliocentricOrbit orbit;
     double time, inner_radius;
+    int lit;                   /* Model Exchange: the sunlit flag, a discrete state changed at the shadow's events */
 } ModelState;
 
 const size_t model_state_size = sizeof(ModelState);
@@ -43,6 +44,7 @@ const char *model_state_problem(const Values *v, const void *model_state, char *
     if (memcmp(&st->orbit, &orbit, sizeof orbit) != 0) return "the heliocentric orbit is not the parameters' orbit";
     if (!isfinite(st->time)) return "the time is not finite";
     if (!(isfinite(st->inner_radius) && st->inner_radius >= v->real[VR_radius])) return "the inner radius is below the body's";
+    if (!(st->lit == 0 || st->lit == 1)) return "the sunlit flag is neither 0 nor 1";
     return NULL;
 }
 
@@ -75,6 +77,7 @@ Status model_initialize(Instance *inst) {
         model_event(inst, "field_file = %s read: a %d x %d grid", quoted, s->grid->nx, s->grid->nr);
     }
     st->time = 0.0;
+    st->lit = sunlit_ric(&inst->real[VR_r_1], R(radius));
     inst->real[VR_sun_dir_1] = -1.0;   /* the Sun is along -X of RIC by the frame's definition */
     inst->real[VR_sun_dir_1 + 1] = 0.0;
     inst->real[VR_sun_dir_1 + 2] = 0.0;
@@ -118,7 +121,7 @@ Status model_evaluate(Instance *inst) {
         }
     }
     R(phi) = phi;
-    R(sunlit) = sunlit_ric(r, R(radius)) ? 1.0 : 0.0;
+    R(sunlit) = (inst->model_exchange ? st->lit : sunlit_ric(r, R(radius))) ? 1.0 : 0.0;
     R(solar_flux) = solar_flux_at(d);
     R(sun_distance) = d;
     R(frame_rate) = nu_dot;
@@ -131,3 +134,28 @@ Status model_step(Instance *inst, double t, double h) {
     st->time = t + h;
     return model_evaluate(inst);
 }
+
+/* -- Model Exchange ----------------------------------------------------------------------------------------
+ * No continuous state: the outputs follow the host's time and the input r. The shadow's boundary is an event
+ * indicator (shadow_indicator: continuous in r, its sign sunlit's); the sunlit output is a discrete state
+ * changed at its events, so that a host's integrator never steps across the photocurrent's jump. */
+
+static Status me_set_time(Instance *inst, double t) {
+    ((ModelState *)inst->state)->time = t;
+    return STATUS_OK;           /* the outputs: model_evaluate, at the next get */
+}
+
+static Status me_event_indicators(Instance *inst, double *z) {
+    z[0] = shadow_indicator(&inst->real[VR_r_1], R(radius));
+    return STATUS_OK;
+}
+
+static Status me_event_update(Instance *inst, EventUpdate *ev) {
+    (void)ev;
+    ModelState *st = inst->state;
+    st->lit = shadow_indicator(&inst->real[VR_r_1], R(radius)) > 0.0;
+    return model_evaluate(inst);
+}
+
+const ContinuousModel model_continuous = {.n_event_indicators = 1, .set_time = me_set_time,
+                                          .event_indicators = me_event_indicators, .event_update = me_event_update};

@@ -61,6 +61,12 @@ class EGliderController(Fmi2Slave):
                "through the local field and its gradient for the net and differential charges.")
     experiment = (0.0, 3600.0, 1.0)
     direct_feedthrough = True
+    # the native flavor is also a Model Exchange FMU; its state is the integral (model.c: the clamp as an event)
+    model_exchange = True
+    native_states = [Variable("integral", "local", unit="m.s", variability="continuous",
+                              description="Model Exchange state: the integral of the X error, within +-integral_limit")]
+    continuous_states = ("integral",)
+    event_indicators = 2           # the anti-windup clamp, the dead band
 
     def initialize(self):
         p = self.values

@@ -14,6 +14,7 @@
 typedef struct {
     EGliderParams params;
     double integral;           /* of the X error [m s] */
+    int clamped;               /* Model Exchange: the integral held at -limit (-1) or +limit (+1) by anti-windup, or 0 */
 } ModelState;
 
 const size_t model_state_size = sizeof(ModelState);
@@ -46,6 +47,8 @@ const char *model_state_problem(const Values *v, const void *model_state, char *
     params_of(v->real, &p);
     if (memcmp(&p, &s->params, sizeof p) != 0) return "the controller settings are not the parameters'";
     if (!(isfinite(s->integral) && fabs(s->integral) <= p.integral_limit)) return "the integral is outside its limit";
+    if (!(s->clamped == 0 || ((s->clamped == 1 || s->clamped == -1) && s->integral == s->clamped * p.integral_limit)))
+        return "the anti-windup clamp is neither off nor at the integral's limit";
     return NULL;
 }
 
@@ -130,3 +133,62 @@ Status model_step(Instance *inst, double t, double h) {
 }
 
 void model_release(Instance *inst) { (void)inst; }
+
+/* -- Model Exchange ----------------------------------------------------------------------------------------
+ * The state is the integral of the X error; its derivative the error itself, or 0 while the anti-windup clamp
+ * holds the integral at +-integral_limit and the error pushes it outward (the CS step clips the integral after
+ * each step instead: the same law, the limit reached within a step rather than at its end). Event indicators:
+ * the clamp's (the distance of the integral from its limit while free, the outward push while clamped: its
+ * zero is where the clamp engages or releases, a discrete change made at that event) and the dead band's
+ * (|s[2]| - deadband: the law switches there between Eq. 3.8 and Eq. 3.5 inverted). */
+
+static void me_get_states(const Instance *inst, double *x) { x[0] = ((const ModelState *)inst->state)->integral; }
+
+static void me_set_states(Instance *inst, const double *x) { ((ModelState *)inst->state)->integral = x[0]; }
+
+static Status me_derivatives(Instance *inst, double *dx) {
+    const ModelState *s = inst->state;
+    double err[3], rates[3], theta;
+    Status st = errors(inst, err, rates, &theta);
+    if (st != STATUS_OK) return st;
+    dx[0] = s->clamped != 0 && err[0] * s->clamped > 0 ? 0.0 : err[0];
+    return STATUS_OK;
+}
+
+static void me_nominals(const Instance *inst, double *nominal) {
+    nominal[0] = fmax(((const ModelState *)inst->state)->params.integral_limit, 1.0);
+}
+
+static Status me_event_indicators(Instance *inst, double *z) {
+    const ModelState *s = inst->state;
+    double err[3], rates[3], theta;
+    Status st = errors(inst, err, rates, &theta);
+    if (st != STATUS_OK) return st;
+    z[0] = s->clamped != 0 ? err[0] * s->clamped : s->params.integral_limit - fabs(s->integral);
+    z[1] = fabs(R(s_2)) - s->params.deadband;
+    return STATUS_OK;
+}
+
+static Status me_event_update(Instance *inst, EventUpdate *ev) {
+    ModelState *s = inst->state;
+    double err[3], rates[3], theta, lim = s->params.integral_limit;
+    Status st = errors(inst, err, rates, &theta);
+    if (st != STATUS_OK) return st;
+    if (s->clamped == 0 && fabs(s->integral) >= lim) {
+        s->clamped = s->integral > 0 ? 1 : -1;
+        s->integral = s->clamped * lim;
+        ev->values_changed = 1;
+    } else if (s->clamped != 0 && !(err[0] * s->clamped > 0)) {
+        s->clamped = 0;
+    }
+    return STATUS_OK;
+}
+
+static const int DERIVATIVE_VRS[1] = {VR_der_integral};
+static const int STATE_VRS[1] = {VR_integral};
+
+const ContinuousModel model_continuous = {.n_states = 1, .n_event_indicators = 2, .get_states = me_get_states,
+                                          .set_states = me_set_states, .derivatives = me_derivatives,
+                                          .nominals = me_nominals, .derivative_vrs = DERIVATIVE_VRS,
+                                          .state_vrs = STATE_VRS, .event_indicators = me_event_indicators,
+                                          .event_update = me_event_update};

@@ -71,6 +71,15 @@ class OrbitalPropagator(Fmi2Slave):
                "circular or eccentric chief, or inertial two-body with SRP.")
     experiment = (0.0, 86400.0, 10.0)
     native_resources = ("gravity",)
+    # the native flavor is also a Model Exchange FMU; its states are what the model integrates (r, v in H;
+    # model 4: the inertial offsets from the reference orbit), locals of the native table only
+    model_exchange = True
+    native_states = [Variable(f"X[{i + 1}]", "local", unit="m" if i < 3 else "m/s", variability="continuous",
+                              description="Model Exchange state: " + (["position", "velocity"][i // 3]) +
+                              f" component {i % 3 + 1}, in H relative to the reference orbit (models 1-3, 5) or in N "
+                              "relative to the reference orbit's position (model 4)") for i in range(6)]
+    continuous_states = tuple(v.name for v in native_states)
+    event_indicators = 1           # model 5: the height above the surface
 
     def initialize(self):
         p = self.values

@@ -15,6 +15,8 @@
 #include "physics/relative_motion.h"
 #include "variables.h"
 
+#define SURFACE_MESSAGE_SIZE 800
+
 #define AU 149597870700.0
 
 typedef struct {
@@ -262,6 +264,18 @@ static int inside_body(const double *X, void *ctx) {
     return !(sqrt(X[0] * X[0] + X[1] * X[1] + X[2] * X[2]) > s->inner_radius);
 }
 
+/* what a contact with the surface (or the field's reference sphere) says, at position X[0..2] and time t */
+static const char *surface_contact(const ModelState *s, const double *X, double t, char text[SURFACE_MESSAGE_SIZE]) {
+    char r[300], g[FMT_G_SIZE], gt[FMT_G_SIZE];
+    py_repr_vector(X, 3, r, sizeof r);
+    fmt_g(g, s->inner_radius, 6);
+    text_set(text, SURFACE_MESSAGE_SIZE, "r = %s m at t = %s s is inside the body or its gravity field's reference "
+             "sphere (radius = %s m): %s", r, fmt_g(gt, t, 9), g, s->inner_radius == s->body_radius ?
+             "the craft hit its surface" :
+             "the craft entered the gravity field's reference sphere, where the expansion diverges");
+    return text;
+}
+
 Status model_step(Instance *inst, double t, double h) {
     ModelState *s = inst->state;
     /* the field is the setup's (built from the parameters), never a flag of the state's */
@@ -287,13 +301,8 @@ Status model_step(Instance *inst, double t, double h) {
                                          (void *)s, &t_contact, why, sizeof why);
         if (rc < 0) return model_fail(inst, "integrator failed: %s", why);
         if (rc > 0) {
-            char r[300], g[FMT_G_SIZE], gt[FMT_G_SIZE];
-            py_repr_vector(X, 3, r, sizeof r);
-            fmt_g(g, s->inner_radius, 6);
-            return model_fail(inst, "r = %s m at t = %s s is inside the body or its gravity field's reference sphere "
-                              "(radius = %s m): %s", r, fmt_g(gt, t_contact, 9), g, s->inner_radius == s->body_radius ?
-                              "the craft hit its surface" :
-                              "the craft entered the gravity field's reference sphere, where the expansion diverges");
+            char text[SURFACE_MESSAGE_SIZE];
+            return model_fail(inst, "%s", surface_contact(s, X, t_contact, text));
         }
         memcpy(s->X, X, sizeof(double) * 6);
     }
@@ -305,3 +314,74 @@ void model_release(Instance *inst) {
     rotating_body_gravity_free((RotatingBodyGravity *)inst->setup);
     inst->setup = NULL;
 }
+
+/* -- Model Exchange ----------------------------------------------------------------------------------------
+ * The states X[1..6] are what the Co-Simulation interface integrates: r, v in H (models 1-3, 5; model 1 by the
+ * CW equations, whose exact flow the CS step applies) or the offsets from the reference orbit in N (model 4).
+ * The chief anomaly, which models 3 and 5 integrate beside them within a CS step, is the Kepler solution at
+ * the host's time (what each CS step starts from): one more state would only carry the host's error.
+ * The event indicator is model 5's distance above the surface (or the field's reference sphere), 1 in the
+ * other models: its zero crossing ends the simulation, as the CS interface's bisected contact does. */
+
+static double physics_time(const Instance *inst) { return inst->time - inst->start_time; }
+
+static Status me_set_time(Instance *inst, double t) {
+    publish(inst, t);
+    return STATUS_OK;
+}
+
+static void me_get_states(const Instance *inst, double *x) { memcpy(x, ((const ModelState *)inst->state)->X, 6 * sizeof(double)); }
+
+static void me_set_states(Instance *inst, const double *x) {
+    memcpy(((ModelState *)inst->state)->X, x, 6 * sizeof(double));
+    publish(inst, physics_time(inst));
+}
+
+static Status me_derivatives(Instance *inst, double *dx) {
+    ModelState *s = inst->state;
+    Args a = {s, s->model == 5 ? (const RotatingBodyGravity *)inst->setup : NULL, {0}};
+    for (int i = 0; i < 3; i++) a.a_H[i] = inst->real[VR_F_1 + i] / s->mass;
+    if (s->model == 1) {
+        cw_rhs(s->n, s->X, a.a_H, dx);
+        return STATUS_OK;
+    }
+    double X[7], dX[7];
+    memcpy(X, s->X, 6 * sizeof(double));
+    X[6] = s->theta;                       /* the Kepler anomaly at this time (publish) */
+    OdeRhs f = s->model == 2 ? rotating_rhs : s->model == 3 ? anomaly_rhs : s->model == 4 ? encke_rhs : body_centred_rhs;
+    f(physics_time(inst), X, dX, &a);
+    memcpy(dx, dX, 6 * sizeof(double));
+    return STATUS_OK;
+}
+
+/* the scales of the CS integrator's absolute tolerances: max(|r0|, 1 m) and n times it */
+static void me_nominals(const Instance *inst, double *nominal) {
+    const ModelState *s = inst->state;
+    for (int i = 0; i < 6; i++) nominal[i] = s->atol[i] / s->rtol;
+}
+
+static Status me_event_indicators(Instance *inst, double *z) {
+    const ModelState *s = inst->state;
+    z[0] = s->model == 5 ? sqrt(s->X[0] * s->X[0] + s->X[1] * s->X[1] + s->X[2] * s->X[2]) - s->inner_radius : 1.0;
+    return STATUS_OK;
+}
+
+static Status me_event_update(Instance *inst, EventUpdate *ev) {
+    ModelState *s = inst->state;
+    if (s->model == 5 && inside_body(s->X, s)) {
+        char text[SURFACE_MESSAGE_SIZE];
+        model_warn(inst, "%s; the simulation ends", surface_contact(s, s->X, physics_time(inst), text));
+        ev->terminate = 1;
+    }
+    return STATUS_OK;
+}
+
+static const int DERIVATIVE_VRS[6] = {VR_der_X_1, VR_der_X_2, VR_der_X_3, VR_der_X_4, VR_der_X_5, VR_der_X_6};
+static const int STATE_VRS[6] = {VR_X_1, VR_X_2, VR_X_3, VR_X_4, VR_X_5, VR_X_6};
+
+const ContinuousModel model_continuous = {.n_states = 6, .n_event_indicators = 1, .set_time = me_set_time,
+                                          .get_states = me_get_states, .set_states = me_set_states,
+                                          .derivatives = me_derivatives, .nominals = me_nominals,
+                                          .derivative_vrs = DERIVATIVE_VRS, .state_vrs = STATE_VRS,
+                                          .event_indicators = me_event_indicators,
+                                          .event_update = me_event_update};

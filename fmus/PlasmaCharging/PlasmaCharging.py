@@ -80,6 +80,10 @@ VARIABLES = [
 
 
 class PlasmaCharging(Fmi2Slave):
+    # the native flavor is also a Model Exchange FMU (stiff: model.c says why), with V as its state
+    model_exchange = True
+    continuous_states = ("V",)
+    event_indicators = 3           # V = 0, the beam's current limit, the power limit's corner
     variables = VARIABLES
     summary = ("Potential of one craft in a plasma with an electron/ion beam: floating, current or potential "
                "command within current and power limits; beam power and mass flow.")

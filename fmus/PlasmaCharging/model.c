@@ -93,28 +93,42 @@ static void publish(Instance *inst, const ChargingStep *r) {
     inst->integer[VR_saturated] = r->saturated != 0;
 }
 
+/* everything the charging equation takes besides the potential, from the parameters and inputs */
+typedef struct {
+    Environment env;
+    Collector col;
+    Emitter em;
+    double C, cmd;
+    int mode, sunlit;
+} Loop;
+
+static Status loop_of(Instance *inst, Loop *l) {
+    Status st = environment(inst, &l->env);
+    if (st != STATUS_OK) return st;
+    collector(inst, &l->col);
+    emitter(inst, &l->em);
+    l->C = capacitance(inst);
+    l->mode = physics_mode(inst);
+    l->sunlit = R(sunlit) >= 0.5;
+    l->cmd = command(inst, l->C);
+    return STATUS_OK;
+}
+
 /* the step's result: at h = 0 the currents at the present potential */
 static Status step_result(Instance *inst, double h, ChargingStep *r) {
     ModelState *s = inst->state;
-    Environment env;
-    Status st = environment(inst, &env);
+    Loop l;
+    Status st = loop_of(inst, &l);
     if (st != STATUS_OK) return st;
-    Collector col;
-    Emitter em;
-    collector(inst, &col);
-    emitter(inst, &em);
-    double C = capacitance(inst);
-    int mode = physics_mode(inst), sunlit = R(sunlit) >= 0.5;
-    double cmd = command(inst, C);
     if (h == 0.0) {
         r->V = s->V;
-        charging_rhs(s->V, &env, &col, C, &em, mode, cmd, sunlit, R(lambda_D), &r->I_beam, &r->saturated);
-        r->I_plasma = plasma_current(s->V, &env, &col, sunlit, R(lambda_D));
+        charging_rhs(s->V, &l.env, &l.col, l.C, &l.em, l.mode, l.cmd, l.sunlit, R(lambda_D), &r->I_beam, &r->saturated);
+        r->I_plasma = plasma_current(s->V, &l.env, &l.col, l.sunlit, R(lambda_D));
         return STATUS_OK;
     }
     char why[512];
-    if (propagate_potential(s->V, h, inst->integer[VR_max_internal_steps], &env, &col, C, &em, mode, cmd, sunlit,
-                            R(lambda_D), r, why, sizeof why))
+    if (propagate_potential(s->V, h, inst->integer[VR_max_internal_steps], &l.env, &l.col, l.C, &l.em, l.mode, l.cmd,
+                            l.sunlit, R(lambda_D), r, why, sizeof why))
         return model_fail(inst, "%s", why);
     return STATUS_OK;
 }
@@ -146,8 +160,12 @@ Status model_initialize(Instance *inst) {
 }
 
 Status model_evaluate(Instance *inst) {
-    (void)inst;
-    return STATUS_OK;
+    if (!inst->model_exchange) return STATUS_OK;
+    /* Model Exchange: the currents at the host's potential and inputs */
+    ChargingStep r;
+    Status st = step_result(inst, 0.0, &r);
+    if (st == STATUS_OK) publish(inst, &r);
+    return st;
 }
 
 Status model_step(Instance *inst, double t, double h) {
@@ -162,3 +180,52 @@ Status model_step(Instance *inst, double t, double h) {
 }
 
 void model_release(Instance *inst) { (void)inst; }
+
+/* -- Model Exchange ----------------------------------------------------------------------------------------
+ * The state is V; its derivative the charging equation the CS step integrates ((I_plasma + I_beam) / C).
+ * It is stiff (the time constant C / |dI/dV| is microseconds to milliseconds against orbits of hours): a host
+ * needs an implicit integrator (CVODE's BDF, Radau). Its right-hand side switches at three places, each an
+ * event indicator: the potential's sign (the collected currents change law at V = 0: sheath-limited attraction
+ * against Boltzmann repulsion, photoemission on or off), the beam's current limit (the wanted beam against
+ * min(I_max, P_max / |V|)), and the power limit's corner (I_max |V| = P_max). No discrete state changes at
+ * them: they tell the host's integrator where not to step across a corner. */
+
+static void me_get_states(const Instance *inst, double *x) { x[0] = ((const ModelState *)inst->state)->V; }
+
+static void me_set_states(Instance *inst, const double *x) { ((ModelState *)inst->state)->V = x[0]; }
+
+static Status me_derivatives(Instance *inst, double *dx) {
+    const ModelState *s = inst->state;
+    Loop l;
+    Status st = loop_of(inst, &l);
+    if (st != STATUS_OK) return st;
+    dx[0] = charging_rhs(s->V, &l.env, &l.col, l.C, &l.em, l.mode, l.cmd, l.sunlit, R(lambda_D), NULL, NULL);
+    return STATUS_OK;
+}
+
+static void me_nominals(const Instance *inst, double *nominal) { nominal[0] = fmax(fabs(inst->real[VR_V0]), 1.0); }
+
+static Status me_event_indicators(Instance *inst, double *z) {
+    const ModelState *s = inst->state;
+    Loop l;
+    Status st = loop_of(inst, &l);
+    if (st != STATUS_OK) return st;
+    double limit = beam_limit(s->V, &l.em), wanted = 0.0;
+    if (l.mode == CHARGING_CURRENT) {
+        wanted = l.cmd;
+    } else if (l.mode == CHARGING_POTENTIAL) {
+        double Ip = plasma_current(s->V, &l.env, &l.col, l.sunlit, R(lambda_D));
+        wanted = -Ip + l.C * (l.cmd - s->V) / l.em.response_time;
+    }
+    z[0] = s->V;
+    z[1] = l.mode == CHARGING_FLOATING ? 1.0 : limit - fabs(wanted);
+    z[2] = isfinite(l.em.P_max) ? l.em.I_max * fabs(s->V) - l.em.P_max : -1.0;
+    return STATUS_OK;
+}
+
+static const int DERIVATIVE_VRS[1] = {VR_der_V};
+
+const ContinuousModel model_continuous = {.n_states = 1, .n_event_indicators = 3, .get_states = me_get_states,
+                                          .set_states = me_set_states, .derivatives = me_derivatives,
+                                          .nominals = me_nominals, .derivative_vrs = DERIVATIVE_VRS,
+                                          .event_indicators = me_event_indicators};

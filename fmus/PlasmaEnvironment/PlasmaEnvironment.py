@@ -52,6 +52,8 @@ VARIABLES = [
 
 
 class PlasmaEnvironment(Fmi2Slave):
+    # the native flavor is also a Model Exchange FMU: no state, eclipse entry and exit as time events
+    model_exchange = True
     variables = VARIABLES
     summary = ("Ambient plasma versus time: GEO, SEE and solar-wind environments, Debye length (constant or "
                "local-time/Kp model) and sunlit/eclipse flag.")

@@ -21,7 +21,9 @@ typedef struct {
 } Setup;
 
 typedef struct {
-    int unused;                /* no state: the outputs are functions of the parameters and of time */
+    /* the outputs are functions of the parameters and of time; Model Exchange keeps the eclipse flag as a
+     * discrete state, changed only at its time events (1 sunlit, 0 in eclipse) */
+    int lit;
 } ModelState;
 
 const size_t model_state_size = sizeof(ModelState);
@@ -29,6 +31,7 @@ const size_t model_state_size = sizeof(ModelState);
 #define R(name) (inst->real[VR_##name])
 
 static Status publish(Instance *inst, double t) {
+    const ModelState *st = inst->state;
     const Setup *s = inst->setup;
     double M = R(M0) + R(mean_motion) * t;
     if (s->fixed) {
@@ -45,7 +48,7 @@ static Status publish(Instance *inst, double t) {
         }
         R(lambda_D) = value;
     }
-    int lit = is_sunlit(t, R(eclipse_start), R(eclipse_duration), R(eclipse_period));
+    int lit = inst->model_exchange ? st->lit : is_sunlit(t, R(eclipse_start), R(eclipse_duration), R(eclipse_period));
     R(sunlit) = lit ? 1.0 : 0.0;
     R(j_ph) = lit ? s->env.photo_current_density : 0.0;
     return STATUS_OK;
@@ -53,11 +56,13 @@ static Status publish(Instance *inst, double t) {
 
 const char *model_state_problem(const Values *v, const void *model_state, char *buf, size_t size) {
     (void)v; (void)buf; (void)size;
-    return ((const ModelState *)model_state)->unused == 0 ? NULL : "a state-less model's state is not empty";
+    int lit = ((const ModelState *)model_state)->lit;
+    return lit == 0 || lit == 1 ? NULL : "the eclipse flag is neither 0 nor 1";
 }
 
 Status model_initialize(Instance *inst) {
     memset(inst->state, 0, sizeof(ModelState));
+    ((ModelState *)inst->state)->lit = is_sunlit(0.0, R(eclipse_start), R(eclipse_duration), R(eclipse_period));
     Setup *s = model_alloc(inst, 1, sizeof(Setup));
     if (!s) return STATUS_ERROR;
     inst->setup = s;
@@ -109,3 +114,28 @@ void model_release(Instance *inst) {
     free(inst->setup);
     inst->setup = NULL;
 }
+
+/* -- Model Exchange ----------------------------------------------------------------------------------------
+ * No continuous state: the outputs follow the host's time. Eclipse entry and exit are time events
+ * (fmi2EventInfo.nextEventTime): at each the eclipse flag -- and with it sunlit and j_ph -- changes, and
+ * between two of them it is constant, so a host's integrator never steps across the photocurrent's jump. */
+
+static Status me_set_time(Instance *inst, double t) { return publish(inst, t); }
+
+/* the flag on the interval that starts at t (t at a boundary, to a relative 1e-12: the one after it) */
+static Status me_event_update(Instance *inst, EventUpdate *ev) {
+    ModelState *st = inst->state;
+    double t = inst->time - inst->start_time, start = R(eclipse_start), duration = R(eclipse_duration);
+    double period = R(eclipse_period), next;
+    int defined = next_eclipse_boundary(t, start, duration, period, &next);
+    if (defined && next - t <= 1e-12 * fmax(1.0, fabs(t))) {
+        t = next;
+        defined = next_eclipse_boundary(t, start, duration, period, &next);
+    }
+    st->lit = is_sunlit(defined ? t + 0.5 * (next - t) : t + fmax(1.0, duration), start, duration, period);
+    ev->next_time_defined = defined;
+    ev->next_time = next;
+    return publish(inst, inst->time - inst->start_time);
+}
+
+const ContinuousModel model_continuous = {.set_time = me_set_time, .event_update = me_event_update};

@@ -135,15 +135,21 @@ def _model_structure(root, variables: list[Variable], direct_feedthrough: bool) 
         out_el = etree.SubElement(ms, "Outputs")
         for idx in outputs:
             etree.SubElement(out_el, "Unknown", {"index": str(idx), "dependencies": deps})
-    # Model Exchange: every state derivative, depending on every state and Real input (no dependencies
-    # attribute: FMI 2.0 reads that as "depends on all")
+    # Model Exchange: every state derivative, depending on the model's states and its Real inputs (the models
+    # give no finer structure: a conservative list, FMI 2.0 §2.2.8 kind "dependent")
+    index_of = {v.name: i + 1 for i, v in enumerate(variables)}
     derivatives = [i + 1 for i, v in enumerate(variables) if v.derivative]
     if derivatives:
+        knowns = sorted({index_of[v.derivative] for v in variables if v.derivative}
+                        | {i + 1 for i, v in enumerate(variables) if v.causality == "input" and v.type == "Real"})
         d_el = etree.SubElement(ms, "Derivatives")
         for idx in derivatives:
-            etree.SubElement(d_el, "Unknown", {"index": str(idx)})
+            etree.SubElement(d_el, "Unknown", {"index": str(idx), "dependencies": " ".join(map(str, knowns))})
+    # FMI 2.0 §2.2.8: outputs, calculated parameters, states and derivatives computed at initialization
+    states = {v.derivative for v in variables if v.derivative}
     initial = [i + 1 for i, v in enumerate(variables)
-               if (v.causality == "output" and v.fmi_initial in ("approx", "calculated"))
+               if (v.causality in ("output", "local") and (v.causality == "output" or v.name in states)
+                   and v.fmi_initial in ("approx", "calculated"))
                or v.causality == "calculatedParameter" or v.derivative]
     if initial:
         init_el = etree.SubElement(ms, "InitialUnknowns")

@@ -419,14 +419,16 @@ def compile_fmu_binaries(rt: RuntimeObjects, plan: BuildPlan, src_dir: Path, sou
 # -- the archive -----------------------------------------------------------------------------------------
 
 #: the unit of a state's time derivative
-DERIVATIVE_UNITS = {"1": "1/s", "rad/s": "rad/s2", "m": "m/s", "m/s": "m/s2", "V": "V/s", "C": "C/s"}
+DERIVATIVE_UNITS = {"m.s": "m", "1": "1/s", "rad/s": "rad/s2", "m": "m/s", "m/s": "m/s2", "V": "V/s", "C": "C/s"}
 
 
 def native_variables(slave_cls) -> list[Variable]:
     """The native flavor's variable table: the slave's (the pythonfmu flavor's, value for value) and, for a
     Model Exchange model with states, one local ``der(<state>)`` per continuous state (its slave class's
-    ``continuous_states``: names of its outputs that are the states, in the C model's order), after them."""
-    variables = list(slave_cls.variables)
+    ``continuous_states``: names of the variables that are the states, in the C model's order), after them.
+    States that are no output of the shared table (a model that integrates other coordinates than it
+    publishes) are its ``native_states``: locals, between the two."""
+    variables = list(slave_cls.variables) + list(getattr(slave_cls, "native_states", ()))
     by_name = {v.name: v for v in variables}
     for name in getattr(slave_cls, "continuous_states", ()):
         state = by_name[name]
@@ -448,7 +450,8 @@ def native_model_description(slave_cls, model_name: str, source_files: list[str]
     xml = model_description_xml(model_name, slave_cls.summary, native_variables(slave_cls), slave_cls.experiment,
                                 version=__version__, generation_tool=f"coulombfmu {__version__} (native C)",
                                 direct_feedthrough=slave_cls.direct_feedthrough, flavor="native")
-    return with_native_capabilities(xml, source_files, model_exchange(slave_cls))
+    return with_native_capabilities(xml, source_files, model_exchange(slave_cls),
+                                    getattr(slave_cls, "event_indicators", 0))
 
 
 #: <ModelExchange>'s attributes (the glue's: FMU state, no directional derivatives, no step-completion work)
@@ -458,10 +461,13 @@ MODEL_EXCHANGE_CAPABILITIES = {"needsExecutionTool": "false", "completedIntegrat
                                "canSerializeFMUstate": "true", "providesDirectionalDerivative": "false"}
 
 
-def with_native_capabilities(xml: bytes, source_files: list[str], me: bool = False) -> bytes:
+def with_native_capabilities(xml: bytes, source_files: list[str], me: bool = False, event_indicators: int = 0) -> bytes:
     """A modelDescription.xml with what the native glue adds: FMU state get/set/serialize and <SourceFiles>;
-    ``me``: a <ModelExchange> element (same modelIdentifier and sources) before <CoSimulation>."""
+    ``me``: a <ModelExchange> element (same modelIdentifier and sources) before <CoSimulation>, and the
+    model's number of event indicators (its slave class's ``event_indicators``, its C model's
+    n_event_indicators: a test checks they agree)."""
     root = etree.fromstring(xml)
+    root.set("numberOfEventIndicators", str(int(event_indicators)))
     cs = root.find("CoSimulation")
     cs.set("canGetAndSetFMUstate", "true")
     cs.set("canSerializeFMUstate", "true")
