@@ -16,6 +16,11 @@ integrates its state with the inputs of t, the Gauss-Seidel master with those of
 first with the inputs of t, then given the inputs of t + h and read), which shows whether that is the
 whole difference.
 
+``--model-exchange RTOL`` compares the two as Model Exchange instead: the system's OMSimulator annotation
+becomes a strongly coupled system (``oms:VariableStepSolver`` cvode, maximum step the system's step) run with
+``--mode=me --tolerance=RTOL`` (the command line's tolerance, default 1e-4, overrides the annotation's), beside
+this master's ``--algorithm model-exchange --rtol RTOL``.
+
 The step is the system's (its DefaultExperiment / OSP and OMSimulator annotations); pythonfmu FMUs get the
 embedded-Python environment they need (LD_PRELOAD of libpython, the venv on PATH), native FMUs nothing.
 """
@@ -49,10 +54,32 @@ def omsimulator_environment(ssp: Path) -> dict[str, str]:
     return env
 
 
-def run_omsimulator(oms: Path, ssp: Path, stop: float, workdir: Path) -> dict[str, float]:
+def strongly_coupled(ssp: Path, out: Path, rtol: float) -> Path:
+    """A copy of ``ssp`` whose OMSimulator annotation asks for a strongly coupled system (CVODE over every
+    component's Model Exchange states) instead of its fixed-step master."""
+    import re
+    with zipfile.ZipFile(ssp) as zin, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as zout:
+        for item in zin.infolist():
+            data = zin.read(item.filename)
+            if item.filename == "SystemStructure.ssd":
+                text, n = re.subn(r'<oms:FixedStepMaster description="oms-ma" stepSize="([^"]+)"[^>]*/>',
+                                  lambda m: f'<oms:VariableStepSolver description="cvode" relativeTolerance="{rtol!r}" '
+                                            f'minimumStepSize="1e-12" maximumStepSize="{m.group(1)}" '
+                                            'initialStepSize="1e-6"/>', data.decode())
+                if n != 1:
+                    raise SystemExit(f"{ssp}: no oms:FixedStepMaster annotation to replace")
+                data = text.encode()
+            zout.writestr(item, data)
+    return out
+
+
+def run_omsimulator(oms: Path, ssp: Path, stop: float, workdir: Path, rtol: float | None = None) -> dict[str, float]:
     result = workdir / "oms.csv"
     (workdir / "tmp").mkdir()
-    res = subprocess.run([str(oms), str(ssp), "--mode=cs", f"--stopTime={stop:g}", f"--resultFile={result}",
+    mode = ["--mode=cs"] if rtol is None else ["--mode=me", f"--tolerance={rtol!r}"]
+    if rtol is not None:
+        ssp = strongly_coupled(ssp, workdir / ssp.name, rtol)
+    res = subprocess.run([str(oms), str(ssp), *mode, f"--stopTime={stop:g}", f"--resultFile={result}",
                           f"--tempDir={workdir / 'tmp'}"], capture_output=True, text=True, cwd=workdir,
                          env=omsimulator_environment(ssp), timeout=3600)
     if res.returncode != 0 or not result.exists():
@@ -87,7 +114,10 @@ class OmsimulatorStepping(master_module.Master):
         self.time_index = k + 1
 
 
-def run_master(ssp: Path, stop: float, oms_like: list[str]) -> dict[str, float]:
+def run_master(ssp: Path, stop: float, oms_like: list[str], rtol: float | None = None) -> dict[str, float]:
+    if rtol is not None:
+        final = run_system(ssp, stop=stop, algorithm="model-exchange", rtol=rtol, progress=False).final
+        return {f"{c}.{v}": x for c, values in final.items() for v, x in values.items()}
     if oms_like:
         OmsimulatorStepping.oms_like = set(oms_like)
         saved, master_module.Master = master_module.Master, OmsimulatorStepping
@@ -107,14 +137,17 @@ def main(argv=None) -> int:
                     help="the OMSimulator binary (the ssvstring variant applies ssv:String parameters)")
     ap.add_argument("--as-omsimulator", nargs="*", default=[], metavar="COMPONENT")
     ap.add_argument("--show", type=int, default=6, help="how many of the largest differences to print")
+    ap.add_argument("--model-exchange", type=float, metavar="RTOL",
+                    help="compare as Model Exchange at this relative tolerance (module docstring)")
     args = ap.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="oms_compare_") as tmp:
-        oms = run_omsimulator(args.oms, args.ssp.resolve(), args.stop, Path(tmp))
-    ours = run_master(args.ssp, args.stop, args.as_omsimulator)
+        oms = run_omsimulator(args.oms, args.ssp.resolve(), args.stop, Path(tmp), args.model_exchange)
+    ours = run_master(args.ssp, args.stop, args.as_omsimulator, args.model_exchange)
     # relative to the larger of the value and 1 unit: OMSimulator writes 12 significant digits
     diffs = sorted(((abs(v - oms[k]) / max(1.0, abs(v)), k, v, oms[k]) for k, v in ours.items() if k in oms),
                    reverse=True)
     print(f"{args.ssp.name}, {args.stop:g} s, {len(diffs)} values compared"
+          + (f", Model Exchange at rtol {args.model_exchange:g}" if args.model_exchange else "")
           + (f", {', '.join(args.as_omsimulator)} stepped as OMSimulator steps" if args.as_omsimulator else ""))
     for d, k, v, o in diffs[:args.show]:
         print(f"  {d:9.3g}  {k}: master {v!r}, OMSimulator {o!r}")

@@ -81,7 +81,8 @@ def cmd_run(args) -> int:
     before = _stamp(out)
     try:
         res = run_system(Path(args.system), args.stop, args.step, args.algorithm, args.set or [], out,
-                         args.interval, record=args.record, coupling=args.coupling, force=args.force)
+                         args.interval, record=args.record, coupling=args.coupling, force=args.force,
+                         rtol=args.rtol, method=args.method)
     except UsageError as exc:
         return fail(str(exc), USAGE)
     except (SspError, SimulationError, RecordingError, OSError) as exc:
@@ -342,11 +343,18 @@ def _add_build_and_run(sub) -> None:
     p = sub.add_parser("run", help="run an SSP system with the FMPy master and record it to MCAP")
     p.add_argument("system", help="an .ssp file (or an .ssd beside its FMUs)")
     p.add_argument("--stop", type=float, help="stop time [s] (default: the system's DefaultExperiment)")
-    p.add_argument("--step", type=float, help="communication step [s] (default: the system's annotation)")
-    p.add_argument("--algorithm", default="gauss-seidel", choices=["gauss-seidel", "jacobi"])
+    p.add_argument("--step", type=float, help="communication step [s] (default: the system's annotation); with "
+                   "model-exchange only where the outputs are sampled")
+    p.add_argument("--algorithm", default="gauss-seidel", choices=["gauss-seidel", "jacobi", "model-exchange"],
+                   help="co-simulation (gauss-seidel, jacobi: each FMU steps itself) or model-exchange (every "
+                        "FMU's states integrated together as one ODE: no coupling error)")
     p.add_argument("--coupling", default="zoh", choices=["zoh", "extrapolate"],
-                   help="inputs of stateful components: held over the step (zoh, default) or taken at the "
-                        "step's midpoint by linear extrapolation (second order)")
+                   help="co-simulation: inputs of stateful components held over the step (zoh, default) or taken "
+                        "at the step's midpoint by linear extrapolation (second order)")
+    p.add_argument("--rtol", type=float, default=1e-8,
+                   help="model-exchange: the integrator's relative tolerance (default 1e-8)")
+    p.add_argument("--method", default="LSODA", choices=["LSODA", "BDF", "Radau", "DOP853", "RK45"],
+                   help="model-exchange: scipy's integrator (default LSODA: switches to BDF where stiff)")
     p.add_argument("--set", action="append", metavar="COMP.VAR=VALUE", help="override a parameter or start value")
     p.add_argument("--out", help="MCAP file to write (default: none)")
     p.add_argument("--interval", type=int, default=1, help="record every N-th step (default 1)")

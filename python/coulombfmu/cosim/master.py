@@ -63,7 +63,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (fmi2Boolean, fmi2Integer, fmi2LastSuccessfulTime, fmi2Real, fmi2Terminated,
                        fmi2ValueReference)
 
-from .fmu import LoadedFmu, unpack_root
+from .fmu import LoadedFmu, UnsupportedFmu, unpack_root
 from .recorder import MCAP_MAGIC, McapRecorder, Pose
 from .ssd import SspError, System, UsageError, cast_value, open_system
 
@@ -164,6 +164,8 @@ class Exchange:
         lib = ctypes.CDLL(None, handle=slave.dll._handle)     # the FMU's library, FMPy's argtypes left alone
         fn = {}
         for call in ("fmi2SetReal", "fmi2GetReal", "fmi2DoStep", "fmi2GetInteger", "fmi2GetBoolean"):
+            if call == "fmi2DoStep" and rt.fmu.interface != "CoSimulation":
+                continue                # a Model Exchange FMU need not have it
             fn[call] = getattr(lib, call)
             fn[call].restype = ctypes.c_int
         plan = {"rt": rt, "component": ctypes.c_void_p(slave.component), "fn": fn, "one": ctypes.c_int(1)}
@@ -261,6 +263,8 @@ class Master:
     #: run the zero-order-hold coupling on the FMUs' own functions (:class:`Exchange`); False runs the
     #: general loop (a test checks that both give the same bits)
     direct = True
+    #: the FMI interface each component is instantiated with (the model-exchange master's is "ModelExchange")
+    interface = "CoSimulation"
 
     def __init__(self, system: System, algorithm: str = "gauss-seidel", overrides: list[str] = (),
                  coupling: str = "zoh"):
@@ -292,7 +296,12 @@ class Master:
             if not path.exists():
                 raise SspError(f"system {sysm.name}: component {comp.name!r}: FMU {comp.source!r} not found ({path})")
             try:
-                fmu = LoadedFmu(path, comp.name)
+                fmu = LoadedFmu(path, comp.name, interface=self.interface)
+            except UnsupportedFmu as exc:
+                if self.interface == "ModelExchange":
+                    raise SspError(f"system {sysm.name}: component {comp.name!r}: {comp.source} has no Model "
+                                   "Exchange interface; run the system with --algorithm gauss-seidel or jacobi") from None
+                raise SspError(f"system {sysm.name}: component {comp.name!r}: cannot load {comp.source}: {exc}") from None
             except Exception as exc:
                 raise SspError(f"system {sysm.name}: component {comp.name!r}: cannot load {comp.source}: {exc}") from None
             # FMI 2.0: an output without a dependencies attribute may depend on every input (FMPy: None)
@@ -781,8 +790,13 @@ def experiment_steps(system: System, stop: float | None, step: float | None) -> 
 def run_system(path: Path, stop: float | None = None, step: float | None = None, algorithm: str = "gauss-seidel",
                overrides: list[str] = (), out: Path | None = None, interval: int = 1,
                progress: bool | None = None, flush_seconds: float = 2.0,
-               record: list[str] | None = None, coupling: str = "zoh", force: bool = False) -> RunResult:
+               record: list[str] | None = None, coupling: str = "zoh", force: bool = False,
+               rtol: float = 1e-8, method: str = "LSODA") -> RunResult:
     """Run an .ssp (or an .ssd beside its FMUs) and record its outputs to MCAP (if ``out``).
+
+    ``algorithm``: "gauss-seidel" or "jacobi" (co-simulation, with ``coupling``), or "model-exchange"
+    (:mod:`.model_exchange`: one ODE, integrated by ``method`` to ``rtol``; the step is then only where the
+    outputs are sampled).
 
     ``record`` selects the recorded outputs (:func:`select_outputs`; default all), ``interval``
     records every N-th communication step. Craft poses (``/tf``) are recorded as the system
@@ -798,15 +812,24 @@ def run_system(path: Path, stop: float | None = None, step: float | None = None,
     try:
         system = open_system(Path(path), workdir)
         h, n = experiment_steps(system, stop, step)
-        master = Master(system, algorithm, overrides, coupling=coupling)
+        if algorithm == "model-exchange":
+            from .model_exchange import ModelExchangeMaster
+            master = ModelExchangeMaster(system, overrides, rtol=rtol, method=method)
+            settings = {"rtol": master.rtol, "method": method}
+        else:
+            master = Master(system, algorithm, overrides, coupling=coupling)
+            settings = {"coupling": coupling}
         master.initialize()
         if out is not None:
             recorder = McapRecorder(out, select_outputs(master.recorded_outputs(), record), declared_poses(master),
                                     system.start_time, h, interval, flush_seconds,
-                                    {"system": system.name, "algorithm": algorithm, "step": h, "coupling": coupling})
+                                    {"system": system.name, "algorithm": algorithm, "step": h, **settings})
             recorder.bind(master.value_index())
             recorder.record(0, master.values())
-        wall = _step_loop(master, recorder, system.name, h, n, progress)
+        if algorithm == "model-exchange":
+            wall = _model_exchange_loop(master, recorder, system.name, h, n, progress)
+        else:
+            wall = _step_loop(master, recorder, system.name, h, n, progress)
         return RunResult(system.name, master.time_index, wall, master.fmu_time, Path(out) if out else None,
                          master.snapshot(), str(master.terminated) if master.terminated else "")
     finally:
@@ -832,6 +855,33 @@ def _step_loop(master: Master, recorder, name: str, h: float, n: int, progress: 
             frac = (k + 1) / n
             print(f"\r{name} [{'#' * int(30 * frac):<30}] {100 * frac:5.1f} % t = {(k + 1) * h:.6g} s", end="",
                   file=sys.stderr, flush=True)
+    if show and n:
+        print(file=sys.stderr)
+    return time.perf_counter() - t0
+
+
+def _model_exchange_loop(master, recorder, name: str, h: float, n: int, progress: bool | None) -> float:
+    """:meth:`.model_exchange.ModelExchangeMaster.run`, recording every ``interval``-th communication point."""
+    show = sys.stderr.isatty() if progress is None else progress
+    t0 = time.perf_counter()
+    last = [t0]
+
+    def sample(k: int) -> None:
+        master.time_index = k
+        if recorder is not None and k % recorder.interval == 0:
+            recorder.record(k, master.values())
+        if show and time.perf_counter() - last[0] > 0.5:
+            last[0] = time.perf_counter()
+            frac = k / n
+            print(f"\r{name} [{'#' * int(30 * frac):<30}] {100 * frac:5.1f} % t = {k * h:.6g} s", end="",
+                  file=sys.stderr, flush=True)
+    # without a recording or a progress bar only the last point is evaluated (the run's final values)
+    wanted = None if show else (lambda k: recorder is not None and k % recorder.interval == 0)
+    try:
+        master.run(h, n, sample, wanted)
+    except SimulationTerminated as end:
+        master.terminated = end
+    master.time_index = master.reached
     if show and n:
         print(file=sys.stderr)
     return time.perf_counter() - t0
