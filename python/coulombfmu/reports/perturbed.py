@@ -1,8 +1,10 @@
 """Seed 004 Tables 3-5 re-run through the PeriodicInPlane SSP system (SRP, Debye variation).
 
 Each published row is a monolithic integration of the perturbed formation; ours flies the same
-nominal orbit through the co-simulation (the FMUs a user gets) and measures the final deviation
-of craft 1 from it, X_err, relative to the pair's centre of mass."""
+nominal orbit through the SSP system (the FMUs a user gets) and measures the final deviation
+of craft 1 from it, X_err, relative to the pair's centre of mass. Tables 3-4 run by model exchange
+(every FMU's states in one ODE: no coupling error, the integrator's tolerance only), Table 5 by
+co-simulation."""
 
 from __future__ import annotations
 
@@ -22,6 +24,11 @@ from .results import Config, Rendered, make
 #: coupling of the co-simulations (``cosim.master``): the midpoint extrapolation is second order in
 #: the step, so the coupling error stays well below the perturbations being measured
 COUPLING = "extrapolate"
+#: Tables 3-4 by model exchange (``cosim.model_exchange``): the integrator's relative tolerance, and the one
+#: each row is also run at to show what is left of the integration error
+RTOL_3_4, RTOL_CHECK = 1e-12, 1e-13
+#: where a model-exchange run samples its outputs [s] (not a step of the integration)
+SAMPLE_3_4 = 60.0
 #: Tables 3-4: table, case, A_x [m], t_p [h], t_f [h], published X_err [m], Debye variation
 TABLES_3_4 = [("3", "A", 20, 12, 48, 1.05e3, False), ("3", "B", 20, 12, 48, 3.65e-2, False),
               ("3", "B", 20, 2.4, 48, 7.34e-3, False), ("4", "A", 20, 2.4, 48, 2.66e3, True),
@@ -32,17 +39,18 @@ TABLE_5 = [("A", 20, 10, 2, 0, 2.5, 43.9, 1.59e3), ("B", 20, 10, 2, 0, 2, 98.7, 
            ("B", 10, 45, 2, 4, 2, 98.7, 1.85e1), ("B", 10, 45, 2, 8, 2, 98.7, 5.64)]
 
 
-def deviation_run(ssp, stop, step, sets, orbit) -> tuple[float, str, float]:
-    """Run the system; (X_err of craft 1 at the end, or at the last recorded step if the formation
-    collapsed, a note saying so, wall time [s])."""
+def deviation_run(ssp, stop, step, sets, orbit, rtol: float | None = None) -> tuple[float, str, float]:
+    """Run the system (co-simulated at ``step``, or by model exchange to ``rtol`` sampled every ``step``);
+    (X_err of craft 1 at the end, or at the last recorded step if the formation collapsed, a note saying so,
+    wall time [s])."""
     w = po.TABLE2["omega"]
     t0 = time.perf_counter()
     stop = round(stop / step) * step          # the master runs whole steps (X_err is taken at the run's end)
     with tempfile.TemporaryDirectory() as tmp:
         out, note = Path(tmp) / "run.mcap", ""
         try:
-            run_system(ssp, stop=stop, step=step, overrides=sets, out=out, interval=10, progress=False,
-                       coupling=COUPLING)
+            how = dict(coupling=COUPLING) if rtol is None else dict(algorithm="model-exchange", rtol=rtol)
+            run_system(ssp, stop=stop, step=step, overrides=sets, out=out, interval=10, progress=False, **how)
         except SimulationError as exc:
             note = (f" The co-simulated formation collapsed ({str(exc).split(': ', 1)[0]}); X_err is taken at the "
                     "last recorded step.")
@@ -64,14 +72,12 @@ def _overrides(orbit, case: str, **control) -> list[str]:
     return sets
 
 
-#: Steps of the full report. Tables 3-4 run at the step their case-B rows need: measured X_err at 10 / 5 /
-#: 2.5 / 1.25 s (midpoint extrapolation): Table 3 B 12 h 0.0669 / 0.0449 / 0.0394 / 0.0381 m, Table 3 B 2.4 h
-#: 4.6e-3 / 9.0e-4 / 1.9e-4 / 4.6e-5 m (coupling error, quartering with the step: the formation's own
-#: deviation is below 1e-5 m), Table 4 B 2.7305 / 2.7370 / 2.7383 / 2.7386 m. At 10 s, the step until 0.3
-#: when a run cost seconds, the Table 3 B values were mostly the co-simulation's own error. Each row also
-#: runs at twice the step, and its note gives the coupling-error estimate |X(h) - X(2h)| / 3 (second
-#: order). Table 5 stays at 10 s: case B (20, 10, B_z 2) gives 155.59 m at 10 s and 156.10 m at 5 s.
-STEP_3_4, STEP_5 = 1.25, 10.0
+#: Steps of the full report. Table 5 co-simulates at 10 s: case B (20, 10, B_z 2) gives 155.59 m at 10 s and
+#: 156.10 m at 5 s. Tables 3-4 ran co-simulated until 0.6, at 1.25 s with the midpoint extrapolation, where the
+#: Table 3 B 2.4 h row (4.6e-5 m) was still mostly its own coupling error (quartering with the step). By model
+#: exchange it is 2.707e-5 m at rtol 1e-12 and 1e-13 alike (4.9e-4 m at 1e-9, 2.69e-5 m at 1e-11): the
+#: formation's own deviation; the other case-B rows agree to 4 digits from rtol 1e-11 on.
+STEP_5 = 10.0
 
 
 def _note(step: float, wall: float) -> str:
@@ -82,10 +88,18 @@ def _note(step: float, wall: float) -> str:
             "every small difference, the step included.")
 
 
+def _note_model_exchange(wall: float, check: float | None) -> str:
+    return (f"model exchange (every FMU's states in one ODE, LSODA at rtol {RTOL_3_4:g}: no coupling error), {wall:.0f} s "
+            "wall" + (f"; at rtol {RTOL_CHECK:g} X_err is {check:.4g} m" if check is not None else "") + ". The stable "
+            "case-B values are small differences of large motions: they follow the model details (our Debye model is "
+            "of the seed's form but not its data; the feed-forward runs on the time schedule). Case A is unstable "
+            "(Floquet multipliers in the thousands): its deviation amplifies every small difference.")
+
+
 def compute(cfg: Config):
     """(rows, runs): the Tables 3-5 rows and (table, case, ours, published) per run, for the figure."""
     ssp = project_root() / "build" / "ssp" / "PeriodicInPlane.ssp"
-    step, step5 = (30.0, 30.0) if cfg.quick else (STEP_3_4, STEP_5)
+    step5 = 30.0 if cfg.quick else STEP_5
     rows, runs = [], []
     for table, case, Ax, tp, tf, pub, debye in [r for r in TABLES_3_4 if not cfg.quick or r[0] == "4"]:
         o = po.in_plane_orbit(case, float(Ax), tp * 3600)
@@ -94,18 +108,16 @@ def compute(cfg: Config):
             # the seed's constant lambda_D = 180 m (Table 2): the local-time model with no variation
             # (the GEO environment's own Debye length would shift the orbit)
             sets += ["env.Kp=0"] + [f"env.lambda_{f}[{k}]=0" for f in ("cos", "sin") for k in (1, 2, 3)]
-        err, collapsed, wall = deviation_run(ssp, tf * 3600, step, sets, o)
-        coupling = ""
+        err, collapsed, wall = deviation_run(ssp, tf * 3600, SAMPLE_3_4, sets, o, rtol=RTOL_3_4)
+        check = None
         if not cfg.quick:
-            coarse, _, wall2 = deviation_run(ssp, tf * 3600, 2 * step, sets, o)
+            check, _, wall2 = deviation_run(ssp, tf * 3600, SAMPLE_3_4, sets, o, rtol=RTOL_CHECK)
             wall += wall2
-            coupling = (f" At {2 * step:g} s steps X_err is {coarse:.4g} m: the coupling error at {step:g} s is "
-                        f"about {abs(err - coarse) / 3:.2g} m.")
         rid = f"004.table{table}.{case}_{Ax}_{tp:g}h"
         runs.append((table, case, err, pub))
         rows.append(make(rid, "004", f"Table {table}", f"X_err after {tf} h, case {case}, A_x {Ax} m, t_p {tp:g} h"
                          + (" (SRP, Debye variation)" if debye else " (SRP only)"), pub, err, "m", None,
-                         _note(step, wall) + coupling + collapsed))
+                         _note_model_exchange(wall, check) + collapsed))
     for case, Ax, Az, Bz, Kp, revs, tf, pub in ([] if cfg.quick else TABLE_5):
         o = po.full_state_orbit(case, float(Ax), float(Az), Bz)
         sets = _overrides(o, case, pp_Ax=Ax, pp_Az=Az, pp_Bz=Bz) + [f"env.Kp={Kp}"]
@@ -114,7 +126,7 @@ def compute(cfg: Config):
         rid = f"004.table5.{case}_{Ax}_{Az}_{Bz}_Kp{Kp}"
         rows.append(make(rid, "004", "Table 5", f"X_err after {revs} revs ({tf} h), case {case} ({Ax}, {Az}, "
                          f"B_z {Bz}), Kp {Kp}", pub, err, "m", None, _note(step5, wall) + collapsed))
-    return rows + _rankings(runs), {"runs": runs, "steps": (step, step5)}
+    return rows + _rankings(runs), {"runs": runs, "steps": (SAMPLE_3_4, step5)}
 
 
 def _rankings(runs) -> list:
@@ -131,15 +143,15 @@ def _rankings(runs) -> list:
 
 
 def render(data: dict, out: Path, r: Rendered) -> None:
-    runs, (step, step5) = data["runs"], data["steps"]
+    runs, (_, step5) = data["runs"], data["steps"]
     with figure(out, "004_tables3_5_deviations", r, "Seed 004 Tables 3-5: final position deviation X_err of craft 1 "
-                "from the nominal periodic orbit, published (monolithic integration) beside ours (PeriodicInPlane SSP "
-                f"system through the master with midpoint extrapolation, Tables 3-4 at {step:g} s and Table 5 at "
-                f"{step5:g} s steps, SRP and Debye variation).") as fig:
+                "from the nominal periodic orbit, published (monolithic integration) beside ours (the PeriodicInPlane "
+                f"SSP system: Tables 3-4 by model exchange at rtol {RTOL_3_4:g}, Table 5 co-simulated with midpoint "
+                f"extrapolation at {step5:g} s steps; SRP and Debye variation).") as fig:
         ax = fig.add_subplot(111)
         x = np.arange(len(runs))
         ax.semilogy(x - 0.1, [n[3] for n in runs], "k*", ms=9, label="published")
-        ax.semilogy(x + 0.1, [n[2] for n in runs], "bo", label="ours (co-simulation)")
+        ax.semilogy(x + 0.1, [n[2] for n in runs], "bo", label="ours (the SSP system)")
         ax.set_xticks(x)
         ax.set_xticklabels([f"T{t} {c}" for t, c, _, _ in runs], rotation=45, fontsize=7)
         ax.set_ylabel("X_err [m]")
