@@ -1,11 +1,14 @@
-"""The native FMUs' Model Exchange interface (FMI 2.0 §3): the glue's ME functions and state machine, and the
-models that offer it so far -- the algebraic ones (ElectrostaticForce, FieldForce, ChargeController: no
-continuous states, outputs from the inputs and, for ChargeController's law 2, the time) and Attitude (the
-states q, omega; their derivatives the right-hand side its Co-Simulation interface integrates).
+"""The native FMUs' Model Exchange interface (FMI 2.0 §3): the glue's ME functions and state machine, and every
+model's states, derivatives and events -- the algebraic ones (ElectrostaticForce, FieldForce, ChargeController:
+no continuous states, outputs from the inputs and, for ChargeController's law 2, the time), the stateful ones
+(Attitude q, omega; OrbitalPropagator X; PlasmaCharging V; EGliderController's integral: their derivatives the
+right-hand sides their Co-Simulation interfaces integrate) and the event-only ones (PlasmaEnvironment's time
+events, AirlessBody's shadow indicator).
 
 Sources: FMI 2.0.4 §3.2.3, the table "allowed function calls" of Model Exchange, written here once as data
 from the standard (not from the glue's masks); for the numbers, the same FMU's Co-Simulation interface
-(the same evaluation code: its outputs must be the ME outputs bit for bit at the same time and inputs).
+(the same evaluation code: its outputs must be the ME outputs bit for bit at the same time and inputs, and
+FMPy's CVODE run of the ME interface must agree with the CS run to the two integrators' tolerances).
 """
 from __future__ import annotations
 
