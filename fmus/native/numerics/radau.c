@@ -65,7 +65,18 @@ static int collocation(Radau5Scalar *R, ScalarRhs f, void *ctx, double y, double
         Z[0] = Z[0] + dZ[0];
         Z[1] = Z[1] + dZ[1];
         Z[2] = Z[2] + dZ[2];
-        if (dz_norm == 0.0 || (have_rate && rate / (1.0 - rate) * dz_norm < R->newton_tol)) return 1;
+        if (k == 0 && R->has_faccon) {
+            /* at an equilibrium the first correction is round-off, and a second one only measures round-off's
+             * ratio (often >= 1: "diverging"): the contraction rate of the last step decides instead */
+            R->faccon = pow(fmax(R->faccon, 2.220446049250313e-16), 0.8);
+            if (R->faccon * dz_norm < R->newton_tol) return 1;
+        }
+        if (dz_norm == 0.0) return 1;
+        if (have_rate && rate / (1.0 - rate) * dz_norm < R->newton_tol) {
+            R->faccon = rate / (1.0 - rate);
+            R->has_faccon = 1;
+            return 1;
+        }
         norm_old = dz_norm;
         have_old = 1;
     }

@@ -13,6 +13,10 @@ typedef struct {
     double h;
     long steps, evaluations;
     long max_steps;            /* accepted steps one radau_integrate may take; 0: no limit */
+    /* Hairer's FACCON (RADAU5): the last converged Newton's contraction rate / (1 - rate), raised to 0.8 at each
+     * use; with it a step whose first correction is already below the tolerance converges at once */
+    int has_faccon;
+    double faccon;
 } Radau5Scalar;
 
 void radau_init(Radau5Scalar *R, double rtol, double atol);

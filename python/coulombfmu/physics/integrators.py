@@ -247,6 +247,9 @@ class Radau5Scalar:
         self.h: float | None = None
         self.steps = 0
         self.evaluations = 0
+        # Hairer's FACCON (RADAU5): the last converged Newton's contraction rate / (1 - rate), raised to 0.8 at
+        # each use; with it a step whose first correction is already below the tolerance converges at once
+        self.faccon: float | None = None
 
     def _initial_step(self, f, y: float, fy: float, span: float) -> float:
         """Hairer's starting step (Solving ODEs I, §II.4) for order 5."""
@@ -287,7 +290,16 @@ class Radau5Scalar:
                                      > self.newton_tol):
                 return False, k + 1, Z
             Z = [Z[0] + dZ[0], Z[1] + dZ[1], Z[2] + dZ[2]]
-            if dz_norm == 0.0 or (rate is not None and rate / (1.0 - rate) * dz_norm < self.newton_tol):
+            if k == 0 and self.faccon is not None:
+                # at an equilibrium the first correction is round-off, and a second one only measures round-off's
+                # ratio (often >= 1: "diverging"): the contraction rate of the last step decides instead
+                self.faccon = max(self.faccon, 2.220446049250313e-16) ** 0.8
+                if self.faccon * dz_norm < self.newton_tol:
+                    return True, k + 1, Z
+            if dz_norm == 0.0:
+                return True, k + 1, Z
+            if rate is not None and rate / (1.0 - rate) * dz_norm < self.newton_tol:
+                self.faccon = rate / (1.0 - rate)
                 return True, k + 1, Z
             norm_old = dz_norm
         return False, RADAU_NEWTON_MAXITER, Z
