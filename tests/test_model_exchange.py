@@ -376,3 +376,19 @@ def test_attitude_by_model_exchange_converges_to_its_co_simulation_run(fmu_paths
         err[rtol] = max(float(np.max(np.abs(me[n] - ref[n]))) for n in q)
     assert err[1e-12] < 1.4e-8 and err[1e-8] < 2.6e-5       # 10x the measured
     assert err[1e-12] < err[1e-8] / 100
+
+
+def test_plasma_charging_s_sliding_equilibrium_at_zero_volts_is_one_event_in_a_host(fmu_paths):
+    """The sliding case of tests/test_plasma_fmus.py in FMPy's CVODE: the V = 0 indicator's event holds the
+    potential at 0 (a zero derivative, the hold released by the indicator of the two sides' pushes) instead of
+    thousands of events chattering across the jump; the CS interface holds it at 0 too."""
+    from test_plasma_fmus import SLIDING
+    events = []
+    start = {"radius": 0.5, "V0": -100.0, **SLIDING}
+    me = simulate_fmu(str(fmu_paths["PlasmaCharging"]), fmi_type="ModelExchange", start_values=start,
+                      stop_time=0.01, output_interval=1e-3, output=["V"],
+                      step_finished=lambda t, recorder: len(events) < 1000 and not events.append(t))
+    cs = simulate_fmu(str(fmu_paths["PlasmaCharging"]), fmi_type="CoSimulation", start_values=start,
+                      stop_time=0.01, output_interval=1e-3, step_size=1e-3, output=["V"])
+    assert len(me) < 20 and me["time"][-1] == 0.01                # one event (recorded twice), not thousands
+    assert np.abs(me["V"][me["time"] >= 2e-3]).max() < 1e-9 and np.all(cs["V"][3:] == 0.0)

@@ -170,13 +170,50 @@ def test_inputs_that_make_the_charging_stiff_beyond_reason_end_the_step_at_the_s
     """Found by the FMU-state fuzz target (tests/test_fuzz.py, state_PlasmaCharging, a 10 s timeout): finite,
     in-range inputs -- an ion density of 2.7e285 1/m3 at 1e-76 eV, a Debye length of 7.7e-307 m with the
     sheath capacitance on -- made the Radau integrator take ever smaller steps, and one 1 ms doStep did not
-    return (over 60 s here). max_internal_steps now ends it with fmi2Discard naming the limit."""
+    return (over 60 s here). max_internal_steps now ends such a step with fmi2Discard naming the limit. (Since
+    the Radau Newton iteration carries its contraction rate and the step integrates each side of 0 V on its own,
+    these inputs settle in under 100 steps; a limit of 10 still ends the step.)"""
     fmu = load("PlasmaCharging", "stiff")
-    fmu.initialize({"V_cmd": 0.0, "sheath_capacitance": True, "max_internal_steps": 2000})
+    fmu.initialize({"V_cmd": 0.0, "sheath_capacitance": True, "max_internal_steps": 10})
     fmu.set({"n_i[2]": 2.714578059209673e+285, "T_i[1]": 1.572449476138196e-76, "T_i[2]": 7.422635778851116e-91,
              "lambda_D": 7.735983113123602e-307, "j_ph": 4.987590134929492e+65, "T_ph": 5328213.2074135095,
              "sunlit": 1.1125369292536007e-308, "T_e[1]": 550.0000000000126})
     with pytest.raises(FMICallException) as info:
         fmu.step(0.0, 1e-3)
     assert info.value.status == DISCARD
-    assert "2000 internal steps did not cover the 0.001 s step (max_internal_steps = 2000)" in fmu.messages(DISCARD)
+    assert "10 internal steps did not cover the 0.001 s step (max_internal_steps = 10)" in fmu.messages(DISCARD)
+
+
+# -- the jump of the collected currents at V = 0 ---------------------------------------------------------------
+# collection_model 2 (sheath-limited) with a ram flow factor: the attracted species' current is (1 + flow_factor)
+# times larger just below 0 V than the repelled one's just above, so the right-hand side jumps there.
+
+NEAR_ZERO = {"collection_model": 2, "flow_factor": 1.0, "sunlit": 1.0, "mode": 1, "I_cmd": -1e-6}
+SLIDING = {**NEAR_ZERO, "flow_factor": 5.0}
+
+
+def test_an_equilibrium_a_fraction_of_a_volt_above_the_jump_is_held_at_one_second_steps(load):
+    """Sunlit, a 1 uA ion beam: the potential settles at +0.126 V, where the photo- and plasma currents balance
+    the beam (I_plasma = -I_beam). The Radau integrator used to refuse the 1 s step (100000 internal steps):
+    at the equilibrium its first Newton correction is round-off and the second only measured round-off's
+    ratio, read as divergence; Hairer's carried contraction rate (FACCON) accepts it, as RADAU5 does."""
+    fmu = load("PlasmaCharging", "near_zero")
+    fmu.initialize(charging_start(V0=0.0, **NEAR_ZERO))
+    for k in range(5):
+        fmu.step(float(k), 1.0)
+    V, I_plasma, I_beam = fmu.get(["V", "I_plasma", "I_beam"])
+    assert 0.12 < V < 0.13 and I_beam == -1e-6
+    assert abs(I_plasma + I_beam) < 1e-12                      # balanced to 1e-6 of the beam
+
+
+@pytest.mark.parametrize("V0", [-100.0, 100.0, 0.0])
+def test_a_potential_that_both_sides_drive_to_zero_stays_there(load, V0):
+    """With flow factor 5 the currents just below 0 V charge the craft up and those just above charge it down:
+    0 V is a sliding equilibrium of the discontinuous equation. The step integrates each side smoothly
+    (charging.across_zero) and holds V at 0; before, the integrator chattered across the jump until "the step
+    size fell"."""
+    fmu = load("PlasmaCharging", "sliding")
+    fmu.initialize(charging_start(V0=V0, **SLIDING))
+    for k in range(10):
+        fmu.step(k * 1e-3, 1e-3)
+    assert fmu.get(["V"]) == [0.0]

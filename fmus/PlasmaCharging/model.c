@@ -11,6 +11,7 @@
 
 typedef struct {
     double V;                  /* the state: the craft potential */
+    int stuck;                 /* Model Exchange: V held at 0, where the currents of both sides push toward 0 */
 } ModelState;
 
 const size_t model_state_size = sizeof(ModelState);
@@ -135,7 +136,10 @@ static Status step_result(Instance *inst, double h, ChargingStep *r) {
 
 const char *model_state_problem(const Values *v, const void *model_state, char *buf, size_t size) {
     (void)v; (void)buf; (void)size;
-    return isfinite(((const ModelState *)model_state)->V) ? NULL : "the potential is not finite";
+    const ModelState *s = model_state;
+    if (!isfinite(s->V)) return "the potential is not finite";
+    if (!(s->stuck == 0 || s->stuck == 1)) return "the hold at 0 V is neither on nor off";
+    return NULL;
 }
 
 Status model_initialize(Instance *inst) {
@@ -187,19 +191,52 @@ void model_release(Instance *inst) { (void)inst; }
  * needs an implicit integrator (CVODE's BDF, Radau). Its right-hand side switches at three places, each an
  * event indicator: the potential's sign (the collected currents change law at V = 0: sheath-limited attraction
  * against Boltzmann repulsion, photoemission on or off), the beam's current limit (the wanted beam against
- * min(I_max, P_max / |V|)), and the power limit's corner (I_max |V| = P_max). No discrete state changes at
- * them: they tell the host's integrator where not to step across a corner. */
+ * min(I_max, P_max / |V|)), and the power limit's corner (I_max |V| = P_max). Where the currents of both
+ * sides of V = 0 push toward 0 (a sliding equilibrium: the Co-Simulation step's across_zero holds V there too)
+ * the event at V = 0 holds V at 0 with a zero derivative -- a host would otherwise chatter across the jump --
+ * until one side's current turns (the first indicator, while held: the smaller of the two pushes). */
 
 static void me_get_states(const Instance *inst, double *x) { x[0] = ((const ModelState *)inst->state)->V; }
 
+/* while the potential is held at 0 a host may still set others (CVODE perturbs the states for its Jacobian):
+ * the derivative stays 0 until the event that releases it */
 static void me_set_states(Instance *inst, const double *x) { ((ModelState *)inst->state)->V = x[0]; }
+
+static double rate_at(Instance *inst, const Loop *l, double V) {
+    return charging_rhs(V, &l->env, &l->col, l->C, &l->em, l->mode, l->cmd, l->sunlit, R(lambda_D), NULL, NULL);
+}
 
 static Status me_derivatives(Instance *inst, double *dx) {
     const ModelState *s = inst->state;
     Loop l;
     Status st = loop_of(inst, &l);
     if (st != STATUS_OK) return st;
-    dx[0] = charging_rhs(s->V, &l.env, &l.col, l.C, &l.em, l.mode, l.cmd, l.sunlit, R(lambda_D), NULL, NULL);
+    dx[0] = s->stuck ? 0.0 : rate_at(inst, &l, s->V);
+    return STATUS_OK;
+}
+
+/* how much both sides of V = 0 push toward it: positive while the potential slides at 0 */
+static double push_toward_zero(Instance *inst, const Loop *l) {
+    return fmin(rate_at(inst, l, -CHARGING_EDGE), -rate_at(inst, l, CHARGING_EDGE));
+}
+
+/* a potential at the V = 0 event, to the host's root finding (its time to 1e-12 relative gives micro-volts at
+ * these rates; the potentials that matter are volts to kilovolts) */
+#define AT_ZERO_V 1e-3
+
+static Status me_event_update(Instance *inst, EventUpdate *ev) {
+    ModelState *s = inst->state;
+    Loop l;
+    Status st = loop_of(inst, &l);
+    if (st != STATUS_OK) return st;
+    int sliding = push_toward_zero(inst, &l) > 0;
+    if (!s->stuck && sliding && fabs(s->V) <= AT_ZERO_V) {
+        s->stuck = 1;
+        s->V = 0.0;
+        ev->values_changed = 1;
+    } else if (s->stuck && !sliding) {
+        s->stuck = 0;
+    }
     return STATUS_OK;
 }
 
@@ -217,7 +254,7 @@ static Status me_event_indicators(Instance *inst, double *z) {
         double Ip = plasma_current(s->V, &l.env, &l.col, l.sunlit, R(lambda_D));
         wanted = -Ip + l.C * (l.cmd - s->V) / l.em.response_time;
     }
-    z[0] = s->V;
+    z[0] = s->stuck ? push_toward_zero(inst, &l) : s->V;
     z[1] = l.mode == CHARGING_FLOATING ? 1.0 : limit - fabs(wanted);
     z[2] = isfinite(l.em.P_max) ? l.em.I_max * fabs(s->V) - l.em.P_max : -1.0;
     return STATUS_OK;
@@ -228,4 +265,4 @@ static const int DERIVATIVE_VRS[1] = {VR_der_V};
 const ContinuousModel model_continuous = {.n_states = 1, .n_event_indicators = 3, .get_states = me_get_states,
                                           .set_states = me_set_states, .derivatives = me_derivatives,
                                           .nominals = me_nominals, .derivative_vrs = DERIVATIVE_VRS,
-                                          .event_indicators = me_event_indicators};
+                                          .event_indicators = me_event_indicators, .event_update = me_event_update};

@@ -66,6 +66,50 @@ static double charging_derivative(double V, void *ctx) {
     return charging_rhs(V, a->env, a->col, a->C, a->em, a->mode, a->command, a->sunlit, a->debye, NULL, NULL);
 }
 
+#define EDGE CHARGING_EDGE
+
+typedef struct {
+    ScalarRhs f;
+    void *ctx;
+    double side;
+} OneSide;
+
+static double on_side(double v, void *ctx) {
+    const OneSide *s = ctx;
+    return s->f(v * s->side > 0 ? v : s->side * EDGE, s->ctx);
+}
+
+/* V(h) of V' = f(V), f jumping at V = 0, by Radau: the twin of charging.py across_zero (its docstring) */
+static int across_zero(Radau5Scalar *R, ScalarRhs f, void *ctx, double *V_io, double h, char *why, size_t why_size) {
+    double V0 = *V_io, side = V0 > 0 ? 1.0 : V0 < 0 ? -1.0 : 0.0;
+    if (side == 0.0) {
+        if (f(EDGE, ctx) > 0) side = 1.0;
+        else if (f(-EDGE, ctx) < 0) side = -1.0;
+        else {
+            *V_io = 0.0;                                 /* both sides push toward 0: it stays */
+            return 0;
+        }
+    }
+    OneSide s = {f, ctx, side};
+    double V = V0;
+    if (radau_integrate(R, on_side, &s, &V, h, why, why_size) != 0) return -1;
+    if (V * side >= 0) {
+        *V_io = V;
+        return 0;
+    }
+    double past = V / f(side * EDGE, ctx);             /* time past 0 at the edge's constant rate */
+    double other = -side;
+    if (f(other * EDGE, ctx) * other > 0) {
+        OneSide o = {f, ctx, other};
+        double W = 0.0;
+        if (radau_integrate(R, on_side, &o, &W, past < h ? past : h, why, why_size) != 0) return -1;
+        *V_io = W;
+        return 0;
+    }
+    *V_io = 0.0;
+    return 0;
+}
+
 int propagate_potential(double V0, double h, long max_steps, const Environment *env, const Collector *col, double C,
                         const Emitter *em, int mode, double command, int sunlit, double debye, ChargingStep *out,
                         char *why, size_t why_size) {
@@ -84,7 +128,7 @@ int propagate_potential(double V0, double h, long max_steps, const Environment *
     R.max_steps = max_steps;
     double V = V0;
     char reason[256];
-    if (radau_integrate(&R, charging_derivative, &a, &V, h, reason, sizeof reason) != 0) {
+    if (across_zero(&R, charging_derivative, &a, &V, h, reason, sizeof reason) != 0) {
         text_set(why, why_size, "charging integration failed: %s", reason);
         return -1;
     }

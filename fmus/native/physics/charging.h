@@ -18,6 +18,10 @@ typedef struct {
 
 enum { CHARGING_FLOATING = 0, CHARGING_CURRENT = 1, CHARGING_POTENTIAL = 2 };
 
+/* the potential just beside 0, where the currents take their one-sided limits at 0 (charging.py EDGE): the
+ * collected currents change law at V = 0 */
+#define CHARGING_EDGE 2.2250738585072014e-308
+
 double beam_limit(double V, const Emitter *em);
 
 /* the wanted current clipped to the limits; *clipped as the Python twin's I != I_wanted */

@@ -153,12 +153,49 @@ def propagate_potential(V0: float, h: float, env: Environment, col: Collector, C
             Ib, sat = potential_control_beam(command, V, Ip, C, em)      # charging_rhs's mode 2, Ip known
             return ChargingStep(V, Ip, Ib, sat)
     try:
-        V = Radau5Scalar(rtol, atol, max_steps).integrate(
-            lambda v: charging_rhs(v, env, col, C, em, mode, command, sunlit, debye)[0], float(V0), float(h))
+        V = across_zero(Radau5Scalar(rtol, atol, max_steps),
+                        lambda v: charging_rhs(v, env, col, C, em, mode, command, sunlit, debye)[0], float(V0), float(h))
     except IntegrationError as exc:
         raise RuntimeError(f"charging integration failed: {exc}") from None
     _, Ib, sat = charging_rhs(V, env, col, C, em, mode, command, sunlit, debye)
     return ChargingStep(V, plasma_current(V, env, col, sunlit, debye), Ib, sat)
+
+
+#: the potential just beside 0 on either side, where the currents take their one-sided limits at 0
+EDGE = 2.2250738585072014e-308
+
+
+def _on_side(v: float, side: float) -> float:
+    return v if v * side > 0 else side * EDGE
+
+
+def across_zero(radau, f, V0: float, h: float) -> float:
+    """V(h) of V' = f(V) with constant inputs, where f jumps at V = 0 (the collected currents change law
+    there: attraction against Boltzmann repulsion, photoemission on or off; with ``flow_factor`` > 0 the
+    jump is large), by the Radau integrator ``radau`` (its step carried across the segments).
+
+    A scalar autonomous ODE is monotonic in time, so V crosses 0 at most once in a step: integrated on V0's
+    side with f held at that side's edge value past 0 (smooth, so the integrator never steps across the
+    jump), the time spent past 0 is V / f(edge), exactly. From 0 the other side carries on if its current
+    pushes away from 0; if both sides push toward 0 the currents balance across the jump and V stays at 0
+    (a sliding equilibrium, where an integrator of the raw f chatters until its step size vanishes). The
+    native twin is charging.c ``across_zero``."""
+    side = 1.0 if V0 > 0 else -1.0 if V0 < 0 else 0.0
+    if side == 0.0:
+        if f(EDGE) > 0:
+            side = 1.0
+        elif f(-EDGE) < 0:
+            side = -1.0
+        else:
+            return 0.0                                   # both sides push toward 0: it stays
+    V = radau.integrate(lambda v: f(_on_side(v, side)), V0, h)
+    if V * side >= 0:
+        return V
+    past = V / f(side * EDGE)                            # time past 0 at the edge's constant rate
+    other = -side
+    if f(other * EDGE) * other > 0:
+        return radau.integrate(lambda v: f(_on_side(v, other)), 0.0, min(past, h))
+    return 0.0
 
 
 def time_to_reach(V_target: float, env: Environment, col: Collector, C: float, em: Emitter, mode: int,
