@@ -101,8 +101,11 @@ class FmuVariables:
     def read(cls, fmu: str) -> "FmuVariables":
         out = cls(fmu)
         for v in read_model_description(str(FMU_DIR / f"{fmu}.fmu")).modelVariables:
-            if v.derivative is not None:
-                continue    # a Model Exchange state derivative der(x) of the native flavor: the model's der(x)
+            if v.derivative is not None or v.causality == "local":
+                # the native flavor's Model Exchange additions: state derivatives der(x) (the Modelica model's
+                # der(x)) and the states that are locals of their own (OrbitalPropagator's X, the controller's
+                # integral: the Modelica models' internal states)
+                continue
             base, index = split_name(v.name)
             out.groups.setdefault(base, {})[index] = v
         return out
