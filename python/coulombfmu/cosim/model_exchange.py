@@ -73,7 +73,11 @@ class ComponentEquations:
         for call in ("fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators",
                      "fmi2CompletedIntegratorStep", "fmi2GetContinuousStates", "fmi2EnterEventMode",
                      "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode", "fmi2GetNominalsOfContinuousStates"):
-            self.fn[call] = getattr(lib, call)
+            try:
+                self.fn[call] = getattr(lib, call)
+            except AttributeError:
+                raise SspError(f"component {name!r}: its binary has no {call}, which FMI 2.0 Model Exchange "
+                               "requires") from None
             self.fn[call].restype = ctypes.c_int
         self.component = ctypes.c_void_p(slave.component)
         # the FMU reads and writes its blocks of the master's arrays in place
@@ -107,6 +111,15 @@ class ModelExchangeMaster(Master):
         self.rtol, self.method = float(rtol), method
         super().__init__(system, "gauss-seidel", overrides)
         self.algorithm = "model-exchange"
+        try:
+            self._prepare()
+        except Exception:
+            self.close()               # the instances made so far are freed, whatever failed
+            raise
+
+    def _prepare(self) -> None:
+        """The buffers and each component's prepared calls (its blocks of the states and indicators)."""
+        system = self.system
         self.exchange = Exchange(self)
         self.stats = {"rhs_evaluations": 0, "steps": 0, "state_events": 0, "time_events": 0, "step_events": 0}
         n_x = n_z = 0
