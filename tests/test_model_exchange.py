@@ -392,3 +392,27 @@ def test_plasma_charging_s_sliding_equilibrium_at_zero_volts_is_one_event_in_a_h
                       stop_time=0.01, output_interval=1e-3, step_size=1e-3, output=["V"])
     assert len(me) < 20 and me["time"][-1] == 0.01                # one event (recorded twice), not thousands
     assert np.abs(me["V"][me["time"] >= 2e-3]).max() < 1e-9 and np.all(cs["V"][3:] == 0.0)
+
+
+def test_a_host_s_overshoot_of_the_integral_limit_is_a_state_it_can_save_and_restore(load_me):
+    """A host's integrator reaches EGliderController's integral_limit within its tolerance, a little past it,
+    before it locates the clamp's event (and CVODE perturbs a held state for its Jacobian): the FMU state there
+    serializes and deserializes (1e-6 of the limit's scale is allowed past it; a corrupted state beyond that is
+    still refused)."""
+    fmu = load_me("EGliderController")
+    fmu.initialize({"integral_limit": 100.0})
+    fmu.slave.newDiscreteStates()
+    fmu.slave.enterContinuousTimeMode()
+    for value, accepted in ((100.0 * (1 + 1e-9), True), (100.0 + 1e-3, False)):
+        fmu.slave.setContinuousStates((fmi2Real * 1)(value), 1)
+        data = snapshot(fmu)
+        fmu.log.clear()
+        if accepted:
+            state = fmu.slave.deSerializeFMUstate(data)
+            fmu.slave.setFMUstate(state)
+            fmu.slave.freeFMUstate(state)
+            assert fmu.get(["integral"]) == [value]
+        else:
+            with pytest.raises(FMICallException):
+                fmu.slave.deSerializeFMUstate(data)
+            assert "the integral is outside its limit" in fmu.messages(ERROR)

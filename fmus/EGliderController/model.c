@@ -46,8 +46,12 @@ const char *model_state_problem(const Values *v, const void *model_state, char *
     EGliderParams p;
     params_of(v->real, &p);
     if (memcmp(&p, &s->params, sizeof p) != 0) return "the controller settings are not the parameters'";
-    if (!(isfinite(s->integral) && fabs(s->integral) <= p.integral_limit)) return "the integral is outside its limit";
-    if (!(s->clamped == 0 || ((s->clamped == 1 || s->clamped == -1) && s->integral == s->clamped * p.integral_limit)))
+    /* a Model Exchange host reaches the limit within its tolerance before the clamp's event (and perturbs the
+     * held state for its Jacobian): 1e-6 of the limit's scale beyond it is a state it may have saved */
+    double slack = 1e-6 * fmax(p.integral_limit, 1.0);
+    if (!(isfinite(s->integral) && fabs(s->integral) <= p.integral_limit + slack)) return "the integral is outside its limit";
+    if (!(s->clamped == 0 || ((s->clamped == 1 || s->clamped == -1) &&
+                              fabs(s->integral - s->clamped * p.integral_limit) <= slack)))
         return "the anti-windup clamp is neither off nor at the integral's limit";
     return NULL;
 }
