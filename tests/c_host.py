@@ -100,9 +100,11 @@ def set_argument(md, values: dict) -> str:
 
 def run_host(host: Path, fmu: Path, values: dict, h: float, steps: int, outputs: list[str], tmp: Path,
              platform: HostPlatform = NATIVE, cycles: int = 1, state_at: int = 0, late: dict | None = None,
-             env: dict | None = None, timeout: float = 900) -> tuple[HostRun, list[float | None]]:
+             env: dict | None = None, timeout: float = 900,
+             model_exchange: bool = False) -> tuple[HostRun, list[float | None]]:
     """Run one FMU in the host: start values set in initialization mode, `steps` steps of `h`, the Real
-    outputs read after the last; returns the parsed run and the outputs' values (in the order asked)."""
+    outputs read after the last; returns the parsed run and the outputs' values (in the order asked).
+    ``model_exchange``: the FMU's Model Exchange interface, integrated by the host (fixed-step RK4 at `h`)."""
     md = read_model_description(str(fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     folder = unzip(fmu, tmp)
@@ -116,6 +118,8 @@ def run_host(host: Path, fmu: Path, values: dict, h: float, steps: int, outputs:
         options += ["--state", str(state_at)]
     if late:
         options += ["--late", set_argument(md, late)]
+    if model_exchange:
+        options += ["--me", str(len(md.derivatives)), str(md.numberOfEventIndicators or 0)]
     res = subprocess.run([*platform.launcher, platform.path(host) if platform.launcher else str(host),
                           *options, *args], capture_output=True, text=True, timeout=timeout,
                          env={**(os.environ if env is None else env), **platform.env})

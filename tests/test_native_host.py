@@ -152,3 +152,48 @@ def test_ten_thousand_instantiate_free_cycles_leave_memory_flat(host, fmu_paths,
     assert res.finished, res.explain()
     rss = {int(line.split()[1]): int(line.split()[2]) for line in res.stdout.splitlines() if line.startswith("rss ")}
     assert rss[10_000] - rss[2_000] <= FLAT_KB, rss
+
+
+# -- Model Exchange in a C host -------------------------------------------------------------------------------
+# The host integrates the FMU's ME states itself (fixed-step RK4 at the step, time events ending a step, state
+# events handled at step ends: native_host/fmi2_host.c --me). Against the same FMU's Co-Simulation interface:
+# (start values, step, steps, relative bound). The bounds: RK4's global error at these steps, measured and
+# taken 10x (measured: the CW case 4.0e-15 relative to the exact transition matrices, Attitude 1.4e-10 to the
+# CS interface's DOP853, PlasmaCharging 9.6e-8 to its exact exponential loop); exact where the outputs do not
+# depend on an integration (algebraic FMUs, time-only outputs, the integral once clamped at its limit).
+ME_CASES = {
+    "OrbitalPropagator": ({"model": 1, "r0[1]": 100.0, "r0[2]": -40.0, "v0[2]": -0.02, "F[1]": 1e-4}, 10.0, 50, 4e-14),
+    "Attitude": ({"omega0[1]": 0.01, "omega0[3]": 0.002, "J[1,1]": 100.0, "J[1,2]": 3.0, "J[2,1]": 3.0,
+                  "L[2]": 1e-4}, 1.0, 50, 1.4e-9),
+    "PlasmaCharging": ({"V_cmd": 1e4}, 1e-4, 100, 1e-6),
+    "PlasmaEnvironment": ({"Kp": 4.0, "eclipse_start": 90.0, "eclipse_duration": 100.0, "eclipse_period": 250.0},
+                          60.0, 5, 0.0),
+    "EGliderController": ({"target[1]": 100.0, "s[1]": 103.0, "s[2]": 18.0, "E[1]": 2.0, "E[2]": 0.5,
+                           "G[1,1]": -0.02, "G[2,2]": 0.01, "integral_limit": 10.0, "Q_max": 1.0, "q_max": 1.0},
+                          1.0, 8, 0.0),
+    "AirlessBody": (CASES["AirlessBody"][0], 3600.0, 3, 0.0),
+    "FieldForce": (*CASES["FieldForce"], 0.0),
+    "ElectrostaticForce": (*CASES["ElectrostaticForce"], 0.0),
+    "ChargeController": (*CASES["ChargeController"], 0.0),
+}
+
+
+def model_exchange_in_the_host(host, fmu, values, h, steps, outputs, tmp):
+    run, got = c_host.run_host(host, fmu, values, h, steps, outputs, tmp, env=host_environment(False),
+                               model_exchange=True)
+    assert run.finished, run.explain()
+    assert all(code in ("0", "1") for _, code in run.statuses), run.statuses
+    return run, got
+
+
+@pytest.mark.parametrize("name", sorted(ME_CASES))
+def test_a_c_host_integrating_the_model_exchange_interface_gets_the_co_simulation_results(host, fmu_paths, name,
+                                                                                         tmp_path):
+    values, h, steps, bound = ME_CASES[name]
+    outputs, expected = fmpy_outputs(fmu_paths[name], values, h, steps)
+    run, got = model_exchange_in_the_host(host, fmu_paths[name], values, h, steps, outputs, tmp_path)
+    for n, a, b in zip(outputs, got, expected):
+        assert abs(a - b) <= bound * max(abs(b), 1e-300) or a == b, (n, a, b)
+    assert any(x != 0.0 for x in got)
+    if name in ("PlasmaEnvironment", "EGliderController"):      # the time events, the clamp's state event
+        assert "events 0" not in run.stdout

@@ -43,7 +43,7 @@ from c_host import HOST_SOURCE, HostPlatform
 from coulombfmu.packaging import native, platforms
 from coulombfmu.packaging.fmus import discover, load_slave_class
 from test_native_fmus import FMI2_ALL
-from test_native_host import CASES, CC, CYCLE_CASES
+from test_native_host import CASES, CC, CYCLE_CASES, ME_CASES
 
 ROOT = Path(__file__).resolve().parents[1]
 lief.logging.disable()
@@ -360,7 +360,9 @@ def windows_host(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def aarch64_host(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("host-aarch64") / "fmi2_host"
+    # no contraction into FMA (clang's default on aarch64): the host's own RK4 (--me) must round as linux64's
     subprocess.run([str(ZIG), "cc", "-target", f"aarch64-linux-gnu.{platforms.GLIBC_BASELINE}", "-O1", "-std=c99",
+                    "-ffp-contract=off",
                     "-Wall", "-Wextra", "-Werror", "-o", str(out), str(HOST_SOURCE), "-ldl"],
                    check=True, capture_output=True)
     return out
@@ -445,6 +447,40 @@ def test_aarch64_linux_under_qemu_gives_linux64_s_statuses_messages_and_bits(cro
     assert got[:2] == expected[:2]
     assert (bits(got[2]), bits(got[3])) == (bits(expected[2]), bits(expected[3]))
     assert_the_case_proves_something(case, expected)
+
+
+def run_model_exchange_case(host, fmu, name, tmp: Path, platform: HostPlatform) -> tuple:
+    """The C host integrating the FMU's Model Exchange interface (fixed-step RK4, its events): statuses, logs and
+    outputs as ``comparable`` gives them."""
+    values, h, steps, _ = ME_CASES[name]
+    run, _ = c_host.run_host(host, fmu, values, h, steps, real_outputs(fmu), tmp, platform=platform,
+                             model_exchange=True)
+    assert "done" in run.stdout, run.explain()
+    return comparable(run, fmu, tmp / fmu.stem, platform)
+
+
+@needs_zig
+@needs_qemu
+@pytest.mark.parametrize("name", sorted(ME_CASES))
+def test_aarch64_linux_under_qemu_integrates_the_model_exchange_interface_as_linux64_bit_for_bit(
+        cross_fmus, native_host, aarch64_host, name, tmp_path):
+    expected = run_model_exchange_case(native_host, cross_fmus[name], name, tmp_path / "linux64", c_host.NATIVE)
+    qemu = HostPlatform("aarch64-linux", (QEMU, "-L", str(AARCH64_SYSROOT)))
+    got = run_model_exchange_case(aarch64_host, cross_fmus[name], name, tmp_path / "aarch64", qemu)
+    assert got[:2] == expected[:2] and bits(got[2]) == bits(expected[2])
+    assert any(x != 0.0 for x in expected[2].values())
+
+
+@needs_zig
+@needs_mingw
+@needs_wine
+@pytest.mark.parametrize("name", sorted(ME_CASES))
+def test_win64_under_wine_integrates_the_model_exchange_interface_as_linux64_to_the_libm(
+        cross_fmus, native_host, windows_host, wine_prefix, name, tmp_path):
+    expected = run_model_exchange_case(native_host, cross_fmus[name], name, tmp_path / "linux64", c_host.NATIVE)
+    got = run_model_exchange_case(windows_host, cross_fmus[name], name, tmp_path / "win64", wine_platform(wine_prefix))
+    assert got[:2] == expected[:2]
+    assert not vector_mismatch(got[2], expected[2], WIN64_VECTOR_TOLERANCE)
 
 
 def assert_the_case_proves_something(case, expected) -> None:

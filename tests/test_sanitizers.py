@@ -22,7 +22,7 @@ import pytest
 from coulombfmu.packaging import native
 from coulombfmu.packaging.fmus import discover, load_slave_class
 
-from test_native_host import CASES, CYCLE_CASES, compile_host, run_host
+from test_native_host import CASES, CYCLE_CASES, ME_CASES, compile_host, host_environment, run_host
 
 ROOT = Path(__file__).resolve().parents[1]
 SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=undefined", "-fno-omit-frame-pointer", "-g"]
@@ -103,6 +103,19 @@ def test_instantiate_free_cycles_leak_nothing(sanitized_fmus, sanitized_host, na
                                 cycles=300, env=LEAK_CHECK)
     assert_clean(res)
     assert all(code == "0" for _, code in statuses), statuses
+
+
+@pytest.mark.parametrize("name", sorted(ME_CASES))
+def test_a_model_exchange_run_with_its_events_is_clean_and_leaks_nothing(sanitized_fmus, sanitized_host, name,
+                                                                        tmp_path):
+    """The C host integrating each FMU's Model Exchange interface (every ME function, the event iteration, the
+    time and state events of tests/test_native_host.py ME_CASES), LeakSanitizer on."""
+    import c_host
+    values, h, steps, _ = ME_CASES[name]
+    run, _ = c_host.run_host(sanitized_host, sanitized_fmus / f"{name}.fmu", values, h, steps, [], tmp_path,
+                             env=host_environment(False, LEAK_CHECK), model_exchange=True)
+    assert_clean(subprocess.CompletedProcess([], run.returncode, run.stdout, run.stderr))
+    assert run.finished and all(code in ("0", "1") for _, code in run.statuses), run.explain()
 
 
 def test_a_refused_parameter_leaks_nothing(sanitized_fmus, sanitized_host, tmp_path):

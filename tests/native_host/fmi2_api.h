@@ -35,6 +35,38 @@ typedef struct {
     int (*deserialize)(fmi2Component, const char *, size_t, fmi2FMUstate *);
 } Fmi2Api;
 
+/* Model Exchange (FMI 2.0 §3): loaded only for a Model Exchange run (a pythonfmu FMU has none of them) */
+typedef struct {
+    int newDiscreteStatesNeeded, terminateSimulation, nominalsOfContinuousStatesChanged,
+        valuesOfContinuousStatesChanged, nextEventTimeDefined;
+    double nextEventTime;
+} fmi2EventInfo;
+
+typedef struct {
+    int (*set_time)(fmi2Component, double);
+    int (*set_states)(fmi2Component, const double *, size_t);
+    int (*get_states)(fmi2Component, double *, size_t);
+    int (*get_derivatives)(fmi2Component, double *, size_t);
+    int (*get_indicators)(fmi2Component, double *, size_t);
+    int (*enter_event_mode)(fmi2Component);
+    int (*new_discrete_states)(fmi2Component, fmi2EventInfo *);
+    int (*enter_continuous_time_mode)(fmi2Component);
+    int (*completed_step)(fmi2Component, int, int *, int *);
+} Fmi2MeApi;
+
+static void fmi2_me_api_load(Fmi2MeApi *api, void *lib, void *(*symbol)(void *, const char *))
+{
+    api->set_time = symbol(lib, "fmi2SetTime");
+    api->set_states = symbol(lib, "fmi2SetContinuousStates");
+    api->get_states = symbol(lib, "fmi2GetContinuousStates");
+    api->get_derivatives = symbol(lib, "fmi2GetDerivatives");
+    api->get_indicators = symbol(lib, "fmi2GetEventIndicators");
+    api->enter_event_mode = symbol(lib, "fmi2EnterEventMode");
+    api->new_discrete_states = symbol(lib, "fmi2NewDiscreteStates");
+    api->enter_continuous_time_mode = symbol(lib, "fmi2EnterContinuousTimeMode");
+    api->completed_step = symbol(lib, "fmi2CompletedIntegratorStep");
+}
+
 /* every function of the library, by `symbol` (which exits when one is missing) */
 static void fmi2_api_load(Fmi2Api *api, void *lib, void *(*symbol)(void *, const char *))
 {

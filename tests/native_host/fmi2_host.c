@@ -19,6 +19,11 @@
  *               and print the outputs; then deserialize, set the state, run steps K+1.. again and print
  *               the outputs as "again <vr> <value> <bits>"
  *   --late SET  Real inputs (as SET) set before the last step (a non-finite input: fmi2Discard)
+ *   --me NX NZ  Model Exchange instead (NX states, NZ event indicators): the host integrates the states with
+ *               fixed-step classical Runge-Kutta (4 stages, STEP_SIZE), handles time events at the step ends
+ *               they fall in (the step shortened to end on them) and state events at the step ends where an
+ *               indicator changed sign, each with the event iteration (fmi2NewDiscreteStates until nothing is
+ *               needed) -- deterministic arithmetic, so that platforms can be compared bit for bit
  * prints "status <function> <code>" for every call (the first cycle), "log <status> <instance>: <message>",
  * "real <vr> <value> <bits>" (%.17g and the IEEE-754 bits in hex), "libpython <yes|no|n/a>" and "done".
  */
@@ -137,6 +142,7 @@ static int parse_real(const char *text, double *value)
 }
 
 static Fmi2Api api;
+static Fmi2MeApi me_api;
 
 /* a call's status: printed; on fmi2Error the instance is freed, on fmi2Fatal abandoned */
 #define CHECK(call, expr) do { \
@@ -231,15 +237,111 @@ static int run_once(const char *uri, const char *guid, int steps, double h, cons
     return 0;
 }
 
+#define ME_MAX 64
+
+/* the event iteration at the present time and states; 2 if the FMU ended the simulation, 1 if a call failed
+ * (the instance then freed, as CHECK does) */
+static int event_iteration(fmi2Component c, double *next_time, int *time_defined, char *buffer)
+{
+    fmi2EventInfo info;
+    do {
+        memset(&info, 0, sizeof info);
+        CHECK("fmi2NewDiscreteStates", me_api.new_discrete_states(c, &info));
+        if (info.terminateSimulation) { if (verbose) printf("terminated\n"); return 2; }
+    } while (info.newDiscreteStatesNeeded);
+    *time_defined = info.nextEventTimeDefined;
+    *next_time = info.nextEventTime;
+    return 0;
+}
+
+/* x' = f(x) at time t into dx */
+static int derivatives(fmi2Component c, double t, const double *x, size_t nx, double *dx, char *buffer)
+{
+    CHECK("fmi2SetTime", me_api.set_time(c, t));
+    CHECK("fmi2SetContinuousStates", me_api.set_states(c, x, nx));
+    CHECK("fmi2GetDerivatives", me_api.get_derivatives(c, dx, nx));
+    return 0;
+}
+
+static int run_model_exchange(const char *uri, const char *guid, int steps, double h, const char *set_arg,
+                              const char *get_arg, size_t nx, size_t nz)
+{
+    static fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
+    char *buffer = NULL;
+    int failed = 0, time_defined = 0, events = 0;
+    double x[ME_MAX], k1[ME_MAX], k2[ME_MAX], k3[ME_MAX], k4[ME_MAX], y[ME_MAX], z[ME_MAX], z_new[ME_MAX];
+    double next_time = 0.0, t = 0.0, t_end = steps * h;
+    if (nx > ME_MAX || nz > ME_MAX) { printf("too many states or indicators\n"); return 1; }
+    fmi2Component c = api.instantiate("native", 0 /* fmi2ModelExchange */, guid, uri, &callbacks, 0, verbose);
+    if (!c) { printf("status fmi2Instantiate 4\n"); return 1; }
+    CHECK("fmi2SetupExperiment", api.setup(c, 0, 0.0, 0.0, 0, 0.0));
+    CHECK("fmi2EnterInitializationMode", api.enter(c));
+    CHECK("start values", set_values(c, set_arg, &failed));
+    CHECK("fmi2ExitInitializationMode", api.leave(c));
+    int r = event_iteration(c, &next_time, &time_defined, buffer);
+    if (r == 1) return 1;
+    if (r == 2) goto done;
+    CHECK("fmi2EnterContinuousTimeMode", me_api.enter_continuous_time_mode(c));
+    CHECK("fmi2GetContinuousStates", me_api.get_states(c, x, nx));
+    CHECK("fmi2GetEventIndicators", me_api.get_indicators(c, z, nz));
+    for (int k = 0; t < t_end; ) {
+        double t1 = (k + 1) * h, step;
+        if (time_defined && next_time < t1) t1 = next_time;       /* end the step on the time event */
+        step = t1 - t;
+        if (derivatives(c, t, x, nx, k1, buffer)) return 1;
+        for (size_t i = 0; i < nx; i++) y[i] = x[i] + 0.5 * step * k1[i];
+        if (derivatives(c, t + 0.5 * step, y, nx, k2, buffer)) return 1;
+        for (size_t i = 0; i < nx; i++) y[i] = x[i] + 0.5 * step * k2[i];
+        if (derivatives(c, t + 0.5 * step, y, nx, k3, buffer)) return 1;
+        for (size_t i = 0; i < nx; i++) y[i] = x[i] + step * k3[i];
+        if (derivatives(c, t1, y, nx, k4, buffer)) return 1;
+        for (size_t i = 0; i < nx; i++) x[i] = x[i] + step / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        t = t1;
+        if (t1 == (k + 1) * h) k++;
+        CHECK("fmi2SetTime", me_api.set_time(c, t));
+        CHECK("fmi2SetContinuousStates", me_api.set_states(c, x, nx));
+        int enter = 0, terminate = 0, crossed = 0;
+        CHECK("fmi2CompletedIntegratorStep", me_api.completed_step(c, 1, &enter, &terminate));
+        if (terminate) break;
+        CHECK("fmi2GetEventIndicators", me_api.get_indicators(c, z_new, nz));
+        for (size_t i = 0; i < nz; i++) crossed |= (z[i] > 0) != (z_new[i] > 0);
+        if (enter || crossed || (time_defined && t >= next_time)) {
+            events++;
+            CHECK("fmi2EnterEventMode", me_api.enter_event_mode(c));
+            r = event_iteration(c, &next_time, &time_defined, buffer);
+            if (r == 1) return 1;
+            if (r == 2) break;
+            CHECK("fmi2EnterContinuousTimeMode", me_api.enter_continuous_time_mode(c));
+            CHECK("fmi2GetContinuousStates", me_api.get_states(c, x, nx));
+            CHECK("fmi2GetEventIndicators", me_api.get_indicators(c, z_new, nz));
+        }
+        memcpy(z, z_new, nz * sizeof(double));
+    }
+done:
+    if (verbose) printf("events %d\n", events);
+    CHECK("outputs", print_outputs(c, get_arg, "real"));
+    CHECK("fmi2Terminate", api.terminate(c));
+    api.free_instance(c);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     long cycles = 1;
-    int state_at = 0;
+    int state_at = 0, model_exchange = 0;
+    size_t nx = 0, nz = 0;
     const char *late = NULL;
     while (argc > 2 && strncmp(argv[1], "--", 2) == 0) {
         if (strcmp(argv[1], "--cycles") == 0) cycles = atol(argv[2]);
         else if (strcmp(argv[1], "--state") == 0) state_at = atoi(argv[2]);
         else if (strcmp(argv[1], "--late") == 0) late = argv[2];
+        else if (strcmp(argv[1], "--me") == 0 && argc > 3) {
+            model_exchange = 1;
+            nx = (size_t)strtoul(argv[2], NULL, 10);
+            nz = (size_t)strtoul(argv[3], NULL, 10);
+            argv += 1;
+            argc -= 1;
+        }
         else break;
         argv += 2;
         argc -= 2;
@@ -252,12 +354,17 @@ int main(int argc, char **argv)
     void *lib = open_library(argv[1]);
     if (!lib) { printf("dlopen %s\n", library_error()); return 3; }
     fmi2_api_load(&api, lib, symbol);
+    if (model_exchange) fmi2_me_api_load(&me_api, lib, symbol);
 
     int steps = atoi(argv[4]);
     double h;
     if (!parse_real(argv[5], &h)) { fprintf(stderr, "bad STEP_SIZE %s\n", argv[5]); return 2; }
     for (long n = 1; n <= cycles; n++) {
         verbose = n == 1 || n == cycles;
+        if (model_exchange) {
+            if (run_model_exchange(argv[2], argv[3], steps, h, argv[6], argv[7], nx, nz) != 0) return 1;
+            continue;
+        }
         if (run_once(argv[2], argv[3], steps, h, argv[6], argv[7], state_at, late) != 0 && cycles > 1) {
             printf("cycle %ld failed\n", n);
             return 1;
