@@ -270,6 +270,8 @@ AGAINST_CO_SIMULATION = {
                                                       "s[2]": 18.0, "E[1]": 2.0, "E[2]": 0.5, "G[1,1]": -0.02,
                                                       "G[2,2]": 0.01}, 3600.0, 10.0, ["integral", "charge_cmd[1]"],
                                 1e-12),
+    "AirlessBody": ("AirlessBody", {"gravity_model": 2, "field_model": 1, "orbit_eccentricity": 0.1, "r[1]": -1300.0,
+                                    "r[2]": 500.0}, 20000.0, 1000.0, ["g[1]", "E[1]", "frame_rate", "sun_distance"], 0.0),
     "PlasmaEnvironment eclipses": ("PlasmaEnvironment", {"eclipse_start": 1000.0, "eclipse_duration": 2000.0,
                                                          "eclipse_period": 5000.0}, 20000.0, 100.0,
                                    ["sunlit", "j_ph", "lambda_D"], 0.0),
