@@ -54,7 +54,7 @@ typedef struct {
     int (*completed_step)(fmi2Component, int, int *, int *);
 } Fmi2MeApi;
 
-static void fmi2_me_api_load(Fmi2MeApi *api, void *lib, void *(*symbol)(void *, const char *))
+static inline void fmi2_me_api_load(Fmi2MeApi *api, void *lib, void *(*symbol)(void *, const char *))
 {
     api->set_time = symbol(lib, "fmi2SetTime");
     api->set_states = symbol(lib, "fmi2SetContinuousStates");
