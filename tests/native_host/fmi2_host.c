@@ -178,6 +178,18 @@ static int set_values(fmi2Component c, const char *arg, int *failed)
     return 0;
 }
 
+/* setup, the start values of SET in initialization mode, exit: 1 if a call failed (the instance then freed) */
+static int initialize(fmi2Component c, const char *set_arg)
+{
+    char *buffer = NULL;
+    int failed = 0;
+    CHECK("fmi2SetupExperiment", api.setup(c, 0, 0.0, 0.0, 0, 0.0));
+    CHECK("fmi2EnterInitializationMode", api.enter(c));
+    CHECK("start values", set_values(c, set_arg, &failed));
+    CHECK("fmi2ExitInitializationMode", api.leave(c));
+    return 0;
+}
+
 static int print_outputs(fmi2Component c, const char *get_arg, const char *tag)
 {
     char items[65536];
@@ -203,10 +215,7 @@ static int run_once(const char *uri, const char *guid, int steps, double h, cons
     int failed = 0;
     fmi2Component c = api.instantiate("native", 1 /* fmi2CoSimulation */, guid, uri, &callbacks, 0, verbose);
     if (!c) { printf("status fmi2Instantiate 4\n"); return 1; }
-    CHECK("fmi2SetupExperiment", api.setup(c, 0, 0.0, 0.0, 0, 0.0));
-    CHECK("fmi2EnterInitializationMode", api.enter(c));
-    CHECK("start values", set_values(c, set_arg, &failed));
-    CHECK("fmi2ExitInitializationMode", api.leave(c));
+    if (initialize(c, set_arg)) return 1;
     for (int k = 0; k < steps; ++k) {
         if (k == steps - 1 && late_arg) CHECK("late inputs", set_values(c, late_arg, &failed));
         CHECK("fmi2DoStep", api.do_step(c, k * h, h, 1));
@@ -268,16 +277,13 @@ static int run_model_exchange(const char *uri, const char *guid, int steps, doub
 {
     static fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
     char *buffer = NULL;
-    int failed = 0, time_defined = 0, events = 0;
+    int time_defined = 0, events = 0;
     double x[ME_MAX], k1[ME_MAX], k2[ME_MAX], k3[ME_MAX], k4[ME_MAX], y[ME_MAX], z[ME_MAX], z_new[ME_MAX];
     double next_time = 0.0, t = 0.0, t_end = steps * h;
     if (nx > ME_MAX || nz > ME_MAX) { printf("too many states or indicators\n"); return 1; }
     fmi2Component c = api.instantiate("native", 0 /* fmi2ModelExchange */, guid, uri, &callbacks, 0, verbose);
     if (!c) { printf("status fmi2Instantiate 4\n"); return 1; }
-    CHECK("fmi2SetupExperiment", api.setup(c, 0, 0.0, 0.0, 0, 0.0));
-    CHECK("fmi2EnterInitializationMode", api.enter(c));
-    CHECK("start values", set_values(c, set_arg, &failed));
-    CHECK("fmi2ExitInitializationMode", api.leave(c));
+    if (initialize(c, set_arg)) return 1;
     int r = event_iteration(c, &next_time, &time_defined, buffer);
     if (r == 1) return 1;
     if (r == 2) goto done;

@@ -836,6 +836,13 @@ def run_system(path: Path, stop: float | None = None, step: float | None = None,
         _close_run(recorder, master, workdir)
 
 
+def _progress(name: str, k: int, n: int, h: float) -> None:
+    """The progress bar on standard error: k of n communication points done."""
+    frac = k / n
+    print(f"\r{name} [{'#' * int(30 * frac):<30}] {100 * frac:5.1f} % t = {k * h:.6g} s", end="",
+          file=sys.stderr, flush=True)
+
+
 def _step_loop(master: Master, recorder, name: str, h: float, n: int, progress: bool | None) -> float:
     show = sys.stderr.isatty() if progress is None else progress
     t0 = last = time.perf_counter()
@@ -852,9 +859,7 @@ def _step_loop(master: Master, recorder, name: str, h: float, n: int, progress: 
             recorder.record(k + 1, master.values())
         if show and time.perf_counter() - last > 0.5:
             last = time.perf_counter()
-            frac = (k + 1) / n
-            print(f"\r{name} [{'#' * int(30 * frac):<30}] {100 * frac:5.1f} % t = {(k + 1) * h:.6g} s", end="",
-                  file=sys.stderr, flush=True)
+            _progress(name, k + 1, n, h)
     if show and n:
         print(file=sys.stderr)
     return time.perf_counter() - t0
@@ -872,9 +877,7 @@ def _model_exchange_loop(master, recorder, name: str, h: float, n: int, progress
             recorder.record(k, master.values())
         if show and time.perf_counter() - last[0] > 0.5:
             last[0] = time.perf_counter()
-            frac = k / n
-            print(f"\r{name} [{'#' * int(30 * frac):<30}] {100 * frac:5.1f} % t = {k * h:.6g} s", end="",
-                  file=sys.stderr, flush=True)
+            _progress(name, k, n, h)
     # without a recording or a progress bar only the last point is evaluated (the run's final values)
     wanted = None if show else (lambda k: recorder is not None and k % recorder.interval == 0)
     try:
