@@ -256,13 +256,13 @@ def test_every_native_fmu_declares_model_exchange_and_the_pythonfmu_flavor_none(
 #: integrators' errors; exact where the outputs are piecewise constant or the integral is linear in time).
 AGAINST_CO_SIMULATION = {
     "OrbitalPropagator model 1": ("OrbitalPropagator", {"model": 1, "r0[1]": 100.0, "r0[2]": 50.0, "v0[2]": -0.002},
-                                  20000.0, 100.0, ["r[1]", "r[2]", "X[1]"], 2.1e-6),
+                                  20000.0, 100.0, ["r[1]", "r[2]", "x_r[1]"], 2.1e-6),
     "OrbitalPropagator model 2": ("OrbitalPropagator", {"model": 2, "r0[1]": 100.0, "r0[2]": 50.0, "v0[2]": -0.002},
                                   20000.0, 100.0, ["r[1]", "r[2]"], 1.9e-6),
     "OrbitalPropagator model 3": ("OrbitalPropagator", {"model": 3, "eccentricity": 0.1, "r0[1]": 100.0,
                                                         "v0[2]": -0.002}, 20000.0, 100.0, ["r[1]", "theta"], 3.0e-6),
     "OrbitalPropagator model 4": ("OrbitalPropagator", {"model": 4, "r0[1]": 100.0, "v0[2]": -0.002}, 20000.0,
-                                  100.0, ["r[1]", "X[1]"], 6.7e-6),
+                                  100.0, ["r[1]", "x_r[1]"], 6.7e-6),
     "PlasmaCharging current": ("PlasmaCharging", {"mode": 1, "I_cmd": 1e-5}, 0.05, 1e-3, ["V", "I_beam"], 4.3e-6),
     "PlasmaCharging potential": ("PlasmaCharging", {"mode": 2, "V_cmd": 1e4}, 0.05, 1e-3, ["V"], 3.9e-5),
     "PlasmaCharging floating": ("PlasmaCharging", {"mode": 0}, 0.05, 1e-3, ["V"], 2.7e-5),

@@ -74,7 +74,9 @@ class OrbitalPropagator(Fmi2Slave):
     # the native flavor is also a Model Exchange FMU; its states are what the model integrates (r, v in H;
     # model 4: the inertial offsets from the reference orbit), locals of the native table only
     model_exchange = True
-    native_states = [Variable(f"X[{i + 1}]", "local", unit="m" if i < 3 else "m/s", variability="continuous",
+    # (two vectors, x_r in m and x_v in m/s: one array each in FMI 3.0)
+    native_states = [Variable(f"{'x_r' if i < 3 else 'x_v'}[{i % 3 + 1}]", "local", unit="m" if i < 3 else "m/s",
+                              variability="continuous",
                               description="Model Exchange state: " + (["position", "velocity"][i // 3]) +
                               f" component {i % 3 + 1}, in H relative to the reference orbit (models 1-3, 5) or in N "
                               "relative to the reference orbit's position (model 4)") for i in range(6)]

@@ -376,8 +376,8 @@ static Status me_event_update(Instance *inst, EventUpdate *ev) {
     return STATUS_OK;
 }
 
-static const int DERIVATIVE_VRS[6] = {VR_der_X_1, VR_der_X_2, VR_der_X_3, VR_der_X_4, VR_der_X_5, VR_der_X_6};
-static const int STATE_VRS[6] = {VR_X_1, VR_X_2, VR_X_3, VR_X_4, VR_X_5, VR_X_6};
+static const int DERIVATIVE_VRS[6] = {VR_der_x_r_1, VR_der_x_r_2, VR_der_x_r_3, VR_der_x_v_1, VR_der_x_v_2, VR_der_x_v_3};
+static const int STATE_VRS[6] = {VR_x_r_1, VR_x_r_2, VR_x_r_3, VR_x_v_1, VR_x_v_2, VR_x_v_3};
 
 const ContinuousModel model_continuous = {.n_states = 6, .n_event_indicators = 1, .set_time = me_set_time,
                                           .get_states = me_get_states, .set_states = me_set_states,

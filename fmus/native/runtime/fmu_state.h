@@ -14,11 +14,11 @@
 
 typedef struct FmuState FmuState;
 
-/* (fmi2_glue.c) every parameter of `values` outside its range, "p = v unit is invalid: valid range is R;
+/* (instance.c) every parameter of `values` outside its range, "p = v unit is invalid: valid range is R;
  * ..." into buf; the number of them. The check of fmi2ExitInitializationMode. */
 int parameter_problems_in(const Values *values, char *buf, size_t size);
 
-/* (fmi2_glue.c) model_release, and the glue's note that no provisional setup is kept */
+/* (instance.c) model_release, and the glue's note that no provisional setup is kept */
 void release_setup(Instance *inst);
 
 /* capture into `reuse` (a state this instance returned before) or a new state; NULL if out of memory */

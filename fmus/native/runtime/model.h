@@ -1,4 +1,5 @@
-/* model.h: what the FMI 2.0 glue (fmi2_glue.c), written once, and a model (fmus/<Name>/model.c) share.
+/* model.h: what the FMI glue (runtime/instance.c, written once, under fmi2_glue.c and fmi3_glue.c) and a model
+ * (fmus/<Name>/model.c) share. The model does not know which standard calls it.
  *
  * A model provides its state type's size and five functions (below); the glue does everything FMI:
  * instance lifecycle, the call-sequence state machine, value references, get/set, parameter range
@@ -16,7 +17,6 @@
 
 #include <stddef.h>
 
-#include "fmi2/fmi2Functions.h"
 #include "numerics/numerics.h"
 
 typedef enum { TYPE_REAL, TYPE_INTEGER, TYPE_BOOLEAN, TYPE_STRING } VarType;
@@ -40,6 +40,9 @@ typedef struct {
     const int *choices;
     const char *unit_suffix;   /* " kg" in messages; "" for "1" and non-Real variables */
     const char *range_text;    /* "(0, inf)", "[0, 0.99]", "{1, 2, 3}" as Variable.range_text() */
+    /* FMI 3.0, whose arrays are one variable (packaging/model_description3.py): the number of elements of the
+     * array this variable is the first element of (1: a scalar), or 0: a later element, no variable of its own */
+    int fmi3_elements;
 } VarInfo;
 
 struct Instance;
@@ -80,9 +83,10 @@ typedef struct Instance {
     char *name;
     char *resource_dir;        /* file system path of the FMU's resources/ folder, NULL if none was given */
     char *resource_uri;        /* fmuResourceLocation as the host gave it, NULL if none */
-    fmi2CallbackLogger logger;
-    fmi2ComponentEnvironment environment;
-    unsigned log_categories;   /* one bit per LogCategory (fmi2_glue.c LOG_CATEGORY) that goes out */
+    const struct Standard *standard;  /* the standard that instantiated it: names in messages, its logger */
+    void (*logger)(void);      /* the host's logger, of the standard's type (the glue casts it back) */
+    void *environment;         /* the host's componentEnvironment / instanceEnvironment */
+    unsigned log_categories;   /* one bit per LogCategory (instance.c LOG_CATEGORY) that goes out */
     Phase phase;
     int model_exchange;        /* instantiated as fmi2ModelExchange (else Co-Simulation) */
     double start_time;
@@ -195,7 +199,7 @@ typedef struct ContinuousModel {
     Status (*event_update)(Instance *inst, EventUpdate *ev);
 } ContinuousModel;
 
-/* -- helpers for models (fmi2_glue.c) ---------------------------------------------------------------- */
+/* -- helpers for models (instance.c) ---------------------------------------------------------------- */
 
 /* Record the reason of a failure (printf format) for the glue's message; returns STATUS_ERROR. */
 Status model_fail(Instance *inst, const char *fmt, ...)
@@ -222,7 +226,7 @@ void model_warn(Instance *inst, const char *fmt, ...)
 /* Pass on a message another instance logged (a component's, already labelled with its model and instance
  * name) at its status: in the categories fmi2SetDebugLogging chose, a warning makes the call return
  * fmi2Warning; nothing while computing provisional outputs. */
-void model_forward(Instance *inst, fmi2Status status, const char *text);
+void model_forward(Instance *inst, Status status, const char *text);
 
 /* The value reference of a variable by name (for code shared by models with different tables, at setup);
  * -1 if there is none. */

@@ -61,7 +61,7 @@ static void component_logger(fmi2ComponentEnvironment env, fmi2String instance_n
     }
     text[n] = '\0';
     if (status < fmi2Discard) {
-        model_forward(link->system, status, text);
+        model_forward(link->system, (Status)status, text);
         return;
     }
     size_t used = strlen(link->errors);

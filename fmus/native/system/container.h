@@ -18,6 +18,7 @@
 #ifndef COULOMBFMU_CONTAINER_H
 #define COULOMBFMU_CONTAINER_H
 
+#include "fmi2/fmi2Functions.h"
 #include "runtime/model.h"
 
 /* one component model's FMI functions (its prefixed fmi2* functions, linked in) */

@@ -227,8 +227,9 @@ def _check_value_references(pythonfmu_xml: bytes, ours: bytes, name: str) -> Non
 
 def build_all(root: Path | None = None, force: bool = False, only: list[str] | None = None, log=print,
               platforms: list[str] | None = None, out_dir: Path | None = None) -> list[Path]:
-    """Both flavors of every FMU: ``build/fmus-python/<Name>.fmu`` (pythonfmu) and ``build/fmus/<Name>.fmu``
-    (native, from ``fmus/<Name>/model.c``; the pythonfmu flavor where an FMU has no native model or the
+    """Every flavor of every FMU: ``build/fmus-python/<Name>.fmu`` (pythonfmu), ``build/fmus/<Name>.fmu``
+    (native FMI 2.0, from ``fmus/<Name>/model.c``) and ``build/fmus-fmi3/<Name>.fmu`` (native FMI 3.0, the same
+    model and table beside out_dir; the pythonfmu flavor in build/fmus/ where an FMU has no native model or the
     machine has no C compiler, said in one line). ``platforms`` (folder names, see packaging.platforms):
     the platforms to build native binaries for, with the cross compilers; None builds the host's alone,
     with the system compiler. ``out_dir`` replaces build/fmus/ for the native flavor. Returns the native flavor's paths."""
@@ -237,6 +238,7 @@ def build_all(root: Path | None = None, force: bool = False, only: list[str] | N
     root = root or project_root()
     out_dir = out_dir or root / "build" / "fmus"
     python_dir = root / "build" / "fmus-python"
+    fmi3_dir = out_dir.parent / "fmus-fmi3"
     built = []
     no_compiler = None
     if platforms is None:
@@ -254,6 +256,8 @@ def build_all(root: Path | None = None, force: bool = False, only: list[str] | N
         if plan and native.has_native_model(src.path.parent):
             built.append(native.build_native_fmu(root, src.path.parent, load_slave_class(src), out_dir, force, log,
                                                  plan=plan, runtime=runtime))
+            native.build_native_fmu(root, src.path.parent, load_slave_class(src), fmi3_dir, force,
+                                    log, plan=plan, runtime=runtime, standard=3)
         else:
             built.append(_copy_flavor(python_fmu, out_dir, log))
     return built

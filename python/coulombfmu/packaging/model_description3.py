@@ -7,7 +7,9 @@ reference is its first element's: the native glue keeps every value in arrays in
 so ``fmi3GetFloat64(vr, nValues = 3)`` is a copy of three consecutive values, and an array's elements are in
 FMI 3.0's row-major order already. Integer becomes Int32, Real Float64; units, ranges, starts and
 descriptions are the FMI 2.0 description's. FMI 3.0 requires one independent variable: ``time`` takes the
-value reference after the table's.
+value reference after the table's; a Model Exchange model's event indicators, which FMI 3.0 declares as variables
+(``<EventIndicator>`` references one), are the array ``event_indicators`` after it (runtime/fmi3_glue.c computes
+them when they are read).
 """
 
 from __future__ import annotations
@@ -129,7 +131,7 @@ def model_description3_xml(model_name: str, summary: str, variables: list[Variab
               "canBeInstantiatedOnlyOncePerProcess": "false", "canGetAndSetFMUState": "true",
               "canSerializeFMUState": "true", "providesDirectionalDerivatives": "false"}
     if model_exchange:
-        etree.SubElement(root, "ModelExchange", {**common, "completedIntegratorStepNotNeeded": "true"})
+        etree.SubElement(root, "ModelExchange", {**common, "needsCompletedIntegratorStep": "false"})
     etree.SubElement(root, "CoSimulation", {**common, "canHandleVariableCommunicationStepSize": "true",
                                             "providesIntermediateUpdate": "false", "canReturnEarlyAfterIntermediateUpdate": "false",
                                             "hasEventMode": "false"})
@@ -172,6 +174,12 @@ def model_description3_xml(model_name: str, summary: str, variables: list[Variab
             etree.SubElement(el, "Start", {"value": str(v.start)})
         for n in a.dims:
             etree.SubElement(el, "Dimension", {"start": str(n)})
+    indicators_vr = time_vr + 1
+    if model_exchange and event_indicators:
+        z = etree.SubElement(mv, "Float64", {"name": "event_indicators", "valueReference": str(indicators_vr),
+                                             "description": "Model Exchange: the event indicators (an event is where "
+                                             "one changes sign)", "causality": "local", "variability": "continuous"})
+        etree.SubElement(z, "Dimension", {"start": str(int(event_indicators))})
     ms = etree.SubElement(root, "ModelStructure")
     real_inputs = [a for a in arrays if a.first.causality == "input" and a.first.type == "Real"]
     for a in arrays:
@@ -188,5 +196,7 @@ def model_description3_xml(model_name: str, summary: str, variables: list[Variab
         if ((v.causality == "output" or (v.causality == "local" and a.name in states))
                 and v.fmi_initial in ("approx", "calculated")) or v.causality == "calculatedParameter" or v.derivative:
             etree.SubElement(ms, "InitialUnknown", {"valueReference": str(a.value_reference)})
-    del vr_of, event_indicators
+    if model_exchange and event_indicators:
+        etree.SubElement(ms, "EventIndicator", {"valueReference": str(indicators_vr)})
+    del vr_of
     return etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="UTF-8")

@@ -44,6 +44,7 @@ from ..fmi.variables import Variable
 from ..physics import integrators
 from . import platforms
 from .model_description import model_description_xml
+from .model_description3 import model_description3_xml
 
 #: bumped when the native recipe changes, to invalidate old fingerprints
 NATIVE_RECIPE = "1"
@@ -125,6 +126,12 @@ def variables_sources(model_name: str, guid: str, variables: list[Variable], dir
     for vr, v in enumerate(variables):
         if v.type == "Integer" and v.choices:
             c.append(f"static const int choices_{vr}[] = {{{', '.join(str(k) for k in v.choices)}}};")
+    # FMI 3.0 arrays (model_description3.array_variables): elements of the array each variable starts, 0 for
+    # the later elements
+    from .model_description3 import array_variables
+    fmi3_elements = [0] * len(variables)
+    for a in array_variables(variables):
+        fmi3_elements[a.value_reference] = len(a.elements)
     c += ["", "static const VarInfo variables[N_VARIABLES] = {"]
     for vr, v in enumerate(variables):
         start = v.start
@@ -142,7 +149,7 @@ def variables_sources(model_name: str, guid: str, variables: list[Variable], dir
         c.append(f"    {{{c_string(v.name)}, {_TYPES[v.type]}, {_CAUSALITIES[v.causality]}, "
                  f"{int(v.fmi_variability == 'fixed')}, {start_num}, {start_str}, {has_min}, {has_max}, "
                  f"{int(v.exclusive)}, {lo}, {hi}, {n_choices}, {choices}, {c_string(unit)}, "
-                 f"{c_string(v.range_text())}}},")
+                 f"{c_string(v.range_text())}, {fmi3_elements[vr]}}},")
     # owned 0: no other instances (model.h, OwnedInstances); continuous: the ME interface, or 0 (CS only)
     if model_exchange:
         c += ["};", "", "extern const ContinuousModel model_continuous;"]
@@ -204,9 +211,10 @@ def dop853_tableau_header() -> str:
 
 #: fmus/native/ in layers, bottom first: a file includes only its own layer's and lower layers' headers
 #: (fmi2/ are the standard's headers; tests/test_architecture.py checks the order)
-LAYERS = ("fmi2", "base", "io", "numerics", "physics", "control", "runtime", "system")
-#: the model interface is implemented by the glue of the standard the FMU is built for
-INTERFACE_IMPLEMENTATION = {"runtime/model.h": ("runtime/fmi2_glue.c",)}
+LAYERS = ("fmi2", "fmi3", "base", "io", "numerics", "physics", "control", "runtime", "system")
+#: the model interface is implemented by the glue of the standard the FMU is built for (FMI 2.0 or 3.0); both are
+#: written over runtime/instance.c
+GLUE = {2: "runtime/fmi2_glue.c", 3: "runtime/fmi3_glue.c"}
 #: where the generated headers go in the tree
 GENERATED_DIR = "numerics"
 #: the files of a model's own (fmus/<Name>/) and the generated per-model ones, at the top of sources/
@@ -243,9 +251,10 @@ def resolve_include(name: str, including: str, files) -> str | None:
     return None
 
 
-def include_closure(files: dict[str, bytes], entries: dict[str, bytes]) -> list[str]:
+def include_closure(files: dict[str, bytes], entries: dict[str, bytes], standard: int = 2) -> list[str]:
     """The runtime files the entries (a model's model.c and variables.c) need: every header they include,
-    transitively, each header's .c twin (physics/msm.h -> physics/msm.c) and the glue behind runtime/model.h.
+    transitively, each header's .c twin (physics/msm.h -> physics/msm.c) and the glue of the FMI ``standard``
+    (2 or 3) behind runtime/model.h.
     A missing quoted include is an error naming the file (the build would fail later, less clearly)."""
     everything = {**files, **entries}
     todo, seen = list(entries), set(entries)
@@ -260,7 +269,7 @@ def include_closure(files: dict[str, bytes], entries: dict[str, bytes]) -> list[
             if hit.endswith(".h"):
                 twin = hit[:-2] + ".c"
                 extra += [twin] if twin in files else []
-                extra += list(INTERFACE_IMPLEMENTATION.get(hit, ()))
+                extra += [GLUE[standard]] if hit == "runtime/model.h" else []
             for f in extra:
                 if f not in seen:
                     seen.add(f)
@@ -281,15 +290,17 @@ def model_entries(folder: Path, model_name: str, guid: str, slave_cls) -> dict[s
     return entries
 
 
-def stage_sources(root: Path, folder: Path, model_name: str, guid: str, slave_cls, dest: Path) -> list[str]:
+def stage_sources(root: Path, folder: Path, model_name: str, guid: str, slave_cls, dest: Path,
+                  standard: int = 2) -> list[str]:
     """Write an FMU's sources/ into dest: the model's files at the top, the runtime files of its include
-    closure in their layer folders. Returns the .c files (relative paths, as <SourceFiles> lists them)."""
+    closure for the FMI ``standard`` in their layer folders. Returns the .c files (relative paths, as
+    <SourceFiles> / buildDescription.xml list them)."""
     files = runtime_files(root)
     entries = model_entries(folder, model_name, guid, slave_cls)
     clash = sorted(set(entries) & set(files))
     if clash:
         raise ValueError(f"{folder.name}: source {clash[0]} exists in the runtime and the model")
-    closure = include_closure(files, entries)
+    closure = include_closure(files, entries, standard)
     for rel, data in [*entries.items(), *((r, files[r]) for r in closure)]:
         out = dest / rel
         out.parent.mkdir(parents=True, exist_ok=True)
@@ -513,9 +524,10 @@ def index_text(kind: str) -> str:
     return "".join(f"{n}\n" for n in library.names(kind, suffix))
 
 
-def native_fingerprint(root: Path, folder: Path, slave_cls, rt: RuntimeObjects, plan: BuildPlan) -> str:
+def native_fingerprint(root: Path, folder: Path, slave_cls, rt: RuntimeObjects, plan: BuildPlan,
+                       standard: int = 2) -> str:
     h = hashlib.sha256()
-    h.update(f"native recipe {NATIVE_RECIPE} {__version__} runtime {rt.digest}\n".encode())
+    h.update(f"native recipe {NATIVE_RECIPE} FMI {standard} {__version__} runtime {rt.digest}\n".encode())
     for plat, targets in sorted(plan.items()):
         h.update(f"{plat}: {' | '.join(rt.identity(t) for t in targets)}\n".encode())
     for f in [*sorted([*folder.glob("*.c"), *folder.glob("*.h")]), folder / f"{folder.name}.py", folder / "README.md"]:
@@ -530,17 +542,61 @@ def native_fingerprint(root: Path, folder: Path, slave_cls, rt: RuntimeObjects, 
     return h.hexdigest()
 
 
+# -- FMI 3.0 ---------------------------------------------------------------------------------------------
+
+def native_model_description3(slave_cls, model_name: str) -> bytes:
+    """The FMI 3.0 modelDescription.xml of the same variable table (arrays, Int32, the independent time)."""
+    return model_description3_xml(model_name, slave_cls.summary, native_variables(slave_cls), slave_cls.experiment,
+                                  version=__version__, generation_tool=f"coulombfmu {__version__} (native C)",
+                                  model_exchange=model_exchange(slave_cls),
+                                  direct_feedthrough=slave_cls.direct_feedthrough,
+                                  event_indicators=getattr(slave_cls, "event_indicators", 0))
+
+
+def instantiation_token(xml: bytes) -> str:
+    return etree.fromstring(xml).get("instantiationToken")
+
+
+def build_description_xml(model_name: str, sources: list[str]) -> bytes:
+    """sources/buildDescription.xml (FMI 3.0 §2.5.1.5): the C99 files an importer compiles, -I sources/ (the
+    includes are relative to it), and libm."""
+    root = etree.Element("fmiBuildDescription", {"fmiVersion": "3.0"})
+    bc = etree.SubElement(root, "BuildConfiguration", {"modelIdentifier": model_name})
+    fs = etree.SubElement(bc, "SourceFileSet", {"language": "C99"})
+    for name in sources:
+        etree.SubElement(fs, "SourceFile", {"name": name})
+    etree.SubElement(fs, "IncludeDirectory", {"name": "."})
+    etree.SubElement(bc, "Library", {"name": "m", "description": "the C math library (Linux; part of the C "
+                                     "runtime elsewhere)"})
+    return etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="UTF-8")
+
+
+def fmi3_plan(plan: BuildPlan) -> BuildPlan:
+    """The FMI 3.0 archive's binaries/ folders for an FMI 2.0 build plan: one platform tuple per compiler target
+    (FMI 3.0 §2.5.1.4: x86_64-linux, aarch64-linux, x86_64-windows, x86_64-darwin, aarch64-darwin -- darwin64's
+    two slices are two folders, no universal file); the system compiler makes the host's tuple."""
+    out: BuildPlan = {}
+    for targets in plan.values():
+        for t in targets:
+            out[platforms.host_tuple() if t.key == "host" else t.key] = (t,)
+    return out
+
+
 def build_native_fmu(root: Path, folder: Path, slave_cls, dest_dir: Path, force: bool = False, log=print,
-                     plan: BuildPlan | None = None, runtime: RuntimeObjects | None = None) -> Path:
+                     plan: BuildPlan | None = None, runtime: RuntimeObjects | None = None, standard: int = 2) -> Path:
     """Build fmus/<Name> natively into dest_dir/<Name>.fmu with a binary for each platform of plan (default:
-    the host's, with the system compiler; CompilerMissing / ToolchainMissing where a compiler is absent)."""
+    the host's, with the system compiler; CompilerMissing / ToolchainMissing where a compiler is absent).
+    ``standard`` 3: the FMI 3.0 flavor of the same model and table (fmi3_glue.c, platform tuples,
+    sources/buildDescription.xml)."""
     name = folder.name
     plan = plan if plan is not None else build_plan(None)
+    if standard == 3:
+        plan = fmi3_plan(plan)
     rt = runtime or RuntimeObjects(root, root / "build" / ".native")
     dest_dir.mkdir(parents=True, exist_ok=True)
     fmu_path = dest_dir / f"{name}.fmu"
     stamp = dest_dir / f".{name}.fingerprint"
-    fp = native_fingerprint(root, folder, slave_cls, rt, plan)
+    fp = native_fingerprint(root, folder, slave_cls, rt, plan, standard)
     if not force and fmu_path.exists() and stamp.exists() and stamp.read_text() == fp:
         log(f"  {name}: up to date")
         return fmu_path
@@ -549,9 +605,14 @@ def build_native_fmu(root: Path, folder: Path, slave_cls, dest_dir: Path, force:
     with tempfile.TemporaryDirectory(prefix="coulombfmu_native_") as tmp:
         stage = Path(tmp)
         src_dir = stage / "sources"
-        xml0 = native_model_description(slave_cls, model_name, [])
-        sources = stage_sources(root, folder, model_name, model_guid(xml0), slave_cls, src_dir)
-        xml = native_model_description(slave_cls, model_name, sources)
+        if standard == 3:
+            xml = native_model_description3(slave_cls, model_name)
+            sources = stage_sources(root, folder, model_name, instantiation_token(xml), slave_cls, src_dir, 3)
+            (src_dir / "buildDescription.xml").write_bytes(build_description_xml(model_name, sources))
+        else:
+            xml0 = native_model_description(slave_cls, model_name, [])
+            sources = stage_sources(root, folder, model_name, model_guid(xml0), slave_cls, src_dir)
+            xml = native_model_description(slave_cls, model_name, sources)
         binaries = compile_fmu_binaries(rt, plan, src_dir, sources, model_name, stage / "out")
         part = fmu_path.with_suffix(".fmu.part")
         with zipfile.ZipFile(part, "w", zipfile.ZIP_DEFLATED) as z:
@@ -565,5 +626,5 @@ def build_native_fmu(root: Path, folder: Path, slave_cls, dest_dir: Path, force:
                 z.writestr("documentation/README.md", readme.read_bytes())
         part.replace(fmu_path)
     stamp.write_text(fp)
-    log(f"  {name}: built {fmu_path} (native: {', '.join(sorted(binaries))})")
+    log(f"  {name}: built {fmu_path} (native{' FMI 3.0' if standard == 3 else ''}: {', '.join(sorted(binaries))})")
     return fmu_path

@@ -144,6 +144,15 @@ def host_platform() -> str:
     raise RuntimeError(f"no FMI platform folder for {sys.platform} {machine}")
 
 
+def host_tuple() -> str:
+    """This machine's FMI 3.0 platform tuple (FMI 3.0 §2.5.1.4: <arch>-<sys>): where the system compiler's
+    binary goes in an FMI 3.0 archive."""
+    machine = _platform.machine().lower()
+    arch = "aarch64" if machine in ("arm64", "aarch64") else "x86_64"
+    system = "windows" if sys.platform == "win32" else ("darwin" if sys.platform == "darwin" else "linux")
+    return f"{arch}-{system}"
+
+
 def parse_platforms(text: str | None) -> list[str] | None:
     """``--platforms``: None (host only), ``all``, or a comma-separated list of platform folders."""
     if text is None:
