@@ -43,10 +43,12 @@ HEADER = ROOT / "fmus" / "native" / "fmi3" / "fmi3Functions.h"
 
 @pytest.fixture(scope="session")
 def fmi3_paths(fmu_paths) -> dict[str, Path]:
-    """{name: build/fmus-fmi3 path} (built by build_all with the FMI 2.0 flavor)."""
-    if os.environ.get("COULOMBFMU_TEST_FMUS"):
+    """{name: build/fmus-fmi3 path} (built by build_all with the FMI 2.0 flavor); COULOMBFMU_TEST_FMUS3=<folder>:
+    the FMI 3.0 FMUs in that folder instead (tests/test_sanitizers.py's builds)."""
+    other = os.environ.get("COULOMBFMU_TEST_FMUS3")
+    if not other and os.environ.get("COULOMBFMU_TEST_FMUS"):
         pytest.skip("COULOMBFMU_TEST_FMUS runs the FMI 2.0 tests on other builds")
-    paths = {name: FMI3_DIR / f"{name}.fmu" for name in NAMES}
+    paths = {name: (Path(other) if other else FMI3_DIR) / f"{name}.fmu" for name in NAMES}
     missing = [n for n, p in paths.items() if not p.exists()]
     if missing:
         pytest.skip(f"no FMI 3.0 build of {missing} (no C compiler?)")

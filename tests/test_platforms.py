@@ -110,14 +110,15 @@ def version_tuple(text: str) -> tuple[int, ...]:
 
 # -- the builds ----------------------------------------------------------------------------------------------
 
-def build_every_platform(out: Path, work: Path) -> dict[str, Path]:
+def build_every_platform(out: Path, work: Path, standard: int = 2) -> dict[str, Path]:
     plan = native.build_plan(list(platforms.ALL_PLATFORMS))
     runtime = native.RuntimeObjects(ROOT, work)
     built = {}
     for src in discover(ROOT):
         if native.has_native_model(src.path.parent):
             built[src.name] = native.build_native_fmu(ROOT, src.path.parent, load_slave_class(src), out,
-                                                      force=True, log=lambda *_: None, plan=plan, runtime=runtime)
+                                                      force=True, log=lambda *_: None, plan=plan, runtime=runtime,
+                                                      standard=standard)
     return built
 
 
@@ -127,6 +128,15 @@ def cross_fmus(tmp_path_factory) -> dict[str, Path]:
         pytest.skip("the cross builds need zig: ./run setup test,platforms (PyPI ziglang)")
     base = tmp_path_factory.mktemp("platforms")
     return build_every_platform(base / "fmus", base / "work")
+
+
+@pytest.fixture(scope="session")
+def cross_fmus3(tmp_path_factory) -> dict[str, Path]:
+    """The FMI 3.0 flavor of every FMU for every platform: one folder per platform tuple."""
+    if ZIG is None:
+        pytest.skip("the cross builds need zig: ./run setup test,platforms (PyPI ziglang)")
+    base = tmp_path_factory.mktemp("platforms3")
+    return build_every_platform(base / "fmus", base / "work", standard=3)
 
 
 def binaries(fmu: Path) -> dict[str, bytes]:
@@ -139,6 +149,21 @@ def test_every_fmu_carries_a_binary_for_every_platform(cross_fmus):
     for name, fmu in cross_fmus.items():
         found = {n.split("/")[1]: n.split("/")[2] for n in binaries(fmu)}
         assert found == {p: f"{name}{platforms.SUFFIX[p]}" for p in platforms.ALL_PLATFORMS}, name
+
+
+#: FMI 3.0 §2.5.1.4: the platform tuples of the FMI 2.0 folders (darwin64's two slices: two thin binaries)
+FMI3_TUPLES = {"linux64": ("x86_64-linux",), "win64": ("x86_64-windows",),
+               "darwin64": ("x86_64-darwin", "aarch64-darwin"), "aarch64-darwin": ("aarch64-darwin",),
+               "aarch64-linux": ("aarch64-linux",)}
+
+
+@needs_zig
+def test_every_fmi3_fmu_carries_a_binary_for_every_platform_tuple(cross_fmus3):
+    tuples = {t for p in platforms.ALL_PLATFORMS for t in FMI3_TUPLES[p]}
+    suffix = {"linux": ".so", "windows": ".dll", "darwin": ".dylib"}
+    for name, fmu in cross_fmus3.items():
+        found = {n.split("/")[1]: n.split("/")[2] for n in binaries(fmu)}
+        assert found == {t: f"{name}{suffix[t.split('-')[1]]}" for t in tuples}, name
 
 
 def test_the_readme_s_platform_table_is_what_the_build_makes():
@@ -162,14 +187,14 @@ def forbidden_paths() -> list[bytes]:
     return [p.encode() for p in {str(ROOT), tempfile.gettempdir() + "/", str(Path.home()) + "/", "/build/"}]
 
 
-def check_elf(data: bytes, arch) -> list[str]:
+def check_elf(data: bytes, arch, api: set[str] = FMI2_ALL) -> list[str]:
     elf = lief.ELF.parse(list(data))
     problems = []
     if elf.header.machine_type != arch:
         problems.append(f"machine {elf.header.machine_type}, expected {arch}")
     exported = {f.name for f in elf.exported_functions}
-    if exported != FMI2_ALL:
-        problems.append(f"exports {sorted(exported ^ FMI2_ALL)} beyond or short of the 44 fmi2*")
+    if exported != api:
+        problems.append(f"exports {sorted(exported ^ api)} beyond or short of the FMI API")
     if not set(elf.libraries) <= ELF_LIBRARIES:
         problems.append(f"needs {sorted(set(elf.libraries) - ELF_LIBRARIES)}")
     for req in elf.symbols_version_requirement:
@@ -182,14 +207,14 @@ def check_elf(data: bytes, arch) -> list[str]:
     return problems
 
 
-def check_pe(data: bytes) -> list[str]:
+def check_pe(data: bytes, api: set[str] = FMI2_ALL) -> list[str]:
     pe = lief.PE.parse(list(data))
     problems = []
     if pe.header.machine != lief.PE.Header.MACHINE_TYPES.AMD64:
         problems.append(f"machine {pe.header.machine}")
     exported = {f.name for f in pe.exported_functions}
-    if exported != FMI2_ALL:
-        problems.append(f"exports {sorted(exported ^ FMI2_ALL)} beyond or short of the 44 fmi2*")
+    if exported != api:
+        problems.append(f"exports {sorted(exported ^ api)} beyond or short of the FMI API")
     dlls = {i.name.lower() for i in pe.imports}
     extra = {d for d in dlls - PE_LIBRARIES if not d.startswith("api-ms-win-crt-")}
     if extra:
@@ -203,7 +228,7 @@ def check_pe(data: bytes) -> list[str]:
     return problems
 
 
-def check_macho(data: bytes, name: str, cpus: set) -> list[str]:
+def check_macho(data: bytes, name: str, cpus: set, api: set[str] = FMI2_ALL) -> list[str]:
     fat = lief.MachO.parse(list(data))
     slices = [fat.at(i) for i in range(fat.size)]
     problems = []
@@ -212,8 +237,8 @@ def check_macho(data: bytes, name: str, cpus: set) -> list[str]:
     for b in slices:
         cpu = b.header.cpu_type
         exported = {s.name for s in b.exported_symbols} - MACHO_LINKER_SYMBOLS
-        if exported != {"_" + f for f in FMI2_ALL}:
-            problems.append(f"{cpu}: exports {sorted(exported ^ {'_' + f for f in FMI2_ALL})}")
+        if exported != {"_" + f for f in api}:
+            problems.append(f"{cpu}: exports {sorted(exported ^ {'_' + f for f in api})}")
         ids = [c.name for c in b.commands if c.command == lief.MachO.LoadCommand.TYPE.ID_DYLIB]
         if ids != [f"@rpath/{name}.dylib"]:
             problems.append(f"{cpu}: id {ids}")
@@ -230,20 +255,22 @@ def check_macho(data: bytes, name: str, cpus: set) -> list[str]:
 
 
 @needs_zig
-def binary_problems(name: str, fmu: Path) -> list[str]:
-    """What the structural checks find wrong with every binary of one FMU."""
+def binary_problems(name: str, fmu: Path, api: set[str] = FMI2_ALL) -> list[str]:
+    """What the structural checks find wrong with every binary of one FMU (FMI 2.0 folders or FMI 3.0 tuples)."""
     cpu = lief.MachO.Header.CPU_TYPE
     problems = []
     for entry, data in binaries(fmu).items():
         plat = entry.split("/")[1]
-        if plat == "linux64":
-            found = check_elf(data, lief.ELF.ARCH.X86_64)
+        if plat in ("linux64", "x86_64-linux"):
+            found = check_elf(data, lief.ELF.ARCH.X86_64, api)
         elif plat == "aarch64-linux":
-            found = check_elf(data, lief.ELF.ARCH.AARCH64)
-        elif plat == "win64":
-            found = check_pe(data)
+            found = check_elf(data, lief.ELF.ARCH.AARCH64, api)
+        elif plat in ("win64", "x86_64-windows"):
+            found = check_pe(data, api)
         else:
-            found = check_macho(data, name, {cpu.X86_64, cpu.ARM64} if plat == "darwin64" else {cpu.ARM64})
+            cpus = {cpu.X86_64, cpu.ARM64} if plat == "darwin64" else (
+                {cpu.X86_64} if plat == "x86_64-darwin" else {cpu.ARM64})
+            found = check_macho(data, name, cpus, api)
         found += [f"contains the path {p.decode()!r}" for p in forbidden_paths() if p in data]
         problems += [f"{entry}: {p}" for p in found]
     return problems
@@ -251,6 +278,13 @@ def binary_problems(name: str, fmu: Path) -> list[str]:
 
 def test_every_binary_exports_the_fmi2_functions_and_imports_only_its_system(cross_fmus):
     problems = [p for name, fmu in sorted(cross_fmus.items()) for p in binary_problems(name, fmu)]
+    assert not problems, "\n".join(problems)
+
+
+def test_every_fmi3_binary_exports_the_fmi3_functions_and_imports_only_its_system(cross_fmus3):
+    """The FMI 3.0 flavor's binaries: the same checks, the 75 functions of fmi3Functions.h exported."""
+    from test_fmi3_fmus import fmi3_api
+    problems = [p for name, fmu in sorted(cross_fmus3.items()) for p in binary_problems(name, fmu, fmi3_api())]
     assert not problems, "\n".join(problems)
 
 

@@ -44,15 +44,16 @@ pytestmark = [pytest.mark.skipif(LIBASAN is None, reason="the C compiler has no 
               pytest.mark.skipif(os.environ.get("COULOMBFMU_SANITIZED") == "1", reason="already sanitized")]
 
 
-def build_native_fmus_with(out: Path, cflags: list[str]) -> Path:
-    """Every native FMU built again into `out` with extra C flags (-Werror and the sanitizer's); also
-    tests/test_threads.py's ThreadSanitizer builds."""
+def build_native_fmus_with(out: Path, cflags: list[str], standard: int = 2) -> Path:
+    """Every native FMU built again into `out` with extra C flags (-Werror and the sanitizer's), as FMI 2.0 or
+    (standard 3) FMI 3.0 FMUs; also tests/test_threads.py's ThreadSanitizer builds."""
     saved = os.environ.get("COULOMBFMU_CFLAGS")
     os.environ["COULOMBFMU_CFLAGS"] = " ".join(["-Werror", *cflags])
     try:
         for src in discover(ROOT):
             if native.has_native_model(src.path.parent):
-                native.build_native_fmu(ROOT, src.path.parent, load_slave_class(src), out, log=lambda *_: None)
+                native.build_native_fmu(ROOT, src.path.parent, load_slave_class(src), out, log=lambda *_: None,
+                                        standard=standard)
     finally:
         if saved is None:
             os.environ.pop("COULOMBFMU_CFLAGS")
@@ -66,21 +67,28 @@ def sanitized_fmus(tmp_path_factory) -> Path:
     return build_native_fmus_with(tmp_path_factory.mktemp("sanitized"), SANITIZE)
 
 
+@pytest.fixture(scope="module")
+def sanitized_fmus3(tmp_path_factory) -> Path:
+    return build_native_fmus_with(tmp_path_factory.mktemp("sanitized3"), SANITIZE, standard=3)
+
+
 def assert_clean(res: subprocess.CompletedProcess) -> None:
     text = res.stdout + res.stderr
     found = [r for r in REPORTS if r in text]
     assert res.returncode == 0 and not found, f"{found}\n{text[-6000:]}"
 
 
-def test_the_fmi_and_kernel_tests_pass_on_sanitized_builds(sanitized_fmus):
-    env = dict(os.environ, COULOMBFMU_TEST_FMUS=str(sanitized_fmus), COULOMBFMU_SANITIZED="1", COULOMBFMU_FLAVORS="native",
+def test_the_fmi_and_kernel_tests_pass_on_sanitized_builds(sanitized_fmus, sanitized_fmus3):
+    env = dict(os.environ, COULOMBFMU_TEST_FMUS=str(sanitized_fmus), COULOMBFMU_TEST_FMUS3=str(sanitized_fmus3),
+               COULOMBFMU_SANITIZED="1", COULOMBFMU_FLAVORS="native",
                COULOMBFMU_KERNEL_CFLAGS=" ".join(SANITIZE), LD_PRELOAD=LIBASAN,
                ASAN_OPTIONS="detect_leaks=0:abort_on_error=0:halt_on_error=1",
                UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1")
     modules = ["test_native_fmus.py", "test_fmu_errors.py", "test_fmi_contract.py", "test_native_kernels.py",
                "test_electrostatic_force_fmu.py", "test_airless_body_fmu.py", "test_field_force_fmu.py",
                "test_orbital_propagator_fmu.py", "test_plasma_fmus.py", "test_attitude_fmu.py",
-               "test_charge_controller_fmu.py", "test_eglider_controller_fmu.py", "test_model_exchange.py"]
+               "test_charge_controller_fmu.py", "test_eglider_controller_fmu.py", "test_model_exchange.py",
+               "test_fmi3_fmus.py"]
     res = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-x",
                           *[str(ROOT / "tests" / m) for m in modules]],
                          capture_output=True, text=True, env=env, cwd=ROOT, timeout=3000)
