@@ -720,10 +720,6 @@ Status me_event_indicators(Instance *inst, double *z, size_t nz, const char *cal
     if (inst->phase == PHASE_INITIALIZATION && !inst->initialized) provisional_outputs(inst);   /* the initial states */
     else if (!outputs_current(inst, call)) return STATUS_ERROR;
     if (nz == 0) return STATUS_OK;
-    if (!inst->initialized && !inst->provisional_setup) {
-        log_labelled(inst, STATUS_ERROR, "%s: the event indicators need the setup of a successful initialization", call);
-        return STATUS_ERROR;
-    }
     inst->message[0] = '\0';
     if (model_info.continuous->event_indicators(inst, z) != STATUS_OK || !all_finite(z, nz)) {
         char g[FMT_G_SIZE];
