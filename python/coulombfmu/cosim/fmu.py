@@ -11,6 +11,7 @@ does not decode ``%XX`` in the resource URI and dies when the path holds ``#``,
 from __future__ import annotations
 
 import atexit
+import ctypes
 import itertools
 import os
 import re
@@ -25,6 +26,8 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Model, FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import defaultCallbacks, fmi2Fatal
+
+from .fmi3 import Elements
 
 STATUS_NAMES = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal", 5: "Pending"}
 #: characters a path may hold and still be its own file:// URI (RFC 3986 unreserved, "/" and a few safe ones)
@@ -122,8 +125,8 @@ def unpack_root() -> Path:
 
 def check_supported(md, path) -> None:
     """Refuse what this master would run wrongly (README, "What the master supports")."""
-    if md.fmiVersion != "2.0":
-        raise UnsupportedFmu(f"{path}: FMI {md.fmiVersion} FMU; the master runs FMI 2.0 Co-Simulation FMUs only")
+    if md.fmiVersion not in ("2.0", "3.0"):
+        raise UnsupportedFmu(f"{path}: FMI {md.fmiVersion} FMU; the master runs FMI 2.0 and 3.0 Co-Simulation FMUs")
     if md.coSimulation is None:
         raise UnsupportedFmu(f"{path}: a Model Exchange-only FMU (no <CoSimulation>); the master runs "
                              "Co-Simulation FMUs only (it has no integrator or event handling for Model Exchange)")
@@ -152,9 +155,15 @@ class LoadedFmu:
         except Exception:
             shutil.rmtree(self._dir, ignore_errors=True)
             raise
-        self.vars = {v.name: v for v in self.md.modelVariables}
-        self.vr = {n: v.valueReference for n, v in self.vars.items()}
         me = self.interface == "ModelExchange"
+        self.fmi3 = self.md.fmiVersion == "3.0"
+        if self.fmi3:
+            self._instantiate3(me)
+            return
+        #: every scalar variable (FMI 2.0's ModelVariables; an FMI 3.0 FMU's array elements, cosim/fmi3.py)
+        self.variables = list(self.md.modelVariables)
+        self.vars = {v.name: v for v in self.variables}
+        self.vr = {n: v.valueReference for n, v in self.vars.items()}
         self.slave = (FMU2Model if me else FMU2Slave)(
             guid=self.md.guid, unzipDirectory=self._dir,
             modelIdentifier=(self.md.modelExchange if me else self.md.coSimulation).modelIdentifier,
@@ -185,6 +194,95 @@ class LoadedFmu:
         self._callbacks.freeMemory = defaultCallbacks.freeMemory
         self.slave.instantiate(loggingOn=True, callbacks=self._callbacks)
 
+    def _instantiate3(self, me: bool) -> None:
+        """An FMI 3.0 FMU: FMPy's FMU3Slave / FMU3Model, its arrays as scalars (:class:`fmi3.Elements`)."""
+        from fmpy.fmi3 import FMU3Model, FMU3Slave, fmi3Boolean, fmi3Float64
+
+        self.slave = (FMU3Model if me else FMU3Slave)(
+            guid=self.md.instantiationToken, unzipDirectory=self._dir,
+            modelIdentifier=(self.md.modelExchange if me else self.md.coSimulation).modelIdentifier,
+            instanceName=self.instance_name)
+
+        def log_message(env, status, category, message):    # FMI 3.0: the message as it is
+            self.log.append((int(status), message.decode("utf-8", "replace") if message else ""))
+
+        self._logger, self._callbacks, self._env = log_message, None, 0
+        self.slave.instantiate(loggingOn=True, logMessage=log_message)
+        self.elements = Elements(self.md, self.slave)
+        self.variables = self.elements.variables
+        self.vars = {v.name: v for v in self.variables}
+        self.vr = {n: v.valueReference for n, v in self.vars.items()}
+        self._step_flags = [fmi3Boolean() for _ in range(3)]     # eventHandlingNeeded, terminateSimulation,
+        self._last_time = fmi3Float64()                          # earlyReturn; lastSuccessfulTime
+
+    # -- the calls the master prepares once (FMI 2.0's C functions, or FMI 3.0's over arrays) --------------
+
+    @property
+    def step_call(self) -> str:
+        return "fmi3DoStep" if self.fmi3 else "fmi2DoStep"
+
+    def call_name(self, kind: str, op: str) -> str:
+        """The FMI function a prepared get/set of `kind` calls ("fmi2GetReal", "fmi3SetFloat64", ...)."""
+        if self.fmi3:
+            from .fmi3 import CALLS
+            return CALLS[kind][0 if op == "get" else 1]
+        return f"fmi2{op.capitalize()}{kind}"
+
+    def prepared(self, kind: str, op: str, keys: list[int], buf) -> tuple:
+        """(function, arguments) that gets or sets the scalars `keys` (value references of :attr:`variables`)
+        of base type `kind` from or into the ctypes array `buf`: ``function(*arguments)`` is the status. FMI 2.0:
+        the FMU's own fmi2Get/SetXXX with prepared value references (no FMPy wrapper: the caller checks the
+        status); FMI 3.0: one call on the arrays that hold them (:meth:`fmi3.Elements.prepared`)."""
+        if self.fmi3:
+            return self.elements.prepared(kind, op, keys, buf)
+        from fmpy.fmi2 import fmi2ValueReference
+        lib = ctypes.CDLL(None, handle=self.slave.dll._handle)     # the FMU's library, FMPy's argtypes left alone
+        f = getattr(lib, self.call_name(kind, op))
+        f.restype = ctypes.c_int
+        return f, (ctypes.c_void_p(self.slave.component), (fmi2ValueReference * len(keys))(*keys),
+                   ctypes.c_size_t(len(keys)), buf)
+
+    def prepared_step(self) -> tuple:
+        """(function, one, extra): ``function(instance, t, h, one, *extra)`` with t and h ctypes doubles is
+        fmi2DoStep(..., noSetFMUStatePriorToCurrentPoint = true), or fmi3DoStep with its output arguments kept
+        (:meth:`terminated`, :meth:`last_successful_time`)."""
+        if self.fmi3:
+            return self.elements.prepared_step(self._step_flags, self._last_time)
+        lib = ctypes.CDLL(None, handle=self.slave.dll._handle)
+        f = lib.fmi2DoStep
+        f.restype = ctypes.c_int
+        return f, ctypes.c_int(1), ()
+
+    def terminated(self) -> bool:
+        """Did the FMU end the simulation at its last step (FMI 2.0 fmi2Terminated after a discard, FMI 3.0
+        fmi3DoStep's terminateSimulation)? False where it does not say."""
+        try:
+            if self.fmi3:
+                return bool(self._step_flags[1].value)
+            from fmpy.fmi2 import fmi2Terminated
+            return bool(self.slave.getBooleanStatus(fmi2Terminated))
+        except Exception:
+            return False
+
+    def last_successful_time(self, default: float) -> float:
+        try:
+            if self.fmi3:
+                return float(self._last_time.value)
+            from fmpy.fmi2 import fmi2LastSuccessfulTime
+            return float(self.slave.getRealStatus(fmi2LastSuccessfulTime))
+        except Exception:
+            return default
+
+    def reset(self) -> None:
+        self._guard(self.slave.reset)
+
+    def _checked(self, status: int, call: str) -> int:
+        if status > 1:
+            if status == 4:
+                self.fatal = True
+            raise FMICallException(function=call, status=status)
+        return status
+
     @property
     def flavor(self) -> str:
         """"native" for coulombfmu's C FMUs, "python" for its pythonfmu flavor, "other" for anyone else's."""
@@ -209,8 +307,11 @@ class LoadedFmu:
             raise
 
     def initialize(self, start_values: dict | None = None, start_time: float = 0.0) -> None:
-        self._guard(self.slave.setupExperiment, startTime=start_time)
-        self._guard(self.slave.enterInitializationMode)
+        if self.fmi3:
+            self._guard(self.slave.enterInitializationMode, startTime=start_time)
+        else:
+            self._guard(self.slave.setupExperiment, startTime=start_time)
+            self._guard(self.slave.enterInitializationMode)
         if start_values:
             self.set(start_values)
         self._guard(self.slave.exitInitializationMode)
@@ -225,12 +326,24 @@ class LoadedFmu:
             refs.append(self.vr[name])
             vals.append(value)
         for t, (refs, vals) in by_type.items():
-            getattr(self.slave, f"set{t}")(refs, vals)
+            if self.fmi3:
+                self._checked(self.elements.set(t, refs, vals), self.call_name(t, "set"))
+            else:
+                getattr(self.slave, f"set{t}")(refs, vals)
 
     def get(self, names: list[str]) -> list[float]:
+        if self.fmi3:
+            out = [0.0] * len(names)
+            self._checked(self.elements.get("Real", [self.vr[n] for n in names], out), "fmi3GetFloat64")
+            return out
         return self._guard(self.slave.getReal, [self.vr[n] for n in names])
 
     def step(self, t: float, h: float) -> None:
+        if self.fmi3:
+            f, one, extra = self.__dict__.get("_step") or self.__dict__.setdefault("_step", self.prepared_step())
+            self._checked(f(ctypes.c_void_p(self.slave.component), ctypes.c_double(t), ctypes.c_double(h), one,
+                            *extra), "fmi3DoStep")
+            return
         self._guard(self.slave.doStep, currentCommunicationPoint=t, communicationStepSize=h)
 
     def close(self) -> None:

@@ -60,8 +60,7 @@ from pathlib import Path
 
 import numpy as np
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import (fmi2Boolean, fmi2Integer, fmi2LastSuccessfulTime, fmi2Real, fmi2Terminated,
-                       fmi2ValueReference)
+from fmpy.fmi2 import fmi2Boolean, fmi2Integer, fmi2Real, fmi2ValueReference
 
 from .fmu import LoadedFmu, UnsupportedFmu, unpack_root
 from .recorder import MCAP_MAGIC, McapRecorder, Pose
@@ -87,30 +86,40 @@ COUPLINGS = ("zoh", "extrapolate")
 class Batch:
     """One prepared get or set of a base type (FMPy's ``efficient_loops`` pattern): the value
     reference array and the value buffer are built once; each step only fills or reads the buffer
-    and calls the FMU's fmi2Get/fmi2SetXXX (through FMPy's status-checking wrapper)."""
+    and calls the FMU's get/set of that type (:meth:`LoadedFmu.prepared`: fmi2Get/SetXXX, or FMI 3.0's
+    over the arrays that hold the scalars), a status above Warning raised as FMPy's FMICallException."""
 
     CTYPES = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean}
 
-    def __init__(self, slave, kind: str, vrs: list[int]):
-        self.kind, self.slave, self.n = kind, slave, len(vrs)
+    def __init__(self, fmu, kind: str, vrs: list[int]):
+        self.kind, self.fmu, self.slave, self.n = kind, fmu, fmu.slave, len(vrs)
         self.vrs_list = list(vrs)
         self.fast = kind in self.CTYPES
         if self.fast:
-            self.vrs = (fmi2ValueReference * self.n)(*vrs)
             self.buf = (self.CTYPES[kind] * self.n)()
-            self._get, self._set = getattr(slave, f"fmi2Get{kind}"), getattr(slave, f"fmi2Set{kind}")
+            self._get, self._set = fmu.prepared(kind, "get", vrs, self.buf), fmu.prepared(kind, "set", vrs, self.buf)
+
+    def _check(self, status: int, op: str) -> None:
+        if status > 1:
+            raise FMICallException(function=self.fmu.call_name(self.kind, op), status=status)
 
     def get(self) -> list:
         if not self.fast:
+            if self.fmu.fmi3:
+                out = [None] * self.n
+                self._check(self.fmu.elements.get(self.kind, self.vrs_list, out), "get")
+                return [x.decode() if isinstance(x, bytes) else x for x in out]
             return getattr(self.slave, f"get{self.kind}")(self.vrs_list)
-        self._get(self.slave.component, self.vrs, self.n, self.buf)
+        self._check(self._get[0](*self._get[1]), "get")
         return self.buf[:]
 
     def set(self, values) -> None:
         if not self.fast:
+            if self.fmu.fmi3:
+                return self._check(self.fmu.elements.set(self.kind, self.vrs_list, list(values)), "set")
             return getattr(self.slave, f"set{self.kind}")(self.vrs_list, values)
         self.buf[:] = values
-        self._set(self.slave.component, self.vrs, self.n, self.buf)
+        self._check(self._set[0](*self._set[1]), "set")
 
 
 @dataclass
@@ -160,25 +169,25 @@ class Exchange:
         self.plans = {name: self._plan(rt, *blocks[name], self.index) for name, rt in master.components.items()}
 
     def _plan(self, rt: ComponentRuntime, offset: int, n_real: int, n_other: int, index) -> dict:
-        slave = rt.fmu.slave
-        lib = ctypes.CDLL(None, handle=slave.dll._handle)     # the FMU's library, FMPy's argtypes left alone
+        fmu = rt.fmu
         fn = {}
-        for call in ("fmi2SetReal", "fmi2GetReal", "fmi2DoStep", "fmi2GetInteger", "fmi2GetBoolean"):
-            if call == "fmi2DoStep" and rt.fmu.interface != "CoSimulation":
-                continue                # a Model Exchange FMU need not have it
-            fn[call] = getattr(lib, call)
-            fn[call].restype = ctypes.c_int
-        plan = {"rt": rt, "component": ctypes.c_void_p(slave.component), "fn": fn, "one": ctypes.c_int(1)}
+        plan = {"rt": rt, "component": ctypes.c_void_p(fmu.slave.component), "fn": fn,
+                "one": None, "step_extra": ()}
+        if fmu.interface == "CoSimulation":      # a Model Exchange FMU need not have fmi2DoStep
+            fn["do_step"], plan["one"], plan["step_extra"] = fmu.prepared_step()
         address = self.values.ctypes.data + 8 * offset
-        plan["get_real"] = (fn["fmi2GetReal"], (fmi2ValueReference * n_real)(*rt.outputs.get("Real", [])),
-                            ctypes.c_size_t(n_real), (fmi2Real * n_real).from_address(address)) if n_real else None
+        out_real = rt.outputs.get("Real", [])
+        # (function, its arguments): function(*arguments) is the call's status
+        plan["get_real"] = fmu.prepared("Real", "get", out_real, (fmi2Real * n_real).from_address(address)) \
+            if n_real else None
         others = []
         at = offset + n_real
-        for kind, ctype, call in (("Integer", fmi2Integer, "fmi2GetInteger"), ("Boolean", fmi2Boolean, "fmi2GetBoolean")):
+        for kind, ctype in (("Integer", fmi2Integer), ("Boolean", fmi2Boolean)):
             vrs = rt.outputs.get(kind, [])
             if vrs:
-                others.append((fn[call], (fmi2ValueReference * len(vrs))(*vrs), ctypes.c_size_t(len(vrs)),
-                               (ctype * len(vrs))(), slice(at, at + len(vrs))))
+                buf = (ctype * len(vrs))()
+                others.append((*fmu.prepared(kind, "get", vrs, buf), buf, slice(at, at + len(vrs)),
+                               fmu.call_name(kind, "get")))
                 at += len(vrs)
         plan["get_other"] = others
         real_in = rt.inputs.get("Real", [])
@@ -186,8 +195,9 @@ class Exchange:
             src_index = np.array([index[src][self.master.components[src].output_name_of("Real", svr)]
                                   for _, src, svr in real_in], dtype=np.intp)
             buf = (fmi2Real * len(real_in))()
-            plan["set_real"] = (fn["fmi2SetReal"], (fmi2ValueReference * len(real_in))(*[vr for vr, _, _ in real_in]),
-                                ctypes.c_size_t(len(real_in)), buf, src_index,
+            in_vrs = [vr for vr, _, _ in real_in]
+            # (function, arguments, where its inputs are in the values, the buffer as numpy)
+            plan["set_real"] = (*fmu.prepared("Real", "set", in_vrs, buf), src_index,
                                 np.frombuffer(buf, dtype=np.float64))
         else:
             plan["set_real"] = None
@@ -202,28 +212,29 @@ class Exchange:
     def set_inputs(self, plan: dict) -> None:
         sr = plan["set_real"]
         if sr is not None:
-            fn, vrs, n, buf, src_index, view = sr
+            fn, args, src_index, view = sr
             self.values.take(src_index, out=view)
-            status = fn(plan["component"], vrs, n, buf)
+            status = fn(*args)
             if status > 1:
-                self._raise("fmi2SetReal", status)
+                self._raise(plan["rt"].fmu.call_name("Real", "set"), status)
         for t, batch, pairs in plan["set_other"]:
             batch.set([src.values[key] for src, key in pairs])
 
     def get_outputs(self, plan: dict) -> None:
         gr = plan["get_real"]
         if gr is not None:
-            status = gr[0](plan["component"], gr[1], gr[2], gr[3])
+            status = gr[0](*gr[1])
             if status > 1:
-                self._raise("fmi2GetReal", status)
-        for fn, vrs, n, buf, where in plan["get_other"]:
-            status = fn(plan["component"], vrs, n, buf)
+                self._raise(plan["rt"].fmu.call_name("Real", "get"), status)
+        for fn, args, buf, where, call in plan["get_other"]:
+            status = fn(*args)
             if status > 1:
-                self._raise(fn.__name__, status)
+                self._raise(call, status)
             self.values[where] = buf
 
     def do_step(self, plan: dict, t: float, h: float) -> int:
-        return plan["fn"]["fmi2DoStep"](plan["component"], ctypes.c_double(t), ctypes.c_double(h), plan["one"])
+        return plan["fn"]["do_step"](plan["component"], ctypes.c_double(t), ctypes.c_double(h), plan["one"],
+                                     *plan["step_extra"])
 
     def sync(self) -> None:
         """Copy the flat array into each component's ``values`` (the general loop's and snapshot's view)."""
@@ -331,11 +342,11 @@ class Master:
         # connections); String outputs only when connected
         for rt in self.components.values():
             for t in ("Real", "Integer", "Boolean"):
-                outs = [v for v in rt.fmu.md.modelVariables if v.causality == "output" and v.type == t]
+                outs = [v for v in rt.fmu.variables if v.causality == "output" and v.type == t]
                 rt.outputs[t] = [v.valueReference for v in outs]
                 rt.output_names[t] = [v.name for v in outs]
             vrs = rt.outputs.get("String", [])
-            rt.output_names["String"] = [next(v.name for v in rt.fmu.md.modelVariables if v.valueReference == vr
+            rt.output_names["String"] = [next(v.name for v in rt.fmu.variables if v.valueReference == vr
                                               and v.type == "String") for vr in vrs]
 
     def recorded_outputs(self) -> dict[str, list[str]]:
@@ -346,9 +357,8 @@ class Master:
     def _prepare_batches(self) -> None:
         """The per-step gets and sets, prepared once (value references, buffers, source keys)."""
         for rt in self.components.values():
-            slave = rt.fmu.slave
-            rt.getters = [(Batch(slave, t, vrs), [(t, vr) for vr in vrs]) for t, vrs in rt.outputs.items() if vrs]
-            rt.setters = [(t, Batch(slave, t, [vr for vr, _, _ in items]),
+            rt.getters = [(Batch(rt.fmu, t, vrs), [(t, vr) for vr in vrs]) for t, vrs in rt.outputs.items() if vrs]
+            rt.setters = [(t, Batch(rt.fmu, t, [vr for vr, _, _ in items]),
                            [(self.components[src], (t, svr)) for _, src, svr in items])
                           for t, items in rt.inputs.items() if items]
             rt.snapshot_keys = [(n, (t, vr)) for t, names in rt.output_names.items()
@@ -512,7 +522,7 @@ class Master:
             status = ex.do_step(plan, t, h)
             if status > 1:
                 try:
-                    self._step_failed(plan["rt"], t, h, FMICallException(function="fmi2DoStep", status=status),
+                    self._step_failed(plan["rt"], t, h, FMICallException(function=plan["rt"].fmu.step_call, status=status),
                                       logged)
                 except SimulationTerminated as end:
                     ended = ended or end
@@ -532,8 +542,8 @@ class Master:
             sr, gr = plan["set_real"], plan["get_real"]
             others = (dict(plan, set_real=None), dict(plan, get_real=None)) \
                 if plan["set_other"] or plan["get_other"] else None
-            rows.append((plan, plan["component"], plan["fn"]["fmi2DoStep"], plan["one"], sr, gr, others,
-                         plan["rt"].fmu.log))
+            rows.append((plan, plan["component"], plan["fn"]["do_step"], plan["one"], plan["step_extra"], sr, gr,
+                         others, plan["rt"].fmu.log))
         return rows
 
     def _step_gauss_seidel(self, t: float, h: float) -> None:
@@ -544,26 +554,26 @@ class Master:
         ct, ch = c_double(t), c_double(h)
         ended = None
         t0 = clock()
-        for plan, comp, do_step, one, sr, gr, others, log in rows:
+        for plan, comp, do_step, one, extra, sr, gr, others, log in rows:
             if sr is not None:
-                values.take(sr[4], out=sr[5])
-                status = sr[0](comp, sr[1], sr[2], sr[3])
+                values.take(sr[2], out=sr[3])
+                status = sr[0](*sr[1])
                 if status > 1:
-                    self._guarded(plan["rt"], ex._raise, "fmi2SetReal", status)
+                    self._guarded(plan["rt"], ex._raise, plan["rt"].fmu.call_name("Real", "set"), status)
             if others is not None and plan["set_other"]:
                 self._guarded(plan["rt"], ex.set_inputs, others[0])
             logged = len(log)
-            status = do_step(comp, ct, ch, one)
+            status = do_step(comp, ct, ch, one, *extra)
             if status > 1:
                 try:
-                    self._step_failed(plan["rt"], t, h, FMICallException(function="fmi2DoStep", status=status),
+                    self._step_failed(plan["rt"], t, h, FMICallException(function=plan["rt"].fmu.step_call, status=status),
                                       logged)
                 except SimulationTerminated as end:      # its outputs are still read, as in step()
                     ended = ended or end
             if gr is not None:
-                status = gr[0](comp, gr[1], gr[2], gr[3])
+                status = gr[0](*gr[1])
                 if status > 1:
-                    self._guarded(plan["rt"], ex._raise, "fmi2GetReal", status)
+                    self._guarded(plan["rt"], ex._raise, plan["rt"].fmu.call_name("Real", "get"), status)
             if others is not None and plan["get_other"]:
                 self._guarded(plan["rt"], ex.get_outputs, others[1])
         self.fmu_time += clock() - t0
@@ -653,18 +663,13 @@ class Master:
 
     @staticmethod
     def _terminated(rt: ComponentRuntime) -> bool:
-        """fmi2GetBooleanStatus(fmi2Terminated) after an fmi2Discard; False where the FMU does not say."""
-        try:
-            return bool(rt.fmu.slave.getBooleanStatus(fmi2Terminated))
-        except Exception:
-            return False
+        """fmi2GetBooleanStatus(fmi2Terminated) after an fmi2Discard (FMI 3.0: fmi3DoStep's terminateSimulation);
+        False where the FMU does not say."""
+        return rt.fmu.terminated()
 
     @staticmethod
     def _last_successful_time(rt: ComponentRuntime, default: float) -> float:
-        try:
-            return float(rt.fmu.slave.getRealStatus(fmi2LastSuccessfulTime))
-        except Exception:
-            return default
+        return rt.fmu.last_successful_time(default)
 
     def _failure(self, name: str, t: float, call: str, exc: FMICallException) -> str:
         msgs = self.components[name].fmu.messages(min_status=2) or "(the FMU logged no message)"
@@ -681,7 +686,7 @@ class Master:
         to its start values, and the logs and counters cleared. :meth:`initialize` follows."""
         self.overrides = [parse_override(o) for o in overrides]
         for rt in self.components.values():
-            rt.fmu._guard(rt.fmu.slave.reset)
+            rt.fmu.reset()
             rt.fmu.log.clear()
             rt.history.clear()
             rt.tag = rt.next_tag = 0

@@ -45,6 +45,7 @@ import time
 import numpy as np
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Boolean, fmi2EventInfo, fmi2Real, fmi2True
+from fmpy.fmi3 import fmi3Boolean, fmi3Float64
 from scipy import integrate
 
 from .master import Exchange, Master, SimulationError, SimulationTerminated
@@ -69,15 +70,17 @@ class ComponentEquations:
         self.nx, self.nz = states.stop - states.start, indicators.stop - indicators.start
         slave = rt.fmu.slave
         lib = ctypes.CDLL(None, handle=slave.dll._handle)        # the FMU's library, FMPy's argtypes left alone
+        self.fmi3 = rt.fmu.fmi3
         self.fn = {}
         for call in ("fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators",
                      "fmi2CompletedIntegratorStep", "fmi2GetContinuousStates", "fmi2EnterEventMode",
                      "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode", "fmi2GetNominalsOfContinuousStates"):
+            own = FMI3_CALLS[call] if self.fmi3 else call
             try:
-                self.fn[call] = getattr(lib, call)
+                self.fn[call] = getattr(lib, own)
             except AttributeError:
-                raise SspError(f"component {name!r}: its binary has no {call}, which FMI 2.0 Model Exchange "
-                               "requires") from None
+                raise SspError(f"component {name!r}: its binary has no {own}, which FMI "
+                               f"{'3.0' if self.fmi3 else '2.0'} Model Exchange requires") from None
             self.fn[call].restype = ctypes.c_int
         self.component = ctypes.c_void_p(slave.component)
         # the FMU reads and writes its blocks of the master's arrays in place
@@ -86,14 +89,43 @@ class ComponentEquations:
         self.z = (fmi2Real * self.nz).from_address(master.z.ctypes.data + 8 * indicators.start) if self.nz else None
         self.n_x, self.n_z = ctypes.c_size_t(self.nx), ctypes.c_size_t(self.nz)
         cap = rt.fmu.md.modelExchange
-        self.completed_step_needed = not bool(getattr(cap, "completedIntegratorStepNotNeeded", False))
         self.event_info = fmi2EventInfo()
-        self.enter, self.terminate = fmi2Boolean(), fmi2Boolean()
+        if self.fmi3:
+            self.completed_step_needed = bool(getattr(cap, "needsCompletedIntegratorStep", False))
+            self.enter, self.terminate = fmi3Boolean(), fmi3Boolean()
+            # fmi3UpdateDiscreteStates' six outputs, copied into event_info (FMI 2.0's fields, the same meanings)
+            self._update = [fmi3Boolean() for _ in range(5)] + [fmi3Float64()]
+            self._update_refs = [ctypes.byref(x) for x in self._update]
+        else:
+            self.completed_step_needed = not bool(getattr(cap, "completedIntegratorStepNotNeeded", False))
+            self.enter, self.terminate = fmi2Boolean(), fmi2Boolean()
 
     def call(self, name: str, *args) -> None:
-        status = self.fn[name](self.component, *args)
+        """An FMI 2.0 Model Exchange call by its FMI 2.0 name; an FMI 3.0 FMU's own function in its place (the
+        same arguments, but fmi3NewDiscreteStates' outputs, event_info, and a C bool for noSetFMUState...)."""
+        if self.fmi3 and name == "fmi2NewDiscreteStates":
+            status = self.fn[name](self.component, *self._update_refs)
+            u, info = self._update, self.event_info
+            info.newDiscreteStatesNeeded, info.terminateSimulation = int(u[0].value), int(u[1].value)
+            info.nominalsOfContinuousStatesChanged, info.valuesOfContinuousStatesChanged = int(u[2].value), int(u[3].value)
+            info.nextEventTimeDefined, info.nextEventTime = int(u[4].value), u[5].value
+        elif self.fmi3 and name == "fmi2CompletedIntegratorStep":
+            status = self.fn[name](self.component, fmi3Boolean(bool(args[0])), *args[1:])
+        else:
+            status = self.fn[name](self.component, *args)
         if status > 1:
-            raise FMICallException(function=name, status=status)
+            raise FMICallException(function=FMI3_CALLS[name] if self.fmi3 else name, status=status)
+
+
+#: the FMI 3.0 function of each FMI 2.0 Model Exchange call the master makes
+FMI3_CALLS = {"fmi2SetTime": "fmi3SetTime", "fmi2SetContinuousStates": "fmi3SetContinuousStates",
+              "fmi2GetDerivatives": "fmi3GetContinuousStateDerivatives",
+              "fmi2GetEventIndicators": "fmi3GetEventIndicators",
+              "fmi2CompletedIntegratorStep": "fmi3CompletedIntegratorStep",
+              "fmi2GetContinuousStates": "fmi3GetContinuousStates", "fmi2EnterEventMode": "fmi3EnterEventMode",
+              "fmi2NewDiscreteStates": "fmi3UpdateDiscreteStates",
+              "fmi2EnterContinuousTimeMode": "fmi3EnterContinuousTimeMode",
+              "fmi2GetNominalsOfContinuousStates": "fmi3GetNominalsOfContinuousStates"}
 
 
 class ModelExchangeMaster(Master):
@@ -126,7 +158,8 @@ class ModelExchangeMaster(Master):
         blocks = []
         for name in self.order:
             md = self.components[name].fmu.md
-            nx, nz = len(md.derivatives), int(md.numberOfEventIndicators or 0)
+            # FMPy counts an FMI 3.0 array's elements (FMI 2.0: one derivative each)
+            nx, nz = int(md.numberOfContinuousStates or 0), int(md.numberOfEventIndicators or 0)
             blocks.append((name, slice(n_x, n_x + nx), slice(n_z, n_z + nz)))
             n_x, n_z = n_x + nx, n_z + nz
         self.x, self.dx, self.z = np.zeros(n_x), np.zeros(n_x), np.zeros(n_z)

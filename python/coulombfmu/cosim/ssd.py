@@ -1,4 +1,11 @@
-"""SSP 1.0 system structure: the in-memory model, the reader, the writer and the packer.
+"""SSP 1.0 and 2.0 system structure: the in-memory model, the reader, the writer and the packer.
+
+SSP 2.0 (the systems of FMI 3.0 FMUs, ``build/ssp-fmi3/``) adds array connectors (``ssc:Dimension``) and
+connections of whole arrays or of elements (``startIndices`` / ``endIndices``, read as 1-based, one index
+per dimension, as FMI 3.0's structured names count), FMI 3.0's type names (``ssc:Float64``, ``ssc:Int32``)
+and array parameter values (row-major lists). The in-memory model is the same for both: scalars named
+``r[2]``, ``J[1,3]`` (an FMI 3.0 FMU's elements as :mod:`coulombfmu.cosim.fmi3` names them), so the
+master runs either the same way.
 
 Only the part of SSP 1.0 these systems use is supported, and anything else is
 rejected with the file, the element and the reason: one ``ssd:System`` of
@@ -40,6 +47,34 @@ OSP_ANNOTATION, OMS_ANNOTATION, POSE_ANNOTATION = "com.opensimulationplatform", 
 #: compressed size (real FMUs and SSD files compress 3-10x; a zip bomb 1000x)
 MAX_UNPACKED_BYTES = 2 * 1024**3
 MAX_COMPRESSION_RATIO = 200
+
+
+#: SSP 2.0 / FMI 3.0 type elements -> the base type of the in-memory model, and back (the types these FMUs use)
+SSP2_TYPES = {"Float64": "Real", "Float32": "Real", "Int32": "Integer", "Int8": "Integer", "UInt8": "Integer",
+              "Int16": "Integer", "UInt16": "Integer", "UInt32": "Integer", "Int64": "Integer", "UInt64": "Integer",
+              "Boolean": "Boolean", "String": "String", "Real": "Real", "Integer": "Integer"}
+SSP2_NAME = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean", "String": "String"}
+
+
+def element_names(name: str, dims: tuple[int, ...]) -> list[str]:
+    """``r`` with dimensions (3,) -> r[1], r[2], r[3]; (2, 2) -> J[1,1], J[1,2], J[2,1], J[2,2] (row-major)."""
+    if not dims:
+        return [name]
+    out = [""]
+    for n in dims:
+        out = [f"{prefix},{i}" if prefix else str(i) for prefix in out for i in range(1, n + 1)]
+    return [f"{name}[{ix}]" for ix in out]
+
+
+def _dimensions(node, where: str) -> tuple[int, ...]:
+    dims = []
+    for d in node.findall("ssc:Dimension", NS):
+        size = d.get("size")
+        if size is None or not size.isdigit() or int(size) < 1:
+            raise SspError(f"{where}: ssc:Dimension needs a fixed size of at least 1 (size={size!r}; structural "
+                           "sizes are not supported)")
+        dims.append(int(size))
+    return tuple(dims)
 
 
 class SspError(ValueError):
@@ -121,19 +156,29 @@ def cast_value(type_: str, value, where: str):
 
 
 def _parameter_set(node, where: str, units: dict | None = None) -> dict[str, tuple[str, object]]:
+    """An ssv:ParameterSet's values by scalar name; SSP 2.0 array parameters (ssc:Dimension, a row-major list)
+    as their elements."""
     params = {}
     ps = node.find("ssv:Parameters", NS)
     if ps is None:
         raise SspError(f"{where}: ssv:ParameterSet has no ssv:Parameters element")
+    version2 = node.get("version") == "2.0"
+    kinds = SSP2_TYPES if version2 else {t: t for t in TYPES}
     for p in ps.findall("ssv:Parameter", NS):
         name = p.get("name")
-        typed = [c for c in p if etree.QName(c).localname in TYPES]
+        typed = [c for c in p if etree.QName(c).localname in kinds]
         if not name or len(typed) != 1:
-            raise SspError(f"{where}: ssv:Parameter {name!r} needs a name and exactly one of {TYPES}")
-        t = etree.QName(typed[0]).localname
-        params[name] = (t, cast_value(t, typed[0].get("value", ""), f"{where}: parameter {name!r}"))
-        if units is not None and typed[0].get("unit"):
-            units[name] = typed[0].get("unit")
+            raise SspError(f"{where}: ssv:Parameter {name!r} needs a name and exactly one of {tuple(kinds)}")
+        t = kinds[etree.QName(typed[0]).localname]
+        dims = _dimensions(p, f"{where}: parameter {name!r}") if version2 else ()
+        names = element_names(name, dims)
+        texts = typed[0].get("value", "").split() if dims and t != "String" else [typed[0].get("value", "")]
+        if len(texts) != len(names):
+            raise SspError(f"{where}: parameter {name!r} has {len(texts)} values for its dimensions {dims}")
+        for element, text in zip(names, texts):
+            params[element] = (t, cast_value(t, text, f"{where}: parameter {element!r}"))
+            if units is not None and typed[0].get("unit"):
+                units[element] = typed[0].get("unit")
     return params
 
 
@@ -152,14 +197,18 @@ def read_ssd(path: Path) -> System:
         raise SspError(f"{where}: expected one ssd:System, found {len(systems)}")
     sysel = systems[0]
     comps: dict[str, Component] = {}
+    arrays: dict[tuple[str, str], list[str]] = {}    # SSP 2.0: (component, array connector) -> its elements
+    if root.get("version") not in ("1.0", "2.0"):
+        raise SspError(f"{where}: SSP version {root.get('version')!r} is not supported (1.0 and 2.0 are)")
     elements = sysel.find("ssd:Elements", NS)
     for el in (list(elements) if elements is not None else []):
-        comp = _read_component(el, path)
+        comp = _read_component(el, path, arrays if root.get("version") == "2.0" else None)
         if comp.name in comps:
             raise SspError(f"{where}: two components are named {comp.name!r}")
         comps[comp.name] = comp
     cel = sysel.find("ssd:Connections", NS)
-    conns = [_read_connection(c, comps, where) for c in (cel.findall("ssd:Connection", NS) if cel is not None else [])]
+    conns = [conn for c in (cel.findall("ssd:Connection", NS) if cel is not None else [])
+             for conn in _read_connections(c, comps, where, arrays)]
     fed: dict[tuple[str, str], Connection] = {}
     for c in conns:
         first = fed.setdefault((c.end_element, c.end_connector), c)
@@ -184,7 +233,8 @@ def _read_poses(sysel, comps: dict[str, Component], where: str) -> list[PoseSour
     return poses
 
 
-def _read_component(el, path: Path) -> Component:
+def _read_component(el, path: Path, arrays: dict | None = None) -> Component:
+    """One ssd:Component; ``arrays`` (SSP 2.0) receives its array connectors' element names."""
     where = str(path)
     tag = etree.QName(el).localname
     if tag != "Component":
@@ -196,12 +246,19 @@ def _read_component(el, path: Path) -> Component:
         raise SspError(f"{where}: component {name!r} has type {el.get('type')!r}: only FMUs are supported")
     comp = Component(name, source)
     cons = el.find("ssd:Connectors", NS)
+    kinds = SSP2_TYPES if arrays is not None else {t: t for t in TYPES}
     for c in (cons.findall("ssd:Connector", NS) if cons is not None else []):
-        typed = [t for t in c if etree.QName(t).localname in TYPES]
+        typed = [t for t in c if etree.QName(t).localname in kinds]
         if len(typed) != 1:
             raise SspError(f"{where}: connector {name}.{c.get('name')} needs exactly one ssc type element "
-                           f"({', '.join('ssc:' + t for t in TYPES)})")
-        comp.connectors[c.get("name")] = (c.get("kind"), etree.QName(typed[0]).localname)
+                           f"({', '.join('ssc:' + t for t in kinds)})")
+        t = kinds[etree.QName(typed[0]).localname]
+        dims = _dimensions(c, f"{where}: connector {name}.{c.get('name')}") if arrays is not None else ()
+        names = element_names(c.get("name"), dims)
+        if arrays is not None:
+            arrays[(name, c.get("name"))] = names
+        for element in names:
+            comp.connectors[element] = (c.get("kind"), t)
     pb = el.find("ssd:ParameterBindings", NS)
     for binding in (pb.findall("ssd:ParameterBinding", NS) if pb is not None else []):
         values, origin = _read_binding(binding, name, path, comp.units)
@@ -227,11 +284,39 @@ def _read_binding(binding, component: str, path: Path, units: dict) -> tuple[dic
     return _parameter_set(pv, f"{where}: component {component!r}", units), where
 
 
-def _read_connection(c, comps: dict[str, Component], where: str) -> Connection:
+def _read_connections(c, comps: dict[str, Component], where: str, arrays: dict) -> list[Connection]:
+    """One ssd:Connection as the scalar connections it makes: SSP 2.0 connects whole arrays element by element,
+    or the elements startIndices / endIndices name (1-based, one index per dimension)."""
+    ends = []
+    for role in ("start", "end"):
+        elem, con, indices = c.get(f"{role}Element"), c.get(f"{role}Connector"), c.get(f"{role}Indices")
+        names = arrays.get((elem, con))
+        if names is None:
+            if indices:
+                raise SspError(f"{where}: connection {role} {elem}.{con} gives {role}Indices, but it is no array "
+                               "connector")
+            ends.append((elem, [con]))
+        elif indices:
+            element = f"{con}[{','.join(indices.split())}]"
+            if element not in names:
+                raise SspError(f"{where}: connection {role} {elem}.{con} {role}Indices {indices!r}: no such element "
+                               f"(the connector has {len(names)})")
+            ends.append((elem, [element]))
+        else:
+            ends.append((elem, names))
+    (se, starts), (ee, stops) = ends
+    if len(starts) != len(stops):
+        raise SspError(f"{where}: connection {se}.{c.get('startConnector')} -> {ee}.{c.get('endConnector')} joins "
+                       f"{len(starts)} elements to {len(stops)}")
+    return [_read_connection(c, comps, where, (se, a, ee, b)) for a, b in zip(starts, stops)]
+
+
+def _read_connection(c, comps: dict[str, Component], where: str, ends: tuple | None = None) -> Connection:
     if len(c):
         raise SspError(f"{where}: connection {c.get('startElement')}.{c.get('startConnector')} -> "
                        f"{c.get('endElement')}.{c.get('endConnector')}: transformations are not supported")
-    conn = Connection(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
+    conn = Connection(*(ends or (c.get("startElement"), c.get("startConnector"), c.get("endElement"),
+                                 c.get("endConnector"))))
     for elem, con, role in ((conn.start_element, conn.start_connector, "start"),
                             (conn.end_element, conn.end_connector, "end")):
         if elem not in comps:
@@ -315,12 +400,18 @@ def _check_archive(z: zipfile.ZipFile, path: Path) -> None:
         raise SspError(f"{path}: unpacks to {total} bytes, more than the {MAX_UNPACKED_BYTES} this master accepts")
 
 
-def validate_schema(path: Path) -> list[str]:
-    """Problems found by the SSP 1.0 schema that FMPy ships (empty when valid)."""
+#: the SSP 2.0 schemas (modelica/ssp-standard v2.0, BSD 2-Clause: data/ssp-2.0/LICENSE.txt)
+SSP2_SCHEMA_DIR = Path(__file__).resolve().parents[1] / "data" / "ssp-2.0"
+
+
+def validate_schema(path: Path, schema_file: str = "SystemStructureDescription.xsd") -> list[str]:
+    """Problems found by the schema of the file's SSP version (empty when valid): SSP 1.0's as FMPy ships it,
+    SSP 2.0's from modelica/ssp-standard v2.0 (``schema_file``: the .ssv schema for a parameter file)."""
     import fmpy
-    schema_dir = Path(fmpy.__file__).parent / "ssp" / "schema"
-    schema = etree.XMLSchema(etree.parse(str(schema_dir / "SystemStructureDescription.xsd")))
     doc = etree.parse(str(path))
+    version2 = doc.getroot().get("version") == "2.0"
+    schema_dir = SSP2_SCHEMA_DIR if version2 else Path(fmpy.__file__).parent / "ssp" / "schema"
+    schema = etree.XMLSchema(etree.parse(str(schema_dir / schema_file)))
     return [] if schema.validate(doc) else [str(e) for e in schema.error_log]
 
 
@@ -347,12 +438,63 @@ def _system_annotations(sysel, system: System) -> None:
             etree.SubElement(poses, _q("cf", "Pose"), attrs)
 
 
-def write_ssd(system: System, folder: Path) -> list[Path]:
-    """Write SystemStructure.ssd and resources/<component>.ssv into ``folder``; returns the files."""
+@dataclass(frozen=True)
+class ArrayElement:
+    """Where a scalar of the in-memory model is in an FMI 3.0 FMU (SSP 2.0 writing): its array, the array's
+    dimensions and FMI 3.0 type, its row-major position, and the array's start values (row-major texts)."""
+    array: str
+    dims: tuple[int, ...]
+    type3: str
+    index: int
+    starts: tuple[str, ...]
+
+
+def _connections2(cel, system: System, arrays: dict[str, dict[str, ArrayElement]]) -> None:
+    """The scalar connections as SSP 2.0 connections: a run that joins every element of one array to every
+    element of another, in order, is one connection of the two arrays; any other element is connected alone,
+    with its 1-based indices."""
+    conns, k = system.connections, 0
+    while k < len(conns):
+        c = conns[k]
+        a, b = arrays[c.start_element][c.start_connector], arrays[c.end_element][c.end_connector]
+        n = len(element_names("x", a.dims))
+        run = conns[k:k + n]
+        whole = (a.dims and a.dims == b.dims and a.index == 0 and b.index == 0 and len(run) == n and all(
+            r.start_element == c.start_element and r.end_element == c.end_element
+            and arrays[r.start_element][r.start_connector] == ArrayElement(a.array, a.dims, a.type3, i, a.starts)
+            and arrays[r.end_element][r.end_connector] == ArrayElement(b.array, b.dims, b.type3, i, b.starts)
+            for i, r in enumerate(run)))
+        attrs = {"startElement": c.start_element, "startConnector": a.array, "endElement": c.end_element,
+                 "endConnector": b.array}
+        if not whole:
+            for role, e, name in (("start", a, c.start_connector), ("end", b, c.end_connector)):
+                if e.dims:
+                    attrs[f"{role}Indices"] = " ".join(name[name.rindex("[") + 1:-1].split(","))
+        etree.SubElement(cel, _q("ssd", "Connection"), attrs)
+        k += n if whole else 1
+
+
+def _parameters2(comp: Component, table: dict[str, ArrayElement]) -> list[tuple[str, str, tuple[int, ...], str]]:
+    """(name, FMI 3.0 type, dims, value list text) per array or scalar a component's parameters touch: an array
+    of which only some elements are given gets the FMU's start values for the others."""
+    out: dict[str, list] = {}
+    for pname, (t, v) in comp.parameters.items():
+        e = table[pname]
+        if e.array not in out:
+            out[e.array] = [e.type3, e.dims, list(e.starts)]
+        out[e.array][2][e.index] = xml_literal(v)
+    return [(name, t3, dims, " ".join(values)) for name, (t3, dims, values) in out.items()]
+
+
+def write_ssd(system: System, folder: Path, arrays: dict[str, dict[str, ArrayElement]] | None = None) -> list[Path]:
+    """Write SystemStructure.ssd and resources/<component>.ssv into ``folder``; returns the files. ``arrays``
+    (per component: each scalar's :class:`ArrayElement` in its FMI 3.0 FMU) writes SSP 2.0: array connectors,
+    connections of whole arrays where the scalars make them, array parameter values."""
     folder = Path(folder)
     (folder / "resources").mkdir(parents=True, exist_ok=True)
+    version = "2.0" if arrays is not None else "1.0"
     nsmap = {k: NS[k] for k in ("ssd", "ssc", "ssv", "osp")}
-    root = etree.Element(_q("ssd", "SystemStructureDescription"), nsmap=nsmap, version="1.0", name=system.name)
+    root = etree.Element(_q("ssd", "SystemStructureDescription"), nsmap=nsmap, version=version, name=system.name)
     sysel = etree.SubElement(root, _q("ssd", "System"), name=system.name)
     if system.description:
         sysel.set("description", system.description)
@@ -362,25 +504,46 @@ def write_ssd(system: System, folder: Path) -> list[Path]:
         el = etree.SubElement(elements, _q("ssd", "Component"), name=comp.name, source=comp.source,
                               type="application/x-fmu-sharedlibrary")
         cons = etree.SubElement(el, _q("ssd", "Connectors"))
+        table = arrays[comp.name] if arrays is not None else None
+        written = set()
         for cname, (kind, t) in comp.connectors.items():
-            c = etree.SubElement(cons, _q("ssd", "Connector"), name=cname, kind=kind)
-            etree.SubElement(c, _q("ssc", t))
+            if table is None:
+                c = etree.SubElement(cons, _q("ssd", "Connector"), name=cname, kind=kind)
+                etree.SubElement(c, _q("ssc", t))
+                continue
+            e = table[cname]
+            if e.array in written:
+                continue
+            written.add(e.array)
+            c = etree.SubElement(cons, _q("ssd", "Connector"), name=e.array, kind=kind)
+            etree.SubElement(c, _q("ssc", e.type3))
+            for n in e.dims:
+                etree.SubElement(c, _q("ssc", "Dimension"), size=str(n))
         if comp.parameters:
             pb = etree.SubElement(el, _q("ssd", "ParameterBindings"))
             ssv_name = f"resources/{comp.name}.ssv"
             etree.SubElement(pb, _q("ssd", "ParameterBinding"), source=ssv_name)
-            ps = etree.Element(_q("ssv", "ParameterSet"), nsmap={"ssv": NS["ssv"]}, version="1.0",
-                               name=f"{comp.name} parameters")
+            ps = etree.Element(_q("ssv", "ParameterSet"), nsmap={"ssv": NS["ssv"], "ssc": NS["ssc"]},
+                               version=version, name=f"{comp.name} parameters")
             params = etree.SubElement(ps, _q("ssv", "Parameters"))
-            for pname, (t, v) in comp.parameters.items():
-                p = etree.SubElement(params, _q("ssv", "Parameter"), name=pname)
-                etree.SubElement(p, _q("ssv", t), value=xml_literal(v))
+            if table is None:
+                for pname, (t, v) in comp.parameters.items():
+                    p = etree.SubElement(params, _q("ssv", "Parameter"), name=pname)
+                    etree.SubElement(p, _q("ssv", t), value=xml_literal(v))
+            else:
+                for pname, t3, dims, value in _parameters2(comp, table):
+                    p = etree.SubElement(params, _q("ssv", "Parameter"), name=pname)
+                    etree.SubElement(p, _q("ssv", t3), value=value)
+                    for n in dims:
+                        etree.SubElement(p, _q("ssc", "Dimension"), size=str(n))
             ssv_path = folder / ssv_name
             ssv_path.write_bytes(etree.tostring(ps, pretty_print=True, xml_declaration=True, encoding="UTF-8"))
             files.append(ssv_path)
     if system.connections:
         cel = etree.SubElement(sysel, _q("ssd", "Connections"))
-        for c in system.connections:
+        if arrays is not None:
+            _connections2(cel, system, arrays)
+        for c in system.connections if arrays is None else []:
             etree.SubElement(cel, _q("ssd", "Connection"), startElement=c.start_element,
                              startConnector=c.start_connector, endElement=c.end_element, endConnector=c.end_connector)
     _system_annotations(sysel, system)

@@ -27,6 +27,29 @@ def generate_systems(root: Path | None = None, out_root: Path | None = None) -> 
     return files
 
 
+def generate_systems_fmi3(root: Path, out_root: Path, fmu_dir: Path) -> list[Path]:
+    """The same systems as SSP 2.0 for the FMI 3.0 FMUs of ``fmu_dir`` (build/fmus-fmi3): array connectors,
+    arrays connected whole where the specs connect every element in order, array parameter values."""
+    from fmpy import read_model_description
+
+    from ..cosim.fmi3 import array_elements
+    from ..cosim.ssd import ArrayElement
+    catalog = catalog_from_slaves({s.name: load_slave_class(s) for s in discover(root)})
+    tables: dict[str, dict] = {}
+    files = []
+    for name, module in SYSTEMS.items():
+        system = module.system(catalog)
+        arrays = {}
+        for comp in system.components.values():
+            fmu = comp.fmu_name
+            if fmu not in tables:
+                md3 = read_model_description(str(fmu_dir / f"{fmu}.fmu"))
+                tables[fmu] = {k: ArrayElement(*v) for k, v in array_elements(md3).items()}
+            arrays[comp.name] = tables[fmu]
+        files += write_ssd(system, out_root / name, arrays)
+    return files
+
+
 def stale_system_files(root: Path | None = None) -> list[str]:
     """The generated files under ``ssp/`` that differ from what the specs give (relative paths)."""
     root = root or project_root()
@@ -60,12 +83,19 @@ def build_systems(root: Path | None = None, log=print, generate: bool = True) ->
     python_fmus = root / "build" / "fmus-python"
     if python_fmus.is_dir():
         _pack_all(root, python_fmus, root / "build" / "ssp-python", lambda m: log(m + " (pythonfmu)"))
+    fmi3_fmus = root / "build" / "fmus-fmi3"
+    if fmi3_fmus.is_dir() and all((fmi3_fmus / f"{s.name}.fmu").exists() for s in discover(root)):
+        # SSP 2.0 of the FMI 3.0 FMUs: written into build/ (from the same specs; ssp/ holds the SSP 1.0 files)
+        ssd_root = root / "build" / "ssp-fmi3" / "ssd"
+        generate_systems_fmi3(root, ssd_root, fmi3_fmus)
+        _pack_all(root, fmi3_fmus, root / "build" / "ssp-fmi3", lambda m: log(m + " (SSP 2.0, FMI 3.0)"), ssd_root)
     return _pack_all(root, root / "build" / "fmus", root / "build" / "ssp", log)
 
 
-def _pack_all(root: Path, fmu_dir: Path, out_dir: Path, log) -> list[Path]:
+def _pack_all(root: Path, fmu_dir: Path, out_dir: Path, log, systems_dir: Path | None = None) -> list[Path]:
     out = []
-    for folder in sorted((root / "ssp").iterdir()) if (root / "ssp").is_dir() else []:
+    systems_dir = systems_dir or root / "ssp"
+    for folder in sorted(systems_dir.iterdir()) if systems_dir.is_dir() else []:
         if not (folder / "SystemStructure.ssd").is_file():
             continue
         target = out_dir / f"{folder.name}.ssp"
