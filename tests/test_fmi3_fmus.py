@@ -430,6 +430,51 @@ ME_TABLE = {
 }
 
 
+def _common(states: set[str], get: set[str], put: set[str], put_float: set[str]) -> dict[str, set[str]]:
+    """The rows both interfaces share (§2.3): `states` every state the interface enters, `get` where
+    fmi3Get{VariableType} is allowed, `put` where fmi3Set{VariableType} is, `put_float` where fmi3SetFloat64 /
+    fmi3SetFloat32 are (also continuous-time inputs in Continuous-Time Mode)."""
+    others = ("Float32", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64", "Boolean",
+              "String", "Binary")
+    return {
+        **{f"fmi3Get{t}": get for t in others},
+        **{f"fmi3Set{t}": (put_float if t == "Float32" else put) for t in others},
+        # the FMU State Settable super state (§2.3.1): every state
+        **{f: states for f in ("fmi3SetDebugLogging", "fmi3Reset", "fmi3GetFMUState", "fmi3SetFMUState",
+                               "fmi3FreeFMUState", "fmi3SerializedFMUStateSize", "fmi3SerializeFMUState",
+                               "fmi3DeserializeFMUState")},
+        # no clocks: with no clock asked for, nothing to refuse
+        **{f: states for f in ("fmi3GetClock", "fmi3SetClock", "fmi3GetIntervalDecimal", "fmi3GetIntervalFraction",
+                               "fmi3GetShiftDecimal", "fmi3GetShiftFraction", "fmi3SetIntervalDecimal",
+                               "fmi3SetIntervalFraction", "fmi3SetShiftDecimal", "fmi3SetShiftFraction")},
+        **{f: set() for f in NOT_PROVIDED},
+    }
+
+
+#: what modelDescription.xml says the FMUs do not provide: fmi3Error wherever they are called
+NOT_PROVIDED = {"fmi3GetNumberOfVariableDependencies", "fmi3GetVariableDependencies", "fmi3GetDirectionalDerivative",
+                "fmi3GetAdjointDerivative", "fmi3EnterConfigurationMode", "fmi3ExitConfigurationMode",
+                "fmi3GetOutputDerivatives", "fmi3ActivateModelPartition"}
+#: called outside an instance
+OUTSIDE = {"fmi3GetVersion", "fmi3InstantiateModelExchange", "fmi3InstantiateCoSimulation",
+           "fmi3InstantiateScheduledExecution", "fmi3FreeInstance"}
+CS_STATES = {INSTANTIATED, INIT, STEP, TERMINATED}
+ME_STATES = {INSTANTIATED, INIT, EVENT, CONTINUOUS, TERMINATED}
+CS_TABLE = {**_common(CS_STATES, {INSTANTIATED, INIT, STEP, TERMINATED}, {INSTANTIATED, INIT, STEP},
+                      {INSTANTIATED, INIT, STEP}), **CS_TABLE,
+            **{f: set() for f in set(ME_TABLE) - set(CS_TABLE)},           # Model Exchange's own
+            "fmi3EvaluateDiscreteStates": set(), "fmi3GetNumberOfEventIndicators": set(),
+            "fmi3GetNumberOfContinuousStates": set()}
+ME_TABLE = {**_common(ME_STATES, {INSTANTIATED, INIT, EVENT, CONTINUOUS, TERMINATED}, {INSTANTIATED, INIT, EVENT},
+                      {INSTANTIATED, INIT, EVENT, CONTINUOUS}), **ME_TABLE,
+            "fmi3EvaluateDiscreteStates": {EVENT}, "fmi3EnterStepMode": set(),
+            "fmi3GetNumberOfEventIndicators": ME_STATES, "fmi3GetNumberOfContinuousStates": ME_STATES}
+
+
+def test_the_tables_cover_the_whole_api():
+    assert set(CS_TABLE) | OUTSIDE == fmi3_api() == set(ME_TABLE) | OUTSIDE
+
+
 def _into(inst: Instance3, name: str, state: str) -> None:
     inst.f["fmi3Reset"](inst.c)
     if state == INSTANTIATED:
@@ -486,8 +531,42 @@ def _call(inst: Instance3, function: str) -> int:
         x = (fmi3Float64 * max(nx, 1))()
         inst.f["fmi3GetContinuousStates"](c, x, nx)
         return f(c, x, nx)
-    n = nz if function == "fmi3GetEventIndicators" else nx
-    return f(c, (fmi3Float64 * max(n, 1))(), n)
+    if function in ("fmi3GetContinuousStateDerivatives", "fmi3GetEventIndicators", "fmi3GetContinuousStates",
+                    "fmi3GetNominalsOfContinuousStates"):
+        n = nz if function == "fmi3GetEventIndicators" else nx
+        return f(c, (fmi3Float64 * max(n, 1))(), n)
+    if function in ("fmi3GetNumberOfEventIndicators", "fmi3GetNumberOfContinuousStates"):
+        return f(c, ctypes.byref(ctypes.c_size_t()))
+    if function in ("fmi3SetFMUState", "fmi3FreeFMUState", "fmi3SerializedFMUStateSize", "fmi3SerializeFMUState",
+                    "fmi3DeserializeFMUState"):
+        state = fmi3FMUState()
+        inst.f["fmi3GetFMUState"](c, ctypes.byref(state))      # of the present state: setting it changes nothing
+        try:
+            size = ctypes.c_size_t()
+            inst.f["fmi3SerializedFMUStateSize"](c, state, ctypes.byref(size))
+            buf = (ctypes.c_uint8 * size.value)()
+            inst.f["fmi3SerializeFMUState"](c, state, buf, size.value)
+            if function == "fmi3SetFMUState":
+                return f(c, state)
+            if function == "fmi3FreeFMUState":
+                other = fmi3FMUState()
+                inst.f["fmi3GetFMUState"](c, ctypes.byref(other))
+                return f(c, ctypes.byref(other))
+            if function == "fmi3SerializedFMUStateSize":
+                return f(c, state, ctypes.byref(size))
+            if function == "fmi3SerializeFMUState":
+                return f(c, state, buf, size.value)
+            other = fmi3FMUState()
+            status = f(c, buf, size.value, ctypes.byref(other))
+            if status < ERROR:
+                inst.f["fmi3FreeFMUState"](c, ctypes.byref(other))
+            return status
+        finally:
+            inst.f["fmi3FreeFMUState"](c, ctypes.byref(state))
+    # the rest with no variable asked for (nValueReferences = 0, NULL arrays): only the call sequence decides
+    args = [c] + [0 if t in (ctypes.c_size_t, ctypes.c_uint32, fmi3ValueReference, fmi3Float64, ctypes.c_int)
+                  else None for t in f.argtypes[1:]]
+    return f(*args)
 
 
 @pytest.mark.parametrize("interface", ["CoSimulation", "ModelExchange"])
@@ -509,7 +588,9 @@ def test_every_function_in_every_state_as_the_standard_says(instance3, name, int
             _into(inst, name, state)
             inst.log.clear()
             status = _call(inst, function)
-            if state in allowed_in:
+            if function in NOT_PROVIDED:
+                ok = status == ERROR
+            elif state in allowed_in:
                 ok = status < ERROR
             else:
                 refused = inst.messages(ERROR)

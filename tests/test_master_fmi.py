@@ -93,26 +93,27 @@ def test_output_without_dependencies_is_feedthrough(tmp_path):
     assert d["src.x"][-1] < d["src.x"][0]              # the signal moved: a lag would show
 
 
-class _Slave:
-    """An FMU slave whose Real and Integer outputs share value reference 1 (legal in FMI 2.0)."""
-    component = None
+class _Fmu:
+    """An FMU whose Real and Integer outputs share value reference 1 (legal in FMI 2.0): its prepared gets
+    (LoadedFmu.prepared) fill 2.5 and 7."""
+    slave, fmi3 = None, False
 
-    def fmi2GetReal(self, component, vrs, n, buf):
-        for i in range(n):
-            buf[i] = 2.5
+    def prepared(self, kind, op, keys, buf):
+        def get():
+            for i in range(len(keys)):
+                buf[i] = {"Real": 2.5, "Integer": 7}[kind]
+            return 0
+        return get, ()
 
-    def fmi2GetInteger(self, component, vrs, n, buf):
-        for i in range(n):
-            buf[i] = 7
-
-    fmi2SetReal = fmi2SetInteger = None
+    def call_name(self, kind, op):
+        return f"fmi2{op.capitalize()}{kind}"
 
 
 def test_values_are_keyed_by_type_and_value_reference():
     from coulombfmu.cosim.master import ComponentRuntime
     master = Master.__new__(Master)
     master.coupling, master.fmu_time = "zoh", 0.0
-    fmu = type("F", (), {"slave": _Slave()})()
+    fmu = _Fmu()
     rt = ComponentRuntime("c", fmu, False, outputs={"Real": [1], "Integer": [1]},
                           output_names={"Real": ["y"], "Integer": ["n"]})
     master.components = {"c": rt}

@@ -8,6 +8,9 @@
    setFloat64/getFloat64: one FMPy call per variable (a tool that wires signals one at a time), one FMPy call
    for all (lists in and out, as a user writes them), and one call for all with prepared ctypes arrays.
 
+3. This project's master on every system, SSP 1.0 with the FMI 2.0 FMUs against SSP 2.0 with the FMI 3.0 FMUs:
+   microseconds per Gauss-Seidel step (its prepared calls: the FMUs' own functions, no FMPy wrapper).
+
 All figures from one run, both flavors interleaved in the same process; ratios > 1 mean FMI 3.0 is faster.
 
     .venv/bin/python tools/bench_fmi3.py [--repeat 20000]
@@ -196,6 +199,37 @@ def main() -> None:
                 a += fn(md2, f2, False, args.repeat // 5)
                 b += fn(md3, f3, True, args.repeat // 5)
             print(f"{label:>22} {1e6 * a / 5:>15.2f} {1e6 * b / 5:>10.2f} {a / b:>7.2f}")
+    bench_master(max(args.repeat // 10, 300))
+
+
+def master_steps(ssp: Path, n: int) -> float:
+    from coulombfmu.cosim.master import Master
+    from coulombfmu.cosim.ssd import open_system
+    master = Master(open_system(ssp))
+    try:
+        master.initialize()
+        h = master.system.step_size
+        t0 = time.perf_counter()
+        for _ in range(n):
+            master.step(h)
+        return (time.perf_counter() - t0) / n
+    finally:
+        master.close()
+
+
+def bench_master(n: int) -> None:
+    from coulombfmu.packaging.systems import build_systems
+    build_systems(ROOT, log=lambda *_: None)
+    print()
+    print(f"the master, one Gauss-Seidel step ({n} steps, FMI 2.0 and FMI 3.0 runs interleaved)")
+    print(f"{'system':>20} {'FMI 2.0 us':>11} {'FMI 3.0 us':>11} {'2.0 / 3.0':>10}")
+    for name in ("ChargingTransient", "EGliderHover", "ElectrostaticDespin", "PeriodicInPlane", "ThreeCraftStatic",
+                 "TwoCraftTether"):
+        a = b = 0.0
+        for _ in range(3):
+            a += master_steps(ROOT / "build" / "ssp" / f"{name}.ssp", n // 3)
+            b += master_steps(ROOT / "build" / "ssp-fmi3" / f"{name}.ssp", n // 3)
+        print(f"{name:>20} {1e6 * a / 3:>11.2f} {1e6 * b / 3:>11.2f} {a / b:>10.2f}")
 
 
 if __name__ == "__main__":

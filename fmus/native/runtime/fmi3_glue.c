@@ -375,7 +375,8 @@ static fmi3Status no_variables_of(fmi3Instance c, const char *call, const char *
     return finish(inst, STATUS_ERROR);
 }
 
-#define NO_GET(T, CT)                                                                                    \
+/* set_phases: where fmi3Set<T> is allowed (a float type also in continuousTimeMode, for continuous inputs) */
+#define NO_GET(T, CT, set_phases)                                                                        \
     fmi3Status fmi3Get##T(fmi3Instance c, const fmi3ValueReference valueReferences[], size_t nValueReferences, \
                           CT values[], size_t nValues) {                                                 \
         (void)values; (void)nValues;                                                                    \
@@ -384,17 +385,17 @@ static fmi3Status no_variables_of(fmi3Instance c, const char *call, const char *
     fmi3Status fmi3Set##T(fmi3Instance c, const fmi3ValueReference valueReferences[], size_t nValueReferences, \
                           const CT values[], size_t nValues) {                                           \
         (void)values; (void)nValues;                                                                    \
-        return no_variables_of(c, "fmi3Set" #T, #T, valueReferences, nValueReferences, CALLS_SET_FLOAT64); \
+        return no_variables_of(c, "fmi3Set" #T, #T, valueReferences, nValueReferences, set_phases);     \
     }
 
-NO_GET(Float32, fmi3Float32)
-NO_GET(Int8, fmi3Int8)
-NO_GET(UInt8, fmi3UInt8)
-NO_GET(Int16, fmi3Int16)
-NO_GET(UInt16, fmi3UInt16)
-NO_GET(UInt32, fmi3UInt32)
-NO_GET(Int64, fmi3Int64)
-NO_GET(UInt64, fmi3UInt64)
+NO_GET(Float32, fmi3Float32, CALLS_SET_FLOAT64)
+NO_GET(Int8, fmi3Int8, CALLS_SET)
+NO_GET(UInt8, fmi3UInt8, CALLS_SET)
+NO_GET(Int16, fmi3Int16, CALLS_SET)
+NO_GET(UInt16, fmi3UInt16, CALLS_SET)
+NO_GET(UInt32, fmi3UInt32, CALLS_SET)
+NO_GET(Int64, fmi3Int64, CALLS_SET)
+NO_GET(UInt64, fmi3UInt64, CALLS_SET)
 
 fmi3Status fmi3GetBinary(fmi3Instance c, const fmi3ValueReference valueReferences[], size_t nValueReferences,
                          size_t valueSizes[], fmi3Binary values[], size_t nValues) {
