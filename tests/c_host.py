@@ -20,7 +20,10 @@ from fmpy import extract, read_model_description
 
 HERE = Path(__file__).parent
 HOST_SOURCE = HERE / "native_host" / "fmi2_host.c"
+HOST3_SOURCE = HERE / "native_host" / "fmi3_host.c"
 SUFFIX = {"linux64": ".so", "aarch64-linux": ".so", "win64": ".dll", "darwin64": ".dylib"}
+#: the FMI 3.0 platform tuple of each FMI 2.0 folder a host runs
+TUPLE = {"linux64": "x86_64-linux", "aarch64-linux": "aarch64-linux", "win64": "x86_64-windows"}
 
 
 def real_argument(x: float) -> str:
@@ -96,6 +99,67 @@ def set_argument(md, values: dict) -> str:
         else:
             items.append(f"{v.valueReference}={real_argument(x)}")
     return ",".join(items) or "-"
+
+
+def element_vrs(md3) -> dict[str, int]:
+    """An FMI 3.0 FMU's elements by FMI 2.0 name (r[2]) -> the value reference the host prints for them (the
+    array's plus the element's row-major position: the native FMUs' FMI 2.0 value reference)."""
+    from coulombfmu.cosim.fmi3 import array_elements
+    first = {v.name: v.valueReference for v in md3.modelVariables}
+    return {name: first[array] + k for name, (array, _, _, k, _) in array_elements(md3).items()}
+
+
+def set_argument3(md3, values: dict) -> str:
+    """fmi3_host.c's SET: every array a value touches, whole (the FMU's start values for the other elements)."""
+    from coulombfmu.cosim.fmi3 import array_elements
+    elements = array_elements(md3)
+    first = {v.name: v for v in md3.modelVariables}
+    arrays: dict[str, list] = {}
+    for name, x in values.items():
+        array, _, type3, k, starts = elements[name]
+        if array not in arrays:
+            arrays[array] = [type3, [float(s) if type3 == "Float64" else s for s in starts]]
+        arrays[array][1][k] = x
+    items = []
+    for array, (type3, xs) in arrays.items():
+        vr = first[array].valueReference
+        if type3 == "Int32":
+            items.append(f"I{vr}={int(xs[0])}")
+        elif type3 == "Boolean":
+            items.append(f"B{vr}={int(bool(xs[0]) and xs[0] not in ('false', '0'))}")
+        else:
+            items.append(f"{vr}={'/'.join(real_argument(x) for x in xs)}")
+    return ",".join(items) or "-"
+
+
+def run_host3(host: Path, fmu: Path, values: dict, h: float, steps: int, outputs: list[str], tmp: Path,
+              platform: HostPlatform = NATIVE, state_at: int = 0, late: dict | None = None, env: dict | None = None,
+              timeout: float = 900) -> tuple[HostRun, list[float | None]]:
+    """fmi3_host.c on an FMI 3.0 FMU, as :func:`run_host` (names and values as FMI 2.0 scalars; every array an
+    output is in read whole); the run's values keyed by the elements' value references (:func:`element_vrs`)."""
+    md = read_model_description(str(fmu))
+    folder = unzip(fmu, tmp)
+    vrs = element_vrs(md)
+    first = {v.name: v for v in md.modelVariables}
+    from coulombfmu.cosim.fmi3 import array_elements
+    elements = array_elements(md)
+    gets = {}
+    for name in outputs:
+        array, dims, _, _, _ = elements[name]
+        n = 1
+        for d in dims:
+            n *= d
+        gets[first[array].valueReference] = n
+    library = folder / "binaries" / TUPLE[platform.name] / f"{md.coSimulation.modelIdentifier}{SUFFIX[platform.name]}"
+    resources = platform.path(folder / "resources") + ("\\" if platform.name == "win64" else "/")
+    args = [platform.path(library), resources, md.instantiationToken, str(steps), real_argument(h),
+            set_argument3(md, values), ",".join(f"{vr}:{n}" for vr, n in gets.items()) or "-"]
+    options = (["--state", str(state_at)] if state_at else []) + (["--late", set_argument3(md, late)] if late else [])
+    res = subprocess.run([*platform.launcher, platform.path(host) if platform.launcher else str(host),
+                          *options, *args], capture_output=True, text=True, timeout=timeout,
+                         env={**(os.environ if env is None else env), **platform.env})
+    run = parse_output(res)
+    return run, [run.reals.get(vrs[n]) for n in outputs]
 
 
 def run_host(host: Path, fmu: Path, values: dict, h: float, steps: int, outputs: list[str], tmp: Path,

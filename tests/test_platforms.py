@@ -20,6 +20,10 @@ win64, darwin64 (universal x86_64 + arm64, macOS 11), aarch64-darwin and aarch64
    how much).
 4. **A whole system**: TwoCraftTether for an hour, the master driving a win64 component under wine,
    matches the linux64 run.
+5. **FMI 3.0**: the FMI 3.0 flavor's cross builds (one folder per platform tuple), the same structural checks
+   with the 75 ``fmi3*`` exports, and the platform cases through the FMI 3.0 C host
+   (tests/native_host/fmi3_host.c): x86_64-linux gives the FMI 2.0 binary's numbers bit for bit,
+   aarch64-linux under qemu x86_64-linux's bit for bit, x86_64-windows under wine to the same libm tolerance.
 
 macOS binaries cannot be run here (no registry ships a macOS loader): structure only, as the README says.
 Each part skips with the package to install when its tool is absent.
@@ -481,6 +485,85 @@ def test_aarch64_linux_under_qemu_gives_linux64_s_statuses_messages_and_bits(cro
     assert got[:2] == expected[:2]
     assert (bits(got[2]), bits(got[3])) == (bits(expected[2]), bits(expected[3]))
     assert_the_case_proves_something(case, expected)
+
+
+# -- 3b. the FMI 3.0 binaries, through the FMI 3.0 C host (tests/native_host/fmi3_host.c) -------------------
+
+def compile_host3(out: Path, cc: list[str], flags: list[str] = ()) -> Path:
+    subprocess.run([*cc, "-O1", "-std=c99", "-ffp-contract=off", "-Wall", "-Wextra", "-Werror", *flags, "-o", str(out),
+                    str(c_host.HOST3_SOURCE)], check=True, capture_output=True)
+    return out
+
+
+@pytest.fixture(scope="session")
+def hosts3(tmp_path_factory) -> dict[str, Path]:
+    """fmi3_host for linux64 (this machine), win64 (mingw-w64) and aarch64-linux (zig), where the compiler is."""
+    base = tmp_path_factory.mktemp("hosts3")
+    hosts = {}
+    if CC:
+        hosts["linux64"] = compile_host3(base / "fmi3_host", [CC], ["-ldl"])
+    if MINGW:
+        hosts["win64"] = compile_host3(base / "fmi3_host.exe", [MINGW], ["-static-libgcc"])
+    if ZIG:
+        hosts["aarch64-linux"] = compile_host3(base / "fmi3_host-aarch64",
+                                               [str(ZIG), "cc", "-target", f"aarch64-linux-gnu.{platforms.GLIBC_BASELINE}"],
+                                               ["-ldl"])
+    return hosts
+
+
+def run_case3(host, fmu, case, tmp: Path, platform: HostPlatform) -> tuple:
+    """An FMI 3.0 run of a platform case: statuses, messages (the unpacked folder replaced) and the outputs by
+    FMI 2.0 name, after the run and after the state round trip."""
+    from fmpy import read_model_description
+    _, _, values, h, steps, options = case
+    md = read_model_description(str(fmu))
+    vrs = c_host.element_vrs(md)
+    outputs = [n for n, (a, _, t, _, _) in __import__("coulombfmu.cosim.fmi3", fromlist=["x"]).array_elements(md).items()
+               if t == "Float64" and next(v for v in md.modelVariables if v.name == a).causality == "output"]
+    run, _ = c_host.run_host3(host, fmu, values, h, steps, outputs, tmp, platform=platform, **options)
+    assert "done" in run.stdout, run.explain()
+    names = {vrs[n]: n for n in outputs}
+    folder = tmp / fmu.stem
+    logs = [m.replace(platform.path(folder), "<dir>") for m in run.logs]
+    return (run.statuses, logs, {names[vr]: x for vr, x in run.reals.items()},
+            {names[vr]: x for vr, x in run.again.items()})
+
+
+@needs_zig
+@pytest.mark.parametrize("case", platform_cases(), ids=CASE_IDS)
+def test_fmi3_on_x86_64_linux_gives_the_fmi2_binary_s_numbers(cross_fmus, cross_fmus3, native_host, hosts3, case,
+                                                                tmp_path):
+    """The same C behind either standard's glue: the FMI 3.0 run's outputs are the FMI 2.0 run's, bit for bit, and
+    each call that fails fails in both (a refused parameter at exit of initialization, a discarded step)."""
+    expected = run_case(native_host, cross_fmus[case[1]], case, tmp_path / "fmi2", c_host.NATIVE)
+    got = run_case3(hosts3["linux64"], cross_fmus3[case[1]], case, tmp_path / "fmi3", c_host.NATIVE)
+    assert (bits(got[2]), bits(got[3])) == (bits(expected[2]), bits(expected[3]))
+    failed = lambda statuses: [(f.replace("fmi2", "").replace("fmi3", ""), code) for f, code in statuses if code > "1"]
+    assert failed(got[0]) == failed(expected[0])
+
+
+@needs_zig
+@needs_mingw
+@needs_wine
+@pytest.mark.parametrize("case", platform_cases(), ids=CASE_IDS)
+def test_fmi3_on_x86_64_windows_under_wine_gives_x86_64_linux_s_run_to_the_libm(cross_fmus3, hosts3, wine_prefix,
+                                                                                  case, tmp_path):
+    expected = run_case3(hosts3["linux64"], cross_fmus3[case[1]], case, tmp_path / "linux", c_host.NATIVE)
+    got = run_case3(hosts3["win64"], cross_fmus3[case[1]], case, tmp_path / "windows", wine_platform(wine_prefix))
+    assert got[:2] == expected[:2]
+    assert not vector_mismatch(got[2], expected[2], WIN64_VECTOR_TOLERANCE)
+    assert not vector_mismatch(got[3], expected[3], WIN64_VECTOR_TOLERANCE)
+
+
+@needs_zig
+@needs_qemu
+@pytest.mark.parametrize("case", platform_cases(), ids=CASE_IDS)
+def test_fmi3_on_aarch64_linux_under_qemu_gives_x86_64_linux_s_run_bit_for_bit(cross_fmus3, hosts3, case, tmp_path):
+    expected = run_case3(hosts3["linux64"], cross_fmus3[case[1]], case, tmp_path / "linux", c_host.NATIVE)
+    qemu = HostPlatform("aarch64-linux", (QEMU, "-L", str(AARCH64_SYSROOT)))
+    got = run_case3(hosts3["aarch64-linux"], cross_fmus3[case[1]], case, tmp_path / "aarch64", qemu)
+    assert got[:2] == expected[:2]
+    assert (bits(got[2]), bits(got[3])) == (bits(expected[2]), bits(expected[3]))
 
 
 def run_model_exchange_case(host, fmu, name, tmp: Path, platform: HostPlatform) -> tuple:

@@ -40,6 +40,7 @@
 #include <string.h>
 
 #include "fmi2_api.h"
+#include "host_util.h"
 
 
 static int verbose = 1;
@@ -54,31 +55,6 @@ static void logger(void *env, const char *instance, int status, const char *cate
     vsnprintf(text, sizeof text, message, args);
     va_end(args);
     if (verbose) printf("log %d %s: %s\n", status, instance, text);
-}
-
-/* -- the shared library ---------------------------------------------------------------------------------- */
-
-#if defined(_WIN32)
-static void *open_library(const char *path) { return (void *)LoadLibraryA(path); }
-static void *library_symbol(void *lib, const char *name)
-{
-    FARPROC f = GetProcAddress((HMODULE)lib, name);
-    void *p;
-    memcpy(&p, &f, sizeof p);
-    return p;
-}
-static const char *library_error(void) { return "LoadLibrary failed"; }
-#else
-static void *open_library(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-static void *library_symbol(void *lib, const char *name) { return dlsym(lib, name); }
-static const char *library_error(void) { return dlerror(); }
-#endif
-
-static void *symbol(void *lib, const char *name)
-{
-    void *f = library_symbol(lib, name);
-    if (!f) { printf("missing %s\n", name); exit(3); }
-    return f;
 }
 
 /* -- the process (Linux only; elsewhere "n/a") --------------------------------------------------------- */
@@ -103,42 +79,6 @@ static int libpython_mapped(void)
         if (strstr(line, "libpython")) found = 1;
     fclose(f);
     return found;
-}
-
-/* -- values -------------------------------------------------------------------------------------------- */
-
-static void print_real(const char *tag, unsigned vr, double value)
-{
-    unsigned char bytes[8];
-    char hex[17];
-    unsigned long long bits = 0;
-    memcpy(bytes, &value, 8);
-    for (int i = 7; i >= 0; i--) bits = (bits << 8) | bytes[i];     /* little-endian targets only */
-    for (int i = 15; i >= 0; i--, bits >>= 4) hex[i] = "0123456789abcdef"[bits & 15];
-    hex[16] = '\0';
-    printf("%s %u %.17g %s\n", tag, vr, value, hex);
-}
-
-/* "x3ff0000000000000" (IEEE-754 bits), "nan", or a decimal */
-static int parse_real(const char *text, double *value)
-{
-    if (text[0] == 'x' && strlen(text) == 17) {
-        unsigned long long bits = 0;
-        for (int i = 1; i <= 16; i++) {
-            char c = text[i];
-            int d = c >= '0' && c <= '9' ? c - '0' : (c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1);
-            if (d < 0) return 0;
-            bits = (bits << 4) | (unsigned)d;
-        }
-        unsigned char bytes[8];
-        for (int i = 0; i < 8; i++, bits >>= 8) bytes[i] = (unsigned char)(bits & 255);
-        memcpy(value, bytes, 8);
-        return 1;
-    }
-    if (strcmp(text, "nan") == 0) { *value = NAN; return 1; }
-    char *end;
-    *value = strtod(text, &end);
-    return end != text && *end == '\0';
 }
 
 static Fmi2Api api;
