@@ -59,7 +59,8 @@ def lib(tmp_path_factory):
         (tree / rel).parent.mkdir(parents=True, exist_ok=True)
         (tree / rel).write_bytes(data)
     sources = [tree / rel for rel in sorted(native.runtime_files(ROOT))
-               if rel.endswith(".c") and rel not in ("runtime/fmi2_glue.c", "runtime/fmu_state.c")
+               if rel.endswith(".c") and rel not in ("runtime/fmi2_glue.c", "runtime/fmi3_glue.c", "runtime/instance.c",
+                                                     "runtime/fmu_state.c")
                and not rel.startswith("system/")]
     cc = native.compiler()
     extra = os.environ.get("COULOMBFMU_KERNEL_CFLAGS", "").split()
