@@ -16,7 +16,6 @@ What is checked, and against what:
 from __future__ import annotations
 
 import ctypes
-import io
 import math
 import os
 import re
@@ -27,7 +26,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from elftools.elf.elffile import ELFFile
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi3 import (FMU3Model, FMU3Slave, fmi3Boolean, fmi3Float64, fmi3FMUState, fmi3Int32,
                        fmi3ValueReference)
@@ -35,7 +33,7 @@ from fmpy.model_description import read_build_description
 from fmpy.validation import validate_fmu
 
 from conftest import DISCARD, ERROR, ROOT, is_native
-from test_native_fmus import CASES, NAMES
+from test_native_fmus import CASES, NAMES, exported_functions
 
 FMI3_DIR = ROOT / "build" / "fmus-fmi3"
 HEADER = ROOT / "fmus" / "native" / "fmi3" / "fmi3Functions.h"
@@ -61,11 +59,7 @@ def fmi3_api() -> set[str]:
 
 
 def exported(fmu: Path) -> set[str]:
-    with zipfile.ZipFile(fmu) as z:
-        data = next(z.read(n) for n in z.namelist() if n.startswith("binaries/x86_64-linux/") and n.endswith(".so"))
-    dynsym = ELFFile(io.BytesIO(data)).get_section_by_name(".dynsym")
-    return {s.name for s in dynsym.iter_symbols()
-            if s["st_shndx"] != "SHN_UNDEF" and s["st_info"]["bind"] in ("STB_GLOBAL", "STB_WEAK") and s.name}
+    return exported_functions(fmu, "x86_64-linux")
 
 
 # -- the archive ------------------------------------------------------------------------------------------

@@ -198,9 +198,10 @@ def by_hand(fmu: Path, tmp: Path) -> Path:
     return pack(unzipped, tmp / fmu.name)
 
 
-def exported_functions(fmu: Path) -> set[str]:
+def exported_functions(fmu: Path, folder: str = "linux64") -> set[str]:
+    """The functions the FMU's ELF binary in binaries/<folder> exports (x86_64-linux for an FMI 3.0 FMU)."""
     with zipfile.ZipFile(fmu) as z:
-        data = next(z.read(n) for n in z.namelist() if n.startswith("binaries/linux64/") and n.endswith(".so"))
+        data = next(z.read(n) for n in z.namelist() if n.startswith(f"binaries/{folder}/") and n.endswith(".so"))
     import io
     dynsym = ELFFile(io.BytesIO(data)).get_section_by_name(".dynsym")
     return {s.name for s in dynsym.iter_symbols()

@@ -60,7 +60,7 @@ from pathlib import Path
 
 import numpy as np
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import fmi2Boolean, fmi2Integer, fmi2Real, fmi2ValueReference
+from fmpy.fmi2 import fmi2Boolean, fmi2Integer, fmi2Real
 
 from .fmu import LoadedFmu, UnsupportedFmu, unpack_root
 from .recorder import MCAP_MAGIC, McapRecorder, Pose

@@ -101,22 +101,29 @@ def _unit_definitions(root, variables: list[Variable]) -> None:
         etree.SubElement(unit_el, "BaseUnit", attrs)
 
 
+def unit_and_range(v: Variable) -> dict[str, str]:
+    """The unit, min and max attributes of a variable (an Integer choice's range from its choices): the same in
+    FMI 2.0's type element and FMI 3.0's variable element."""
+    attrs = {}
+    if v.type == "Real":
+        attrs["unit"] = v.unit
+    if v.type in ("Real", "Integer"):
+        lo = v.min if v.min is not None else (min(v.choices) if v.choices else None)
+        hi = v.max if v.max is not None else (max(v.choices) if v.choices else None)
+        if lo is not None:
+            attrs["min"] = xml_literal(float(lo) if v.type == "Real" else int(lo))
+        if hi is not None:
+            attrs["max"] = xml_literal(float(hi) if v.type == "Real" else int(hi))
+    return attrs
+
+
 def _scalar_variable(parent, vr: int, v: Variable, index: dict[str, int]) -> None:
     attrs = {"name": v.name, "valueReference": str(vr), "description": v.full_description,
              "causality": v.causality, "variability": v.fmi_variability}
     if v.fmi_initial is not None:
         attrs["initial"] = v.fmi_initial
     sv = etree.SubElement(parent, "ScalarVariable", attrs)
-    tattrs = {}
-    if v.type == "Real":
-        tattrs["unit"] = v.unit
-    if v.type in ("Real", "Integer"):
-        lo = v.min if v.min is not None else (min(v.choices) if v.choices else None)
-        hi = v.max if v.max is not None else (max(v.choices) if v.choices else None)
-        if lo is not None:
-            tattrs["min"] = xml_literal(float(lo) if v.type == "Real" else int(lo))
-        if hi is not None:
-            tattrs["max"] = xml_literal(float(hi) if v.type == "Real" else int(hi))
+    tattrs = unit_and_range(v)
     if v.start is not None and v.fmi_initial != "calculated":
         tattrs["start"] = xml_literal(float(v.start) if v.type == "Real" else v.start)
     if v.derivative:

@@ -21,7 +21,7 @@ from datetime import datetime, timezone
 from lxml import etree
 
 from ..fmi.variables import Variable, xml_literal
-from .model_description import LOG_CATEGORIES, _unit_definitions, interface_guid
+from .model_description import LOG_CATEGORIES, _unit_definitions, interface_guid, unit_and_range
 
 #: FMI 2.0 type -> FMI 3.0 element
 TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean", "String": "String"}
@@ -154,15 +154,7 @@ def model_description3_xml(model_name: str, summary: str, variables: list[Variab
                  "causality": v.causality, "variability": v.fmi_variability}
         if v.fmi_initial is not None:
             attrs["initial"] = v.fmi_initial
-        if v.type == "Real":
-            attrs["unit"] = v.unit
-        if v.type in ("Real", "Integer"):
-            lo = v.min if v.min is not None else (min(v.choices) if v.choices else None)
-            hi = v.max if v.max is not None else (max(v.choices) if v.choices else None)
-            if lo is not None:
-                attrs["min"] = xml_literal(float(lo) if v.type == "Real" else int(lo))
-            if hi is not None:
-                attrs["max"] = xml_literal(float(hi) if v.type == "Real" else int(hi))
+        attrs.update(unit_and_range(v))
         s = _start(a)
         if s is not None:
             attrs["start"] = s
