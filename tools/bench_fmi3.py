@@ -8,7 +8,9 @@
    setFloat64/getFloat64: one FMPy call per variable (a tool that wires signals one at a time), one FMPy call
    for all (lists in and out, as a user writes them), and one call for all with prepared ctypes arrays.
 
-3. This project's master on every system, SSP 1.0 with the FMI 2.0 FMUs against SSP 2.0 with the FMI 3.0 FMUs:
+3. The ctypes floor: a C function that does nothing, with each standard's signature, called as FMPy declares
+   it -- what the standards' argument lists cost before any FMU code runs.
+4. This project's master on every system, SSP 1.0 with the FMI 2.0 FMUs against SSP 2.0 with the FMI 3.0 FMUs:
    microseconds per Gauss-Seidel step (its prepared calls: the FMUs' own functions, no FMPy wrapper).
 
 All figures from one run, both flavors interleaved in the same process; ratios > 1 mean FMI 3.0 is faster.
@@ -199,7 +201,64 @@ def main() -> None:
                 a += fn(md2, f2, False, args.repeat // 5)
                 b += fn(md3, f3, True, args.repeat // 5)
             print(f"{label:>22} {1e6 * a / 5:>15.2f} {1e6 * b / 5:>10.2f} {a / b:>7.2f}")
+    ctypes_floor(args.repeat)
     bench_master(max(args.repeat // 10, 300))
+
+
+def ctypes_floor(n: int) -> None:
+    """What the standards' signatures cost in ctypes alone: a C function that does nothing, with fmi2DoStep's and
+    fmi3DoStep's (and fmi2GetReal's and fmi3GetFloat64's) parameters, called as FMPy declares them."""
+    import shutil
+    import subprocess
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if cc is None:
+        print("\n(no C compiler: the ctypes floor is not measured)")
+        return
+    with tempfile.TemporaryDirectory() as tmp:
+        src, lib = Path(tmp) / "noop.c", Path(tmp) / "noop.so"
+        src.write_text("#include <stdbool.h>\n#include <stddef.h>\n"
+                       "int step2(void *c, double t, double h, int n) { return 0; }\n"
+                       "int step3(void *c, double t, double h, bool n, bool *a, bool *b, bool *e, double *l) "
+                       "{ return 0; }\n"
+                       "int get2(void *c, const unsigned *v, size_t n, double *x) { return 0; }\n"
+                       "int get3(void *c, const unsigned *v, size_t n, double *x, size_t m) { return 0; }\n")
+        subprocess.run([cc, "-O2", "-shared", "-fPIC", "-o", str(lib), str(src)], check=True, capture_output=True)
+        so = ctypes.CDLL(str(lib))
+        P, D, B = ctypes.POINTER, ctypes.c_double, ctypes.c_bool
+        so.step2.argtypes = [ctypes.c_void_p, D, D, ctypes.c_int]
+        so.step3.argtypes = [ctypes.c_void_p, D, D, B, P(B), P(B), P(B), P(D)]
+        so.get2.argtypes = [ctypes.c_void_p, P(ctypes.c_uint), ctypes.c_size_t, P(D)]
+        so.get3.argtypes = [ctypes.c_void_p, P(ctypes.c_uint), ctypes.c_size_t, P(D), ctypes.c_size_t]
+        flags, last = [B() for _ in range(3)], D()
+        refs = [ctypes.byref(f) for f in flags] + [ctypes.byref(last)]
+        vr, x = (ctypes.c_uint * 3)(0, 1, 2), (D * 3)()
+
+        def timed(f) -> float:
+            t0 = time.perf_counter()
+            f()
+            return (time.perf_counter() - t0) / n
+
+        def s2():
+            for k in range(n):
+                so.step2(None, k * 1.0, 1.0, 1)
+
+        def s3():
+            for k in range(n):
+                so.step3(None, k * 1.0, 1.0, True, *refs)
+
+        def g2():
+            for _ in range(n):
+                so.get2(None, vr, 3, x)
+
+        def g3():
+            for _ in range(n):
+                so.get3(None, vr, 3, x, 3)
+        print()
+        print("the ctypes floor: a C function that does nothing, with each standard's parameters (argtypes as FMPy's)")
+        a, b = timed(s2), timed(s3)
+        print(f"{'DoStep':>20} {1e6 * a:>11.2f} {1e6 * b:>11.2f} {a / b:>10.2f}")
+        a, b = timed(g2), timed(g3)
+        print(f"{'GetReal / Float64':>20} {1e6 * a:>11.2f} {1e6 * b:>11.2f} {a / b:>10.2f}")
 
 
 def master_steps(ssp: Path, n: int) -> float:
