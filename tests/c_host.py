@@ -18,6 +18,8 @@ from typing import Callable
 
 from fmpy import extract, read_model_description
 
+from coulombfmu.cosim.fmi3 import array_elements
+
 HERE = Path(__file__).parent
 HOST_SOURCE = HERE / "native_host" / "fmi2_host.c"
 HOST3_SOURCE = HERE / "native_host" / "fmi3_host.c"
@@ -104,14 +106,12 @@ def set_argument(md, values: dict) -> str:
 def element_vrs(md3) -> dict[str, int]:
     """An FMI 3.0 FMU's elements by FMI 2.0 name (r[2]) -> the value reference the host prints for them (the
     array's plus the element's row-major position: the native FMUs' FMI 2.0 value reference)."""
-    from coulombfmu.cosim.fmi3 import array_elements
     first = {v.name: v.valueReference for v in md3.modelVariables}
     return {name: first[array] + k for name, (array, _, _, k, _) in array_elements(md3).items()}
 
 
 def set_argument3(md3, values: dict) -> str:
     """fmi3_host.c's SET: every array a value touches, whole (the FMU's start values for the other elements)."""
-    from coulombfmu.cosim.fmi3 import array_elements
     elements = array_elements(md3)
     first = {v.name: v for v in md3.modelVariables}
     arrays: dict[str, list] = {}
@@ -141,7 +141,6 @@ def run_host3(host: Path, fmu: Path, values: dict, h: float, steps: int, outputs
     folder = unzip(fmu, tmp)
     vrs = element_vrs(md)
     first = {v.name: v for v in md.modelVariables}
-    from coulombfmu.cosim.fmi3 import array_elements
     elements = array_elements(md)
     gets = {}
     for name in outputs:

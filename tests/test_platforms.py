@@ -43,6 +43,7 @@ import lief
 import pytest
 
 import c_host
+from coulombfmu.cosim.fmi3 import array_elements
 from c_host import HOST_SOURCE, HostPlatform
 from coulombfmu.packaging import native, platforms
 from coulombfmu.packaging.fmus import discover, load_slave_class
@@ -518,8 +519,8 @@ def run_case3(host, fmu, case, tmp: Path, platform: HostPlatform) -> tuple:
     _, _, values, h, steps, options = case
     md = read_model_description(str(fmu))
     vrs = c_host.element_vrs(md)
-    outputs = [n for n, (a, _, t, _, _) in __import__("coulombfmu.cosim.fmi3", fromlist=["x"]).array_elements(md).items()
-               if t == "Float64" and next(v for v in md.modelVariables if v.name == a).causality == "output"]
+    causality = {v.name: v.causality for v in md.modelVariables}
+    outputs = [n for n, (a, _, t, _, _) in array_elements(md).items() if t == "Float64" and causality[a] == "output"]
     run, _ = c_host.run_host3(host, fmu, values, h, steps, outputs, tmp, platform=platform, **options)
     assert "done" in run.stdout, run.explain()
     names = {vrs[n]: n for n in outputs}

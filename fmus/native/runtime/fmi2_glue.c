@@ -400,7 +400,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSet
     (void)noSetFMUStatePriorToCurrentPoint;
     INSTANCE(c, "fmi2DoStep", CALLS_DO_STEP, fmi2Error)
     if (!interface_is(inst, "fmi2DoStep", 0)) return fmi2Error;
-    return (fmi2Status)instance_do_step(inst, t, h, "fmi2DoStep");
+    return (fmi2Status)instance_do_step(inst, t, h);
 }
 
 fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
@@ -542,7 +542,7 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
     INSTANCE(c, "fmi2SetFMUstate", CALLS_ANY_SETTLED, fmi2Error)
-    if (state_set(inst, FMUstate, "fmi2SetFMUstate", NULL) != STATUS_OK) return fmi2Error;
+    if (state_set(inst, FMUstate, "fmi2SetFMUstate") != STATUS_OK) return fmi2Error;
     char g[FMT_G_SIZE];
     log_labelled(inst, STATUS_OK, "fmi2SetFMUstate: back to t = %s s, state %s", fmt_g(g, inst->time, 9),
                  phase_name(inst->phase));

@@ -667,7 +667,7 @@ fmi3Status fmi3GetFMUState(fmi3Instance c, fmi3FMUState *FMUState) {
 
 fmi3Status fmi3SetFMUState(fmi3Instance c, fmi3FMUState FMUState) {
     INSTANCE(c, "fmi3SetFMUState", CALLS_ANY)
-    if (state_set(inst, FMUState, "fmi3SetFMUState", NULL) != STATUS_OK) return finish(inst, STATUS_ERROR);
+    if (state_set(inst, FMUState, "fmi3SetFMUState") != STATUS_OK) return finish(inst, STATUS_ERROR);
     char g[FMT_G_SIZE];
     log_labelled(inst, STATUS_OK, "fmi3SetFMUState: back to t = %s s, state %s", fmt_g(g, inst->time, 9),
                  phase_name(inst->phase));
@@ -721,7 +721,7 @@ fmi3Status fmi3DoStep(fmi3Instance c, fmi3Float64 currentCommunicationPoint, fmi
                      "earlyReturn and lastSuccessfulTime are the FMU's to write)");
         return finish(inst, STATUS_ERROR);
     }
-    Status st = instance_do_step(inst, currentCommunicationPoint, communicationStepSize, "fmi3DoStep");
+    Status st = instance_do_step(inst, currentCommunicationPoint, communicationStepSize);
     /* a discarded step leaves the FMU "in the same state as before the call" (FMI 3.0 §2.2.3): stepMode, at the
      * last successful time, from where the importer may retry */
     if (st == STATUS_DISCARD) inst->phase = PHASE_STEP_COMPLETE;

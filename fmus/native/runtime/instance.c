@@ -566,8 +566,7 @@ int set_string(Instance *inst, int vr, const char *value, const char *call) {
 
 /* -- stepping -------------------------------------------------------------------------------------------- */
 
-Status instance_do_step(Instance *inst, double t, double h, const char *call) {
-    (void)call;
+Status instance_do_step(Instance *inst, double t, double h) {
     if (!(isfinite(t) && fabs(t - inst->time) <= 1e-9 * fmax(1.0, fabs(inst->time)))) {
         char g1[FMT_G_SIZE], g2[FMT_G_SIZE];
         log_labelled(inst, STATUS_ERROR, "communication point %s s is not where the last step ended (%s s): a step "
@@ -754,14 +753,13 @@ Status state_get(Instance *inst, void **state, const char *call) {
     return STATUS_OK;
 }
 
-Status state_set(Instance *inst, const void *state, const char *call, const char *phase_text) {
+Status state_set(Instance *inst, const void *state, const char *call) {
     if (!state) { log_labelled(inst, STATUS_ERROR, "%s: FMUState is NULL", call); return STATUS_ERROR; }
     inst->message[0] = '\0';
     if (fmu_state_restore(inst, (const FmuState *)state) != STATUS_OK) {
         log_labelled(inst, STATUS_ERROR, "%s failed: %s", call, inst->message);
         return STATUS_ERROR;
     }
-    (void)phase_text;
     return STATUS_OK;
 }
 

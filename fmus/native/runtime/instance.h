@@ -48,14 +48,11 @@ int set_log_categories(Instance *inst, int on, size_t n, const char *const categ
 
 /* -- lifecycle ------------------------------------------------------------------------------------------ */
 
-/* A new instance with start values, or NULL (out of memory: nothing allocated is left). resource_dir is a file
- * system path (the glue converts its standard's form) or NULL; resource_text is what the host gave, for
- * messages. The glue sets its logger fields and phase after. */
+/* A new instance with start values, phase instantiated, or NULL (out of memory: nothing allocated is left). The
+ * glue then sets its logger fields and the resource folder (resource_dir, a file system path: the glue converts
+ * its standard's form; resource_uri, what the host gave, for messages). */
 Instance *instance_new(const Standard *standard, const char *name, int model_exchange, int logging_on);
 void instance_free(Instance *inst);
-
-/* the FMU's GUID / instantiation token check: 1, or 0 and a message through `send` of the standard */
-int instance_token_matches(const char *token);
 
 /* the instance itself is broken (memory exhausted): STATUS_FATAL logged, and only FreeInstance from now on */
 Status instance_fatal(Instance *inst, const char *call);
@@ -96,7 +93,7 @@ int non_finite(Instance *inst, Causality causality, char *buf, size_t size);
 
 /* DoStep's checks and the step: STATUS_ERROR (a wrong communication point or step size: nothing changed),
  * STATUS_DISCARD (the step failed: state and outputs kept, phase stepFailed), STATUS_OK */
-Status instance_do_step(Instance *inst, double t, double h, const char *call);
+Status instance_do_step(Instance *inst, double t, double h);
 
 /* -- Model Exchange ------------------------------------------------------------------------------------------- */
 
@@ -117,7 +114,7 @@ Status me_nominals(Instance *inst, double *nominal, size_t nx, const char *call)
 /* -- FMU state (fmu_state.c behind them) --------------------------------------------------------------------- */
 
 Status state_get(Instance *inst, void **state, const char *call);
-Status state_set(Instance *inst, const void *state, const char *call, const char *phase_text);
+Status state_set(Instance *inst, const void *state, const char *call);
 Status state_serialize(Instance *inst, const void *state, unsigned char *out, size_t size, const char *call);
 Status state_deserialize(Instance *inst, const unsigned char *bytes, size_t size, void **state, const char *call);
 
